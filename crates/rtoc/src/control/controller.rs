@@ -280,11 +280,18 @@ impl ClosedLoop {
 
     /// `true` when the latch belongs to this target: the same target
     /// velocity, and the same target position or one that moved with it.
+    #[inline(always)]
     fn latched(&self, time: f64, inp: &Inputs) -> bool {
+        self.latched_to(time, inp.target_position, inp.target_velocity)
+    }
+
+    /// [`latched`](Self::latched) for the target `(p, w)`.
+    #[inline(always)]
+    fn latched_to(&self, time: f64, p: f64, w: f64) -> bool {
         self.latch.is_some_and(|l| {
-            l.velocity == inp.target_velocity
-                && (l.position == inp.target_position
-                    || (inp.target_position - (l.position + l.velocity * (time - l.time))).abs()
+            l.velocity == w
+                && (l.position == p
+                    || (p - (l.position + l.velocity * (time - l.time))).abs()
                         <= self.position_tolerance)
         })
     }
@@ -389,16 +396,34 @@ impl ClosedLoop {
     /// Makes `decision` (evaluated at `time` for `inputs`) the memory of
     /// this communication point: the latch and the sign-change counter.
     pub fn commit(&mut self, time: f64, inputs: &Inputs, decision: &Decision) {
+        self.commit_target(
+            time,
+            inputs.target_position,
+            inputs.target_velocity,
+            decision,
+        );
+    }
+
+    /// [`commit`](Self::commit) with only the target of the inputs, which
+    /// only a reached target needs (to latch it).
+    #[inline]
+    pub fn commit_target(
+        &mut self,
+        time: f64,
+        target_position: f64,
+        target_velocity: f64,
+        decision: &Decision,
+    ) {
         self.switch_count = decision.switch_count;
         let sign = sign_of(decision.u);
         if sign != 0.0 {
             self.last_sign = sign;
         }
         if decision.reached {
-            if !self.latched(time, inputs) {
+            if !self.latched_to(time, target_position, target_velocity) {
                 self.latch = Some(Latch {
-                    position: inputs.target_position,
-                    velocity: inputs.target_velocity,
+                    position: target_position,
+                    velocity: target_velocity,
                     time,
                 });
             }
@@ -528,10 +553,28 @@ impl ClosedLoop {
             // for ever.
             return (u0, Mode::Law);
         }
-        if Self::no_switch_within(f, &v0, model, h) {
+        if Self::along_curve(f, &v0, model, h) || Self::no_switch_within(f, &v0, model, h) {
             return (u0, Mode::Law);
         }
         self.switch_within(f, model, h, &v0)
+    }
+
+    /// `true` when the law's control `v0.u` at `f` is the control `σ` that
+    /// moves along the curve's part and no control can take the velocity
+    /// off that part within the step `h`: then the law holds for the whole
+    /// step and the end-of-step prediction need not be made.
+    ///
+    /// The part is a trajectory of the model under `σ` (the model uses the
+    /// part's level), and the model's velocity equation does not involve
+    /// `x1`, so its trajectory under `σ` from `f` is the part shifted by the
+    /// switching function `x1 − X(x2)`, which therefore keeps its value and
+    /// sign through the step. The part cannot change: the velocity moves by
+    /// less than `3·a_max·h` (see [`no_switch_within`](Self::no_switch_within)),
+    /// and is farther than that from `0` and from `w`.
+    #[inline(always)]
+    fn along_curve(f: &Frame, v0: &LawValue, model: &Model, h: f64) -> bool {
+        let dv = 3.0 * model.a_max * h;
+        v0.u == v0.part.sigma() && f.x2.abs() > dv && (f.x2 - f.w).abs() > dv
     }
 
     /// The rest of [`bang_bang_step`](Self::bang_bang_step), near the
@@ -672,6 +715,40 @@ mod tests {
             }
             v
         })
+    }
+
+    proptest! {
+        /// Where the control moves along the curve's part and the part
+        /// cannot change, predicting the step finds the switching function
+        /// unchanged, and so the law (away from the curve by more than the
+        /// prediction's own error, where either control is the curve's).
+        #[test]
+        fn along_curve_means_the_law_holds(
+            x1 in -0.5f64..0.5, x2 in -1.0f64..1.0, w in prop_oneof![Just(0.0), 0.0f64..0.5],
+            h in prop_oneof![Just(1e-3), Just(1e-2), 1e-4f64..0.05], i in 0usize..18,
+        ) {
+            let cl = &closed_loops()[i];
+            let f = Frame { m: 1.0, x1, x2, w };
+            let model = cl.model(w);
+            let v0 = cl.law.bang(x1, x2, w);
+            if v0.u != 0.0 && ClosedLoop::along_curve(&f, &v0, &model, h) {
+                let e = model.advance((x1, x2), v0.u, h);
+                let ve = cl.law.bang(e.0, e.1, w);
+                prop_assert_eq!(ve.part, v0.part);
+                // the switching function is carried along unchanged, up to
+                // the model's integration error (Runge–Kutta for the shapes
+                // other than Coulomb, at steps up to 50 ms), a small part of
+                // the step's travel; without the invariance it would change
+                // by about the travel
+                let travel = x2.abs() * h + 3.0 * model.a_max * h * h;
+                let tol = 1e-3 * travel + 1e-12 * (1.0 + x1.abs());
+                prop_assert!((ve.switching - v0.switching).abs() <= tol,
+                    "{} -> {}", v0.switching, ve.switching);
+                if v0.switching.abs() > tol {
+                    prop_assert_eq!(ve.u, v0.u);
+                }
+            }
+        }
     }
 
     proptest! {

@@ -82,10 +82,27 @@ pub struct Controller {
     sample_period: Option<f64>,
     last_step: Option<f64>,
     refs: Refs,
-    /// The last decision and what it was computed for (time, inputs,
-    /// period): `fmi2DoStep` commits the decision the master read, without
-    /// evaluating the law again.
-    cache: Option<(f64, Inputs, Option<f64>, Decision)>,
+    /// The last decision and what it was computed for: `fmi2DoStep`
+    /// commits the decision the master read, without evaluating the law
+    /// again.
+    kept: Option<Kept>,
+}
+
+/// A decision and the time and period it was made for (the inputs are the
+/// current ones: the layer computes the outputs again after every set).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct Kept {
+    time: f64,
+    period: Option<f64>,
+    decision: Decision,
+}
+
+/// A model error from an input the controller cannot act on (out of line:
+/// the hot path only passes the decision on).
+#[cold]
+#[inline(never)]
+fn input_failed(e: InputError) -> ModelError {
+    e.into()
 }
 
 fn rule(v: &Values) -> Result<Rule, ParamError> {
@@ -147,27 +164,34 @@ impl Controller {
     #[inline(always)]
     fn decide(&mut self, v: &Values, time: f64) -> Result<Decision, ModelError> {
         let inputs = self.inputs(v);
-        let h = self.period();
+        let period = self.period();
         let d = match &self.plan {
-            None => self.closed.evaluate(time, &inputs, h)?,
-            Some(plan) => self.planned(plan, time, &inputs, h)?,
+            None => self.closed.evaluate(time, &inputs, period),
+            Some(plan) => self.planned(plan, time, &inputs, period),
         };
-        self.cache = Some((time, inputs, h, d));
-        Ok(d)
+        let decision = d.map_err(input_failed)?;
+        self.kept = Some(Kept {
+            time,
+            period,
+            decision,
+        });
+        Ok(decision)
     }
 
-    /// Whether the kept decision is the one `fmi2DoStep` at `time` commits:
+    /// The kept decision if it is the one `fmi2DoStep` at `time` commits:
     /// the one the master read. The layer computes the outputs for the
     /// current inputs before every step (see [`Model::calculate_outputs`]),
     /// so a decision kept for this time and period was made for these
     /// inputs; a step from another time is decided afresh.
     #[inline]
-    fn holds_decision(&self, time: f64) -> bool {
+    fn kept_for(&self, time: f64) -> Option<Decision> {
         // The master's communication point and the instance's clock may
         // differ in the last bit (t + h against the next point).
-        self.cache.is_some_and(|(t, _, h, _)| {
-            (t - time).abs() <= 1e-12 * time.abs().max(1.0) && h == self.period()
-        })
+        self.kept
+            .filter(|k| {
+                (k.time - time).abs() <= 1e-12 * time.abs().max(1.0) && k.period == self.period()
+            })
+            .map(|k| k.decision)
     }
 
     /// The decision of an open-loop structure: the planned control at
@@ -329,7 +353,7 @@ impl Model for Controller {
             sample_period: (sample_period > 0.0).then_some(sample_period),
             last_step: None,
             refs: Refs::resolve(Self::info()),
-            cache: None,
+            kept: None,
         })
     }
 
@@ -360,29 +384,52 @@ impl Model for Controller {
         step: f64,
         log: &Logger,
     ) -> Result<(), ModelError> {
-        if !self.holds_decision(time) {
-            self.decide(v, time)?;
-        }
-        let Some((_, inputs, _, d)) = &self.cache else {
-            unreachable!("a decision is kept for this step");
+        let d = match self.kept_for(time) {
+            Some(d) => d,
+            None => self.decide(v, time)?,
         };
-        debug_assert_eq!(*inputs, self.inputs(v), "outputs computed before the step");
+        debug_assert_eq!(
+            Ok(d),
+            self.decide(v, time),
+            "outputs computed for the current inputs before the step"
+        );
         if d.switch_count > self.closed.switch_count() {
-            log.event(&format!(
-                "t = {time}: u changes sign to {} (switch {})",
-                d.u, d.switch_count
-            ));
+            Self::log_switch(log, time, &d);
         }
         let was_reached = self.closed.has_reached();
-        self.closed.commit(time, inputs, d);
+        let r = self.refs;
+        // the target is only needed to latch a reached one
+        let (target_position, target_velocity) = if d.reached {
+            (v.real_at(r.target_position), v.real_at(r.target_velocity))
+        } else {
+            (0.0, 0.0)
+        };
+        self.closed
+            .commit_target(time, target_position, target_velocity, &d);
         if self.closed.has_reached() && !was_reached {
-            log.event(&format!(
-                "t = {time}: target ({}, {}) reached",
-                inputs.target_position, inputs.target_velocity
-            ));
+            Self::log_reached(log, time, target_position, target_velocity);
         }
-        self.cache = None;
+        self.kept = None;
         self.last_step = Some(step);
         Ok(())
+    }
+}
+
+impl Controller {
+    #[cold]
+    #[inline(never)]
+    fn log_switch(log: &Logger, time: f64, d: &Decision) {
+        log.event(&format!(
+            "t = {time}: u changes sign to {} (switch {})",
+            d.u, d.switch_count
+        ));
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn log_reached(log: &Logger, time: f64, target_position: f64, target_velocity: f64) {
+        log.event(&format!(
+            "t = {time}: target ({target_position}, {target_velocity}) reached"
+        ));
     }
 }
