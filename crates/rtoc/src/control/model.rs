@@ -45,8 +45,8 @@ fn limit_at_zero(shape: &FrictionShape) -> f64 {
 /// exceeds by at most one.
 #[inline]
 fn substeps(y: f64) -> usize {
-    // `!(y > 1)` is also NaN, which `ceil` and the cast take to 0
-    if !(y > 1.0) {
+    // NaN too, which `ceil` and the cast take to 0
+    if y.is_nan() || y <= 1.0 {
         return 1;
     }
     if y >= 64.0 {
