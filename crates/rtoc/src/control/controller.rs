@@ -18,7 +18,8 @@
 //!     sliding estimate `ν̂ < ν` thereby shows as a fractional control
 //!     instead of chattering.
 //!   - Banded laws: the step average of the continuous law along the
-//!     model's trajectory (midpoint rule).
+//!     model's trajectory (midpoint rule, with the midpoint state to the
+//!     rule's own order: see [`Model::midpoint`]).
 //!   - Arrival: in the step where the model can bring the velocity to the
 //!     target velocity and the position within `position_tolerance` of the
 //!     target, it outputs the control that does exactly that.
@@ -501,7 +502,7 @@ impl ClosedLoop {
                 } else {
                     // the law with its velocity ramp, averaged over the step
                     let u0 = self.law.control_in(f.x1, f.x2, f.w, band).u;
-                    let mid = model.advance((f.x1, f.x2), u0, 0.5 * h);
+                    let mid = model.midpoint((f.x1, f.x2), u0, 0.5 * h);
                     (self.law.control(mid.0, mid.1, f.w).u, Mode::Law)
                 }
             }

@@ -110,6 +110,30 @@ impl Model {
         }
     }
 
+    /// The state after `dt` with `u` held, to second order, for the midpoint
+    /// rule of a step average: `x2 + a·dt`, `x1 + (x2 + a·dt/2)·dt` with the
+    /// acceleration `a` at `x`. The rule `∫u ≈ h·u(mid)` errs by
+    /// `h³·ü/24`; the midpoint's velocity error `ȧ·dt²/2` (`dt = h/2`)
+    /// shifts `u(mid)` by the same order, `h³·u_x2·ȧ/8` over the step, so
+    /// the step average keeps its order at one friction evaluation instead
+    /// of Runge–Kutta's four or more. Coulomb friction (piecewise constant
+    /// acceleration) is advanced exactly; where the step starts at rest,
+    /// would stop the body or leave the part of the curve (the level
+    /// changes there) it is [`advance`](Self::advance).
+    #[inline]
+    pub fn midpoint(&self, x: State, u: f64, dt: f64) -> State {
+        let (x1, x2) = x;
+        if !self.shape.is_coulomb() && x2 != 0.0 {
+            let part = Part::of(x2, self.w);
+            let a = self.a_max * (u - self.level(part) * self.shape.f(x2));
+            let v = x2 + a * dt;
+            if v * x2 > 0.0 && Part::of(v, self.w) == part && v != self.w {
+                return (x1 + (x2 + 0.5 * a * dt) * dt, v);
+            }
+        }
+        self.advance(x, u, dt)
+    }
+
     /// Whether friction alone (`u = 0`) brings the model to rest within
     /// `dt`: exactly `advance(x, 0.0, dt).1 == 0.0`, without locating the
     /// stop (for the shapes other than Coulomb a bisection of 60
@@ -289,6 +313,40 @@ impl Model {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The midpoint prediction agrees with the integrated model to
+        /// second order: within `|ȧ|·dt²/2` in velocity (a bound of `ȧ`
+        /// from the shape's slope) and `dt` times that in position, and
+        /// exactly for Coulomb friction.
+        #[test]
+        fn midpoint_is_second_order(
+            x1 in -1.0f64..1.0, x2 in -1.0f64..1.0, u in -1.0f64..1.0,
+            nu in -0.5f64..0.8, w in prop_oneof![Just(0.0), 0.0f64..0.5],
+            dt in prop_oneof![Just(5e-4), Just(5e-3), 1e-5f64..0.02], s in 0usize..3,
+        ) {
+            let shape = [
+                FrictionShape::Coulomb,
+                FrictionShape::stribeck(0.5, 0.05, 2.0).unwrap(),
+                FrictionShape::coulomb_viscous(0.3, 2.0).unwrap(),
+            ][s];
+            let m = Model { a_max: 2.0, shape, levels: [nu, 0.5 * nu, nu.abs()], w };
+            let mid = m.midpoint((x1, x2), u, dt);
+            let exact = m.advance((x1, x2), u, dt);
+            if shape.is_coulomb() {
+                prop_assert_eq!(mid, exact);
+            } else {
+                // |f'| <= (1 − c)·sqrt(2/e)/z_s (Stribeck, δ = 2) or k
+                // (viscous); |ȧ| <= a_max·|ν|·|f'|·|a|, |a| <= 2·a_max
+                let slope = [0.0, 0.5 * (2.0f64 / std::f64::consts::E).sqrt() / 0.05, 2.0][s];
+                let adot = 2.0 * 0.8 * slope * 2.0 * 2.0;
+                let tol = 0.5 * adot * dt * dt * 1.001 + 1e-12;
+                prop_assert!((mid.1 - exact.1).abs() <= tol, "{:?} vs {:?}", mid, exact);
+                prop_assert!((mid.0 - exact.0).abs() <= tol * dt + 1e-12, "{:?} vs {:?}", mid, exact);
+            }
+        }
+    }
 
     fn coulomb(nu: f64) -> Model {
         Model {
