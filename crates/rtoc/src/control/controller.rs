@@ -283,7 +283,7 @@ impl ClosedLoop {
     /// velocity, and the same target position or one that moved with it.
     #[inline(always)]
     fn latched(&self, time: f64, inp: &Inputs) -> bool {
-        self.latched_to(time, inp.target_position, inp.target_velocity)
+        self.latch.is_some() && self.latched_to(time, inp.target_position, inp.target_velocity)
     }
 
     /// [`latched`](Self::latched) for the target `(p, w)`.
@@ -383,8 +383,10 @@ impl ClosedLoop {
     }
 
     fn decision(&self, u: f64, region: Region, reached: bool, mode: Mode) -> Decision {
-        let sign = sign_of(u);
-        let switched = sign != 0.0 && self.last_sign != 0.0 && sign != self.last_sign;
+        // A sign change: `sign_of(u)` and the last sign (−1, 0 or +1) both
+        // non-zero and opposite, which is one product: `|u| > 1e-12` with
+        // the sign opposite to a non-zero last sign.
+        let switched = u * self.last_sign < -1e-12;
         Decision {
             u,
             region,

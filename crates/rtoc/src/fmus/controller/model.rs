@@ -178,20 +178,29 @@ impl Controller {
         Ok(decision)
     }
 
-    /// The kept decision if it is the one `fmi2DoStep` at `time` commits:
-    /// the one the master read. The layer computes the outputs for the
-    /// current inputs before every step (see [`Model::calculate_outputs`]),
-    /// so a decision kept for this time and period was made for these
-    /// inputs; a step from another time is decided afresh.
-    #[inline]
-    fn kept_for(&self, time: f64) -> Option<Decision> {
-        // The master's communication point and the instance's clock may
-        // differ in the last bit (t + h against the next point).
-        self.kept
-            .filter(|k| {
-                (k.time - time).abs() <= 1e-12 * time.abs().max(1.0) && k.period == self.period()
-            })
-            .map(|k| k.decision)
+    /// The decision `fmi2DoStep` at `time` commits: the kept one, which the
+    /// master read. The layer computes the outputs for the current inputs
+    /// before every step (see [`Model::calculate_outputs`]), so a decision
+    /// kept for this time was made for these inputs and this period (the
+    /// period only changes in `fmi2DoStep`, which drops the kept decision);
+    /// a step from another time is decided afresh.
+    #[inline(always)]
+    fn decision_for_step(&mut self, v: &Values, time: f64) -> Result<Decision, ModelError> {
+        match self.kept {
+            // The master's communication point and the instance's clock may
+            // differ in the last bit (t + h against the next point).
+            Some(k) if (k.time - time).abs() <= 1e-12 * time.abs().max(1.0) => {
+                debug_assert_eq!(k.period, self.period());
+                Ok(k.decision)
+            }
+            _ => self.decide_again(v, time),
+        }
+    }
+
+    /// [`decide`](Self::decide), out of line for the rare step that needs it.
+    #[inline(never)]
+    fn decide_again(&mut self, v: &Values, time: f64) -> Result<Decision, ModelError> {
+        self.decide(v, time)
     }
 
     /// The decision of an open-loop structure: the planned control at
@@ -384,10 +393,7 @@ impl Model for Controller {
         step: f64,
         log: &Logger,
     ) -> Result<(), ModelError> {
-        let d = match self.kept_for(time) {
-            Some(d) => d,
-            None => self.decide(v, time)?,
-        };
+        let d = self.decision_for_step(v, time)?;
         debug_assert_eq!(
             Ok(d),
             self.decide(v, time),
