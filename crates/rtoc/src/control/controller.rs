@@ -319,6 +319,76 @@ impl ClosedLoop {
         inputs: &Inputs,
         h: Option<f64>,
     ) -> Result<Decision, InputError> {
+        if let Some(d) = self.rest_step(inputs, h) {
+            return Ok(d);
+        }
+        self.evaluate_in_general(time, inputs, h)
+    }
+
+    /// The most common step, decided with the configuration's and the
+    /// state's conditions tested once: the sampled proportional bang-bang
+    /// law of a rest target (no velocity limit, nothing latched), away from
+    /// the target and from the arrival step, where the law holds over the
+    /// whole step ([`along_curve`](Self::along_curve) or
+    /// [`no_switch_within`](Self::no_switch_within)). It is the general
+    /// route's computation for exactly those states (the frame is the
+    /// identity there), made of the same functions; `None` wherever any
+    /// condition fails, and [`evaluate`](Self::evaluate) takes the general
+    /// route. Property-tested to agree with it.
+    #[inline(always)]
+    fn rest_step(&self, inputs: &Inputs, h: Option<f64>) -> Option<Decision> {
+        let p = self.law.params();
+        let h = h?;
+        if p.structure != Structure::BangBang
+            || self.actuator != Actuator::Proportional
+            || p.velocity_limit.is_some()
+            || self.latch.is_some()
+            || inputs.target_velocity != 0.0
+            || !(h > 0.0 && finite(h))
+        {
+            return None;
+        }
+        let (position, x2, target) = (inputs.position, inputs.velocity, inputs.target_position);
+        if !(finite(position) && finite(x2) && finite(target)) {
+            return None;
+        }
+        let x1 = position - target;
+        // not inside the target's tolerances, and too fast to arrive within
+        // the step (the pre-check of `arrival`)
+        let a_max = p.a_max;
+        if (x1.abs() <= self.position_tolerance && x2.abs() <= self.velocity_tolerance)
+            || x2.abs() <= 2.0 * a_max * h
+        {
+            return None;
+        }
+        let inner = self.law.inner_at(x2, 0.0);
+        let v0 = self.law.bang_given(x1, x2, 0.0, inner);
+        let f = Frame {
+            m: 1.0,
+            x1,
+            x2,
+            w: 0.0,
+        };
+        // the levels of a rest target's model are all ν̂ (see `model`)
+        let nu_max = 0.0f64.max(p.nu_hat.abs());
+        if v0.u == 0.0
+            || !(Self::along_curve(&f, &v0, a_max, h)
+                || Self::no_switch_within(&f, &v0, a_max, nu_max, h))
+        {
+            return None;
+        }
+        let region = self.law.region_given(x1, x2, 0.0, inner);
+        Some(self.decision(v0.u, region, false, Mode::Law))
+    }
+
+    /// [`evaluate`](Self::evaluate) for any state and configuration.
+    #[inline(never)]
+    fn evaluate_in_general(
+        &self,
+        time: f64,
+        inputs: &Inputs,
+        h: Option<f64>,
+    ) -> Result<Decision, InputError> {
         let f = self.frame(inputs)?;
         let in_box =
             f.x1.abs() <= self.position_tolerance && (f.x2 - f.w).abs() <= self.velocity_tolerance;
@@ -556,7 +626,10 @@ impl ClosedLoop {
             // for ever.
             return (u0, Mode::Law);
         }
-        if Self::along_curve(f, &v0, model, h) || Self::no_switch_within(f, &v0, model, h) {
+        let nu_max = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
+        if Self::along_curve(f, &v0, model.a_max, h)
+            || Self::no_switch_within(f, &v0, model.a_max, nu_max, h)
+        {
             return (u0, Mode::Law);
         }
         self.switch_within(f, model, h, &v0)
@@ -575,8 +648,8 @@ impl ClosedLoop {
     /// less than `3·a_max·h` (see [`no_switch_within`](Self::no_switch_within)),
     /// and is farther than that from `0` and from `w`.
     #[inline(always)]
-    fn along_curve(f: &Frame, v0: &LawValue, model: &Model, h: f64) -> bool {
-        let dv = 3.0 * model.a_max * h;
+    fn along_curve(f: &Frame, v0: &LawValue, a_max: f64, h: f64) -> bool {
+        let dv = 3.0 * a_max * h;
         v0.u == v0.part.sigma() && f.x2.abs() > dv && (f.x2 - f.w).abs() > dv
     }
 
@@ -628,7 +701,8 @@ impl ClosedLoop {
     /// `true` when the state `f`, where the law says `v0`, is too far from
     /// the switching curve for any control to bring the model onto it, or
     /// onto another part of it, within a step `h`: then the end-of-step
-    /// prediction would find the law unchanged and need not be made.
+    /// prediction would find the law unchanged and need not be made. `nu`:
+    /// the largest `|ν|` of the model's levels.
     ///
     /// The model's acceleration is at most `a_max·(1 + |ν|) < 3·a_max`
     /// (Runge–Kutta combines values within that bound too), so over the step
@@ -637,16 +711,15 @@ impl ClosedLoop {
     /// `|dX/dx2| = |x2| / (a_max·(1 ± ν·g)) <= (|x2| + dv) / (a_max·(1 − |ν|))`
     /// there, by less than that slope times `dv`. Twice the sum, plus room
     /// for rounding, separates the state from the curve.
-    fn no_switch_within(f: &Frame, v0: &LawValue, model: &Model, h: f64) -> bool {
-        let dv = 3.0 * model.a_max * h;
+    fn no_switch_within(f: &Frame, v0: &LawValue, a_max: f64, nu: f64, h: f64) -> bool {
+        let dv = 3.0 * a_max * h;
         let speed = f.x2.abs() + dv;
         // the part cannot change: no velocity within dv of 0 or of w
         if f.x2.abs() <= dv || (f.x2 - f.w).abs() <= dv {
             return false;
         }
-        let nu = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
         let travel = speed * h;
-        let shift = speed * dv / (model.a_max * (1.0 - nu));
+        let shift = speed * dv / (a_max * (1.0 - nu));
         let curve = f.x1 - v0.switching;
         v0.switching.abs() > 2.0 * (travel + shift) + 1e-9 * (1.0 + f.x1.abs() + curve.abs())
     }
@@ -721,6 +794,66 @@ mod tests {
     }
 
     proptest! {
+        /// The shortcut of the common step decides exactly as the general
+        /// route wherever it answers.
+        #[test]
+        fn rest_step_is_the_general_decision(
+            x1 in -0.5f64..0.5, x2 in -1.0f64..1.0, target in -1.0f64..1.0,
+            tv in prop_oneof![Just(0.0), Just(-0.0), -0.5f64..0.5],
+            h in prop_oneof![Just(1e-3), Just(1e-2), 1e-4f64..0.05], i in 0usize..18,
+            last_sign in prop_oneof![Just(-1.0), Just(0.0), Just(1.0)],
+            latched in proptest::bool::weighted(0.2),
+        ) {
+            let mut cl = closed_loops()[i].clone();
+            cl.last_sign = last_sign;
+            cl.switch_count = 3;
+            if latched {
+                cl.latch = Some(Latch { position: target, velocity: tv, time: 0.0 });
+            }
+            let inputs = Inputs {
+                position: target + x1,
+                velocity: x2,
+                target_position: target,
+                target_velocity: tv,
+            };
+            if let Some(d) = cl.rest_step(&inputs, Some(h)) {
+                prop_assert_eq!(Ok(d), cl.evaluate_in_general(0.0, &inputs, Some(h)));
+            }
+        }
+    }
+
+    /// The shortcut does answer the common step (far from the target and
+    /// from the curve, and moving along the curve), and leaves the rest to
+    /// the general route.
+    #[test]
+    fn rest_step_answers_the_common_step() {
+        let cl = &closed_loops()[0];
+        let inputs = |position: f64, velocity: f64| Inputs {
+            position,
+            velocity,
+            target_position: 0.0,
+            target_velocity: 0.0,
+        };
+        // far left of K−, accelerating
+        assert!(cl.rest_step(&inputs(-1.0, 0.2), Some(1e-3)).is_some());
+        // right of K−, braking along it
+        let x2: f64 = 0.5;
+        let on = -x2 * x2 / (2.0 * cl.law.params().a_max * (1.0 + cl.nu_hat()));
+        assert!(cl.rest_step(&inputs(on + 1e-6, x2), Some(1e-3)).is_some());
+        // near the curve on the +1 side: the prediction is needed
+        assert!(cl.rest_step(&inputs(on - 1e-6, x2), Some(1e-3)).is_none());
+        // at rest, arriving, a moving target, no period: the general route
+        assert!(cl.rest_step(&inputs(-1.0, 0.0), Some(1e-3)).is_none());
+        assert!(cl.rest_step(&inputs(1e-4, 1e-4), Some(1e-3)).is_none());
+        let moving = Inputs {
+            target_velocity: 0.1,
+            ..inputs(-1.0, 0.2)
+        };
+        assert!(cl.rest_step(&moving, Some(1e-3)).is_none());
+        assert!(cl.rest_step(&inputs(-1.0, 0.2), None).is_none());
+    }
+
+    proptest! {
         /// Where the control moves along the curve's part and the part
         /// cannot change, predicting the step finds the switching function
         /// unchanged, and so the law (away from the curve by more than the
@@ -734,7 +867,7 @@ mod tests {
             let f = Frame { m: 1.0, x1, x2, w };
             let model = cl.model(w);
             let v0 = cl.law.bang(x1, x2, w);
-            if v0.u != 0.0 && ClosedLoop::along_curve(&f, &v0, &model, h) {
+            if v0.u != 0.0 && ClosedLoop::along_curve(&f, &v0, model.a_max, h) {
                 let e = model.advance((x1, x2), v0.u, h);
                 let ve = cl.law.bang(e.0, e.1, w);
                 prop_assert_eq!(ve.part, v0.part);
@@ -767,7 +900,8 @@ mod tests {
             let f = Frame { m: 1.0, x1, x2, w };
             let model = cl.model(w);
             let v0 = cl.law.bang(x1, x2, w);
-            if v0.u != 0.0 && ClosedLoop::no_switch_within(&f, &v0, &model, h) {
+            let nu = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
+            if v0.u != 0.0 && ClosedLoop::no_switch_within(&f, &v0, model.a_max, nu, h) {
                 for u in [u, v0.u, -1.0, 1.0] {
                     let e = model.advance((x1, x2), u, h);
                     prop_assert_eq!(cl.law.bang(e.0, e.1, w).u, v0.u, "u = {}", u);
