@@ -313,6 +313,7 @@ impl ClosedLoop {
     /// The control at time `time` for `inputs`, with sampling period `h`
     /// (`None` before the first step when no `sample_period` is given: the
     /// continuous-time law is output). Pure: call it as often as needed.
+    #[inline]
     pub fn evaluate(
         &self,
         time: f64,

@@ -4,7 +4,7 @@
 //! ```text
 //! offset  size  content
 //! 0       8     magic "RTOCFMU2"
-//! 8       2     format version, little endian (currently 1)
+//! 8       2     format version, little endian (currently 2)
 //! 10      2     GUID length n, little endian
 //! 12      n     GUID of the model description (UTF-8)
 //! 12+n    8     payload length m, little endian
@@ -17,8 +17,9 @@
 
 /// The first eight bytes of every serialized state.
 pub const MAGIC: &[u8; 8] = b"RTOCFMU2";
-/// The format version written.
-pub const FORMAT_VERSION: u16 = 1;
+/// The format version written: raised whenever the payload's layout changes
+/// (2: the controller keeps its decision without the inputs).
+pub const FORMAT_VERSION: u16 = 2;
 
 /// FNV-1a, 64 bit.
 pub(crate) fn fnv1a64(bytes: &[u8]) -> u64 {

@@ -88,12 +88,13 @@ pub struct Controller {
     kept: Option<Kept>,
 }
 
-/// A decision and the time and period it was made for (the inputs are the
-/// current ones: the layer computes the outputs again after every set).
+/// A decision and the time it was made for (the inputs are the current
+/// ones: the layer computes the outputs again after every set; the period is
+/// the current one: it only changes in `fmi2DoStep`, which drops the kept
+/// decision).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Kept {
     time: f64,
-    period: Option<f64>,
     decision: Decision,
 }
 
@@ -170,37 +171,8 @@ impl Controller {
             Some(plan) => self.planned(plan, time, &inputs, period),
         };
         let decision = d.map_err(input_failed)?;
-        self.kept = Some(Kept {
-            time,
-            period,
-            decision,
-        });
+        self.kept = Some(Kept { time, decision });
         Ok(decision)
-    }
-
-    /// The decision `fmi2DoStep` at `time` commits: the kept one, which the
-    /// master read. The layer computes the outputs for the current inputs
-    /// before every step (see [`Model::calculate_outputs`]), so a decision
-    /// kept for this time was made for these inputs and this period (the
-    /// period only changes in `fmi2DoStep`, which drops the kept decision);
-    /// a step from another time is decided afresh.
-    #[inline(always)]
-    fn decision_for_step(&mut self, v: &Values, time: f64) -> Result<Decision, ModelError> {
-        match self.kept {
-            // The master's communication point and the instance's clock may
-            // differ in the last bit (t + h against the next point).
-            Some(k) if (k.time - time).abs() <= 1e-12 * time.abs().max(1.0) => {
-                debug_assert_eq!(k.period, self.period());
-                Ok(k.decision)
-            }
-            _ => self.decide_again(v, time),
-        }
-    }
-
-    /// [`decide`](Self::decide), out of line for the rare step that needs it.
-    #[inline(never)]
-    fn decide_again(&mut self, v: &Values, time: f64) -> Result<Decision, ModelError> {
-        self.decide(v, time)
     }
 
     /// The decision of an open-loop structure: the planned control at
@@ -393,35 +365,74 @@ impl Model for Controller {
         step: f64,
         log: &Logger,
     ) -> Result<(), ModelError> {
-        let d = self.decision_for_step(v, time)?;
+        if !self.holds_decision(time) {
+            self.decide_again(v, time)?;
+        }
         debug_assert_eq!(
-            Ok(d),
-            self.decide(v, time),
+            self.kept.map(|k| k.decision),
+            self.decide(v, time).ok(),
             "outputs computed for the current inputs before the step"
         );
-        if d.switch_count > self.closed.switch_count() {
-            Self::log_switch(log, time, &d);
-        }
-        let was_reached = self.closed.has_reached();
-        let r = self.refs;
-        // the target is only needed to latch a reached one
-        let (target_position, target_velocity) = if d.reached {
-            (v.real_at(r.target_position), v.real_at(r.target_velocity))
-        } else {
-            (0.0, 0.0)
-        };
-        self.closed
-            .commit_target(time, target_position, target_velocity, &d);
-        if self.closed.has_reached() && !was_reached {
-            Self::log_reached(log, time, target_position, target_velocity);
-        }
-        self.kept = None;
-        self.last_step = Some(step);
+        self.commit(v, time, step, log);
         Ok(())
     }
 }
 
 impl Controller {
+    /// Whether the kept decision is the one `fmi2DoStep` at `time` commits:
+    /// the one the master read. The layer computes the outputs for the
+    /// current inputs before every step (see [`Model::calculate_outputs`]),
+    /// so a decision kept for this time was made for these inputs and this
+    /// period; a step from another time is decided afresh.
+    #[inline(always)]
+    fn holds_decision(&self, time: f64) -> bool {
+        // The master's communication point and the instance's clock may
+        // differ in the last bit (t + h against the next point).
+        self.kept
+            .is_some_and(|k| (k.time - time).abs() <= 1e-12 * time.abs().max(1.0))
+    }
+
+    /// [`decide`](Self::decide), out of line for the rare step that needs it.
+    #[inline(never)]
+    fn decide_again(&mut self, v: &Values, time: f64) -> Result<(), ModelError> {
+        self.decide(v, time).map(|_| ())
+    }
+
+    /// Makes the kept decision the closed loop's memory of this step (the
+    /// latch and the sign-change count), in place.
+    #[inline(always)]
+    fn commit(&mut self, v: &Values, time: f64, step: f64, log: &Logger) {
+        let Self {
+            kept,
+            closed,
+            refs,
+            last_step,
+            ..
+        } = self;
+        if let Some(k) = kept {
+            let d = &k.decision;
+            if d.switch_count > closed.switch_count() {
+                Self::log_switch(log, time, d);
+            }
+            let was_reached = closed.has_reached();
+            // the target is only needed to latch a reached one
+            let (target_position, target_velocity) = if d.reached {
+                (
+                    v.real_at(refs.target_position),
+                    v.real_at(refs.target_velocity),
+                )
+            } else {
+                (0.0, 0.0)
+            };
+            closed.commit_target(time, target_position, target_velocity, d);
+            if closed.has_reached() && !was_reached {
+                Self::log_reached(log, time, target_position, target_velocity);
+            }
+        }
+        *kept = None;
+        *last_step = Some(step);
+    }
+
     #[cold]
     #[inline(never)]
     fn log_switch(log: &Logger, time: f64, d: &Decision) {
