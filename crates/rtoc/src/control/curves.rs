@@ -55,7 +55,7 @@ enum DistanceKind {
         d_sat: f64,
         tail: f64,
     },
-    /// Hermite table of `R(S)` and `dR/dS` on `S = i·ds`.
+    /// Hermite table of `R(S)` on `S = i·ds`.
     Stribeck(StribeckTable),
 }
 
@@ -65,8 +65,11 @@ struct StribeckTable {
     delta: f64,
     ds: f64,
     inv_ds: f64,
-    r: Vec<f64>,
-    dr: Vec<f64>,
+    /// On each interval `[S_i, S_{i+1}]` the cubic Hermite interpolant of
+    /// `R` with its exact end slopes, as a polynomial in
+    /// `t = S/ds − i ∈ [0, 1]`: `[c0, c1, c2, c3]` for Horner's rule (one
+    /// load of four and three multiply-adds per evaluation).
+    poly: Vec<[f64; 4]>,
     /// `D·a_max` and the speed at `S_MAX`, and `1/(2(1+μc))` for the tail.
     d_max: f64,
     w_max: f64,
@@ -228,6 +231,21 @@ impl StribeckTable {
             // dR/dS = (2/(δS))·(φ(S) − R(S))
             dr.push(2.0 / (delta * s) * (phi(s) - ri));
         }
+        // the Hermite cubic on [S_i, S_i+1] with values r and slopes
+        // m = R'·ds at its ends: r0 + m0·t + (3(r1 − r0) − 2m0 − m1)·t²
+        // + (2(r0 − r1) + m0 + m1)·t³
+        let poly = (0..n)
+            .map(|i| {
+                let (r0, r1) = (r[i], r[i + 1]);
+                let (m0, m1) = (dr[i] * ds, dr[i + 1] * ds);
+                [
+                    r0,
+                    m0,
+                    3.0 * (r1 - r0) - 2.0 * m0 - m1,
+                    2.0 * (r0 - r1) + m0 + m1,
+                ]
+            })
+            .collect();
         Self {
             zs,
             delta,
@@ -236,8 +254,7 @@ impl StribeckTable {
             d_max: d,
             w_max: w_prev,
             tail: 0.5 / (1.0 + mu * c),
-            r,
-            dr,
+            poly,
         }
     }
 
@@ -246,7 +263,7 @@ impl StribeckTable {
     fn midpoint_error(&self, c: f64, mu: f64) -> f64 {
         let (zs, delta) = (self.zs, self.delta);
         let phi = |s: f64| 1.0 / (1.0 + mu * (c + (1.0 - c) * (-s).exp()));
-        let n = self.r.len() - 1;
+        let n = self.poly.len();
         let stride = (n / 64).max(1);
         let mut worst: f64 = 0.0;
         for i in (0..n).step_by(stride) {
@@ -280,18 +297,10 @@ impl StribeckTable {
         let x = s * self.inv_ds;
         // `as u32`: the same index as `as usize` for any x below 2^32 (the
         // table has at most 2^16 intervals), in fewer instructions
-        let i = (x as u32 as usize).min(self.r.len() - 2);
+        let i = (x as u32 as usize).min(self.poly.len() - 1);
         let t = x - i as f64;
-        // cubic Hermite on [S_i, S_{i+1}] with exact slopes
-        let (r, dr) = (&self.r[i..i + 2], &self.dr[i..i + 2]);
-        let (r0, r1) = (r[0], r[1]);
-        let (m0, m1) = (dr[0] * self.ds, dr[1] * self.ds);
-        let t2 = t * t;
-        let t3 = t2 * t;
-        let ratio = (2.0 * t3 - 3.0 * t2 + 1.0) * r0
-            + (t3 - 2.0 * t2 + t) * m0
-            + (-2.0 * t3 + 3.0 * t2) * r1
-            + (t3 - t2) * m1;
+        let [c0, c1, c2, c3] = self.poly[i];
+        let ratio = c0 + t * (c1 + t * (c2 + t * c3));
         0.5 * w * w * ratio
     }
 }
