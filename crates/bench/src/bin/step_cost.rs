@@ -165,8 +165,9 @@ fn main() {
                 controller.vr("velocity").unwrap(),
             ];
             let outs = [controller.vr("force").unwrap()];
-            // a double integrator with Coulomb friction 0.3, restarted at the
-            // target so that every step is part of a manoeuvre
+            // a double integrator with Coulomb friction 0.3 (and stiction),
+            // restarted every 2.5 s so that every step is part of a manoeuvre
+            // or of holding the target
             let (mut x1, mut x2, mut force) = (0.0f64, 0.0f64, 0.0f64);
             for k in 0..steps {
                 let t = k as f64 * h;
@@ -181,9 +182,22 @@ fn main() {
                 } else {
                     force = black_box(if x1 < 0.5 { 1.0 } else { -1.0 });
                 }
-                let a = force - 0.3 * x2.signum();
-                x1 += x2 * h + 0.5 * a * h * h;
-                x2 += a * h;
+                // Coulomb friction of 0.3 (force_max = mass = 1): stiction
+                // holds the body at rest while |force| <= 0.3, and a step
+                // in which friction would reverse the velocity ends at rest
+                if x2 != 0.0 || force.abs() > 0.3 {
+                    let dir = if x2 != 0.0 { x2.signum() } else { force.signum() };
+                    let a = force - 0.3 * dir;
+                    let v = x2 + a * h;
+                    if v * dir < 0.0 {
+                        let t = -x2 / a;
+                        x1 += x2 * t + 0.5 * a * t * t;
+                        x2 = 0.0;
+                    } else {
+                        x1 += x2 * h + 0.5 * a * h * h;
+                        x2 = v;
+                    }
+                }
                 if k % 2500 == 2499 {
                     (x1, x2) = (0.0, 0.0);
                 }
