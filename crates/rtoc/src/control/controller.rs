@@ -712,6 +712,7 @@ impl ClosedLoop {
     /// `|dX/dx2| = |x2| / (a_max·(1 ± ν·g)) <= (|x2| + dv) / (a_max·(1 − |ν|))`
     /// there, by less than that slope times `dv`. Twice the sum, plus room
     /// for rounding, separates the state from the curve.
+    #[inline(always)]
     fn no_switch_within(f: &Frame, v0: &LawValue, a_max: f64, nu: f64, h: f64) -> bool {
         let dv = 3.0 * a_max * h;
         let speed = f.x2.abs() + dv;
