@@ -70,6 +70,26 @@ unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>
     Some(unsafe { &mut (*c.cast::<Handle<M>>()).instance })
 }
 
+/// [`instance`] for the fast paths of the hot functions: the same check,
+/// but a call before this library has computed its GUID hash (which its
+/// first `fmi2Instantiate` does) gives `None` instead of computing it, so
+/// that the check makes no call. The caller then takes its full path, which
+/// checks `c` with [`instance`]: the answer is the same, only later.
+#[inline(always)]
+unsafe fn known_instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
+    if c.is_null() {
+        return None;
+    }
+    let hash = M::info().computed_guid_hash()?;
+    // SAFETY: as in `instance`.
+    let magic = unsafe { c.cast::<u64>().read() };
+    if magic != INSTANCE_MAGIC ^ hash {
+        return None;
+    }
+    // SAFETY: the tag says it is a `Handle<M>` of this model.
+    Some(unsafe { &mut (*c.cast::<Handle<M>>()).instance })
+}
+
 /// The state behind `s`, if it is one of ours.
 unsafe fn fmu_state<'a, M: Model>(s: fmi2FMUstate) -> Option<&'a mut FmuState<M>> {
     if s.is_null() {
@@ -124,16 +144,22 @@ unsafe fn guard<M: Model>(
     };
     match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
         Ok(status) => status,
-        Err(payload) => {
-            let msg = format!(
-                "panic in the FMU (a bug; please report it): {}",
-                panic_message(payload.as_ref())
-            );
-            // Even logging must not unwind out of here.
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.fatal(call, &msg)));
-            Status::Fatal
-        }
+        Err(payload) => contained(inst, call, payload),
     }
+}
+
+/// What a contained panic of `call` gives: a logged message and `fmi2Fatal`.
+/// Out of line, so that the functions it guards keep nothing for the message.
+#[cold]
+#[inline(never)]
+fn contained<M: Model>(inst: &mut Instance<M>, call: Call, payload: Box<dyn Any + Send>) -> Status {
+    let msg = format!(
+        "panic in the FMU (a bug; please report it): {}",
+        panic_message(payload.as_ref())
+    );
+    // Even logging must not unwind out of here.
+    let _ = catch_unwind(AssertUnwindSafe(|| inst.fatal(call, &msg)));
+    Status::Fatal
 }
 
 /// A slice from a C array; `None` if the pointer is null with `n > 0`.
@@ -169,6 +195,10 @@ unsafe fn text<'a>(s: fmi2String) -> Option<Result<&'a str, std::str::Utf8Error>
     Some(unsafe { CStr::from_ptr(s) }.to_str())
 }
 
+/// The error of a null array with a non-zero length (out of line: the get
+/// and set functions keep nothing for its message).
+#[cold]
+#[inline(never)]
 fn null_array(inst: &mut Instance<impl Model>, call: Call, what: &str, n: usize) -> Status {
     inst.reject(call, &format!("{what} is NULL but its length is {n}"))
 }
@@ -423,7 +453,35 @@ unsafe fn set_direct<M: Model, T>(
 }
 
 /// `fmi2GetReal`.
+///
+/// As [`set_real`]: the common case (a running instance) is tried first by
+/// [`Instance::try_get_real`], anything else goes to [`get_real_checked`].
 pub unsafe extern "C" fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> Status {
+    // SAFETY: caller contract.
+    if let Some(inst) = unsafe { known_instance::<M>(c) }
+        // SAFETY: caller contract.
+        && let (Some(vrs), Some(out)) = unsafe { (slice(vr, nvr), slice_mut(value, nvr)) }
+    {
+        match catch_unwind(AssertUnwindSafe(|| inst.try_get_real(vrs, out))) {
+            Ok(Some(status)) => return status,
+            Ok(None) => {}
+            Err(payload) => return contained(inst, Call::GetReal, payload),
+        }
+    }
+    // SAFETY: caller contract.
+    unsafe { get_real_checked::<M>(c, vr, nvr, value) }
+}
+
+/// `fmi2GetReal` with every check and its message: what [`get_real`] does
+/// when its fast path declines (nothing has been changed then).
+#[cold]
+#[inline(never)]
+unsafe fn get_real_checked<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -526,8 +584,40 @@ unsafe fn set_values<M: Model, T, C: Copy>(
     }
 }
 
-/// `fmi2SetReal`.
+/// `fmi2SetReal`. A master calls it for every step, so the common case (a
+/// running instance, valid values) is tried first by
+/// [`Instance::try_set_real`], which calls nothing: this function then needs
+/// no stack frame. Anything else goes to [`set_real_checked`], which does
+/// all the checks again and names the problem.
 pub unsafe extern "C" fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> Status {
+    // SAFETY: caller contract.
+    if let Some(inst) = unsafe { known_instance::<M>(c) }
+        // SAFETY: caller contract.
+        && let (Some(vrs), Some(values)) = unsafe { (slice(vr, nvr), slice(value, nvr)) }
+    {
+        // `try_set_real` cannot panic (it calls nothing), so this
+        // `catch_unwind` costs nothing; it stays for the rule that no entry
+        // point can unwind.
+        match catch_unwind(AssertUnwindSafe(|| inst.try_set_real(vrs, values))) {
+            Ok(true) => return Status::OK,
+            Ok(false) => {}
+            Err(payload) => return contained(inst, Call::SetReal, payload),
+        }
+    }
+    // SAFETY: caller contract.
+    unsafe { set_real_checked::<M>(c, vr, nvr, value) }
+}
+
+/// `fmi2SetReal` with every check and its message: what [`set_real`] does
+/// when its fast path declines (nothing has been changed then).
+#[cold]
+#[inline(never)]
+unsafe fn set_real_checked<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -854,8 +944,33 @@ pub unsafe extern "C" fn get_real_output_derivatives<M: Model>(
     }
 }
 
-/// `fmi2DoStep`.
+/// `fmi2DoStep`. As [`set_real`]: the common case (a running instance, a
+/// valid step from the instance's time) is tried first by
+/// [`Instance::try_do_step`], anything else goes to [`do_step_checked`].
 pub unsafe extern "C" fn do_step<M: Model>(
+    c: fmi2Component,
+    current_communication_point: fmi2Real,
+    communication_step_size: fmi2Real,
+    no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+) -> Status {
+    let (t, h) = (current_communication_point, communication_step_size);
+    // SAFETY: caller contract.
+    if let Some(inst) = unsafe { known_instance::<M>(c) } {
+        match catch_unwind(AssertUnwindSafe(|| inst.try_do_step(t, h))) {
+            Ok(Some(status)) => return status,
+            Ok(None) => {}
+            Err(payload) => return contained(inst, Call::DoStep, payload),
+        }
+    }
+    // SAFETY: caller contract.
+    unsafe { do_step_checked::<M>(c, t, h, no_set_fmu_state_prior_to_current_point) }
+}
+
+/// `fmi2DoStep` with every check and its message: what [`do_step`] does
+/// when its fast path declines (nothing has been changed then).
+#[cold]
+#[inline(never)]
+unsafe fn do_step_checked<M: Model>(
     c: fmi2Component,
     current_communication_point: fmi2Real,
     communication_step_size: fmi2Real,

@@ -192,13 +192,17 @@ fn settable(v: &Variable, state: MachineState) -> bool {
 /// once per model from its table row ([`super::table::ModelInfo::layer_view`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct VarMeta {
-    /// The declared minimum, `-inf` when there is none.
+    /// The declared minimum, `-f64::MAX` when there is none (clipped to the
+    /// finite numbers, see [`in_range`](Self::in_range)).
     min: f64,
-    /// The declared maximum, `inf` when there is none.
+    /// The declared maximum, `f64::MAX` when there is none.
     max: f64,
     access: Access,
     /// The [`MachineState::bit`]s of the states in which [`settable`] holds.
     settable: u8,
+    /// `settable` for a Real, 0 for the other types: one test for both
+    /// checks of `fmi2SetReal`.
+    real_settable: u8,
     /// [`Variable::is_calculated`].
     calculated: bool,
     /// `causality="parameter"`.
@@ -219,18 +223,23 @@ impl VarMeta {
         .into_iter()
         .filter(|&s| settable(v, s))
         .fold(0, |bits, s| bits | s.bit());
+        let access = access_of(&v.ty);
         Self {
-            min: v.min.unwrap_or(f64::NEG_INFINITY),
-            max: v.max.unwrap_or(f64::INFINITY),
-            access: access_of(&v.ty),
+            min: v.min.unwrap_or(f64::NEG_INFINITY).max(-f64::MAX),
+            max: v.max.unwrap_or(f64::INFINITY).min(f64::MAX),
+            access,
             settable,
+            real_settable: if access == Access::Real { settable } else { 0 },
             calculated: v.is_calculated(),
             parameter: v.causality == Causality::Parameter,
         }
     }
 
-    /// Within the declared range, for an `x` that is not NaN: neither below
-    /// a declared minimum nor above a declared maximum.
+    /// Within the declared range: neither below a declared minimum nor above
+    /// a declared maximum. With the bounds clipped to the finite numbers it
+    /// also says that `x` is finite (NaN fails both comparisons), so that the
+    /// fast path of `fmi2SetReal` needs no separate test; the checks that
+    /// name the problem test finiteness first.
     #[inline]
     fn in_range(&self, x: f64) -> bool {
         x >= self.min && x <= self.max
@@ -425,6 +434,7 @@ impl<M: Model> Instance<M> {
     }
 
     #[cold]
+    #[inline(never)]
     fn not_allowed(&mut self, call: Call) -> Status {
         let state = self.core.state;
         self.fail(call, &format!("not allowed in state {state:?}"))
@@ -442,6 +452,7 @@ impl<M: Model> Instance<M> {
 
     /// Logs the model's messages verbatim and fails `call`.
     #[cold]
+    #[inline(never)]
     fn model_failed(&mut self, call: Call, error: ModelError) -> Status {
         for m in error.messages() {
             self.log.error(m);
@@ -617,13 +628,23 @@ impl<M: Model> Instance<M> {
         for &vr in vrs {
             match self.meta.get(vr as usize) {
                 Some(m) if m.access == access => calculated |= m.calculated,
-                _ => return Err(self.lookup(call, access, vr).expect_err("checked above")),
+                _ => return Err(self.not_gettable(call, access, vr)),
             }
         }
         if calculated {
             self.refresh(call)?;
         }
         Ok(())
+    }
+
+    /// The error of [`prepare_get`](Self::prepare_get) for `vr`.
+    #[cold]
+    #[inline(never)]
+    fn not_gettable(&mut self, call: Call, access: Access, vr: u32) -> Status {
+        match self.lookup(call, access, vr) {
+            Err(status) => status,
+            Ok(_) => unreachable!("vr {vr} passed the checks of {}", call.name()),
+        }
     }
 
     #[cold]
@@ -659,6 +680,7 @@ impl<M: Model> Instance<M> {
 
     /// The error of [`prepare_set`](Self::prepare_set) for `vr`.
     #[cold]
+    #[inline(never)]
     fn not_settable(&mut self, call: Call, access: Access, vr: u32) -> Status {
         match self.lookup(call, access, vr) {
             Err(status) => status,
@@ -737,15 +759,55 @@ impl<M: Model> Instance<M> {
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
         assert_eq!(vrs.len(), out.len());
+        if let Some(status) = self.try_get_real(vrs, out) {
+            return status;
+        }
         if let Err(s) = self.prepare_get(Call::GetReal, Access::Real, vrs) {
             return s;
         }
+        self.read_reals(vrs, out);
+        Status::OK
+    }
+
+    /// The common case of [`get_real`](Self::get_real), the hot path of
+    /// `fmi2GetReal`: an instance between steps with its model built, and
+    /// known Reals. Then it answers as `get_real` would; otherwise it changes
+    /// nothing and returns `None`, and the caller takes the general path.
+    #[inline(always)]
+    pub(crate) fn try_get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Option<Status> {
+        if self.core.state != MachineState::StepComplete {
+            return None;
+        }
+        let mut calculated = false;
+        for &vr in vrs {
+            match self.meta.get(vr as usize) {
+                Some(m) if m.access == Access::Real => calculated |= m.calculated,
+                _ => return None,
+            }
+        }
+        // `refresh` between steps, when the model is built (else `None`:
+        // the general path builds it).
+        if calculated && self.core.outputs_stale {
+            let core = &mut self.core;
+            let model = core.model.as_mut()?;
+            if let Err(e) = model.calculate_outputs(&mut core.values, core.time, &self.log) {
+                return Some(self.model_failed(Call::GetReal, e));
+            }
+            core.outputs_stale = false;
+        }
+        self.read_reals(vrs, out);
+        Some(Status::OK)
+    }
+
+    /// Copies the Reals `vrs` to `out` (checked before).
+    #[inline(always)]
+    fn read_reals(&self, vrs: &[u32], out: &mut [f64]) {
+        let slots = self.core.values.slots();
         for (&vr, o) in vrs.iter().zip(out) {
-            if let Some(Value::Real(x)) = self.core.values.get(vr) {
+            if let Some(Value::Real(x)) = slots.get(vr as usize) {
                 *o = *x;
             }
         }
-        Status::OK
     }
 
     /// `fmi2GetInteger` (Integers and Enumerations).
@@ -794,6 +856,9 @@ impl<M: Model> Instance<M> {
     #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         assert_eq!(vrs.len(), values.len());
+        if self.try_set_real(vrs, values) {
+            return Status::OK;
+        }
         // One pass over the value references checks everything; only a
         // call that fails it goes through the checks one by one, which find
         // the first problem in the standard's order and name it.
@@ -812,6 +877,35 @@ impl<M: Model> Instance<M> {
         }
         self.write_reals(vrs, values);
         Status::OK
+    }
+
+    /// The common case of [`set_real`](Self::set_real), the hot path of
+    /// `fmi2SetReal`: an instance between steps and values that pass every
+    /// check. Sets them and returns true; otherwise changes nothing and
+    /// returns false, and the caller takes the path that names the problem.
+    /// It calls nothing, so that `fmi2SetReal` needs no stack frame.
+    #[inline(always)]
+    pub(crate) fn try_set_real(&mut self, vrs: &[u32], values: &[f64]) -> bool {
+        if self.core.state != MachineState::StepComplete {
+            return false;
+        }
+        let valid = vrs.iter().zip(values).all(|(&vr, &x)| {
+            self.meta
+                .get(vr as usize)
+                .is_some_and(|m| m.real_settable & STEP != 0 && m.in_range(x))
+        });
+        if !valid {
+            return false;
+        }
+        let slots = self.core.values.slots_mut();
+        for (&vr, &x) in vrs.iter().zip(values) {
+            if let Some(Value::Real(slot)) = slots.get_mut(vr as usize) {
+                *slot = x;
+            }
+        }
+        // `after_set` between steps: no parameter invalidates the model then.
+        self.core.outputs_stale = true;
+        true
     }
 
     /// [`set_real`](Self::set_real) with each check in turn.
@@ -913,38 +1007,81 @@ impl<M: Model> Instance<M> {
     /// `current_communication_point + step`, never an accumulated sum.
     #[inline]
     pub fn do_step(&mut self, current_communication_point: f64, step: f64) -> Status {
+        if let Some(status) = self.try_do_step(current_communication_point, step) {
+            return status;
+        }
+        self.do_step_checked(current_communication_point, step)
+    }
+
+    /// The common case of [`do_step`](Self::do_step), the hot path of
+    /// `fmi2DoStep`: an instance between steps with its model built, a
+    /// valid step from the instance's time. Then it steps as `do_step` would;
+    /// otherwise it changes nothing and returns `None`, and the caller takes
+    /// the path that checks and names everything.
+    #[inline(always)]
+    pub(crate) fn try_do_step(&mut self, t: f64, h: f64) -> Option<Status> {
+        let core = &mut self.core;
+        if core.state != MachineState::StepComplete {
+            return None;
+        }
+        // The checks of `do_step_checked`, in one expression.
+        let now = core.time;
+        let valid = h > 0.0
+            && h <= f64::MAX
+            && finite(t)
+            && core
+                .experiment
+                .stop_time
+                .is_none_or(|stop| t + h <= stop + 1e-9 * stop.abs().max(1.0))
+            // A master stepping from the instance's time, mostly exactly.
+            && (t == now || (t - now).abs() <= 1e-9 * now.abs().max(1.0));
+        if !valid {
+            return None;
+        }
+        let model = core.model.as_mut()?;
+        // `refresh`, with the model built.
+        if core.outputs_stale {
+            if let Err(e) = model.calculate_outputs(&mut core.values, now, &self.log) {
+                return Some(self.model_failed(Call::DoStep, e));
+            }
+            core.outputs_stale = false;
+        }
+        let end = t + h;
+        if let Err(e) = model.do_step(&mut core.values, t, h, &self.log) {
+            return Some(self.model_failed(Call::DoStep, e));
+        }
+        // As in `do_step_checked`.
+        core.time = end;
+        core.outputs_stale = true;
+        Some(Status::OK)
+    }
+
+    /// [`do_step`](Self::do_step) with each check in turn.
+    #[cold]
+    #[inline(never)]
+    fn do_step_checked(&mut self, current_communication_point: f64, step: f64) -> Status {
         let call = Call::DoStep;
         if let Err(s) = self.enter(call) {
             return s;
         }
         let (t, h) = (current_communication_point, step);
-        if !(h > 0.0 && finite(h)) {
-            return self.fail(
-                call,
-                &format!("communicationStepSize = {h}: must be finite and > 0"),
-            );
+        // `h > 0 && finite(h)`: a positive `h` is its own magnitude.
+        if !(h > 0.0 && h <= f64::MAX) {
+            return self.bad_step_size(h);
         }
         if !finite(t) {
-            return self.fail(
-                call,
-                &format!("currentCommunicationPoint = {t}: must be finite"),
-            );
+            return self.bad_communication_point(t);
         }
         // FMI 2.0 section 2.1.6: computing past a defined stopTime is an error.
         if let Some(stop) = self.core.experiment.stop_time
             && t + h > stop + 1e-9 * stop.abs().max(1.0)
         {
-            return self.fail(
-                call,
-                &format!("a step from {t} by {h} goes past stopTime = {stop}"),
-            );
+            return self.past_stop_time(t, h, stop);
         }
         let mut status = Status::OK;
         let now = self.core.time;
         if (t - now).abs() > 1e-9 * now.abs().max(1.0) {
-            self.log.warning(&format!(
-                "fmi2DoStep: currentCommunicationPoint = {t} differs from the instance's time {now}; stepping from {t}"
-            ));
+            self.time_differs(t, now);
             status = Status::Warning;
         }
         if let Err(s) = self.refresh(call) {
@@ -964,6 +1101,38 @@ impl<M: Model> Instance<M> {
         // wasted work (and the model would be evaluated twice per step).
         core.outputs_stale = true;
         status
+    }
+
+    // The messages of `fmi2DoStep`, out of line: they take only numbers, so
+    // that the step keeps nothing for formatting them.
+
+    #[cold]
+    #[inline(never)]
+    fn bad_step_size(&mut self, h: f64) -> Status {
+        let msg = format!("communicationStepSize = {h}: must be finite and > 0");
+        self.fail(Call::DoStep, &msg)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn bad_communication_point(&mut self, t: f64) -> Status {
+        let msg = format!("currentCommunicationPoint = {t}: must be finite");
+        self.fail(Call::DoStep, &msg)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn past_stop_time(&mut self, t: f64, h: f64, stop: f64) -> Status {
+        let msg = format!("a step from {t} by {h} goes past stopTime = {stop}");
+        self.fail(Call::DoStep, &msg)
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn time_differs(&self, t: f64, now: f64) {
+        self.log.warning(&format!(
+            "fmi2DoStep: currentCommunicationPoint = {t} differs from the instance's time {now}; stepping from {t}"
+        ));
     }
 
     /// `fmi2GetFMUstate`: a copy of the whole instance.

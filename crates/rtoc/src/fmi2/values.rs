@@ -102,6 +102,12 @@ impl Values {
         &self.slots
     }
 
+    /// The slots, for the layer's writes (by value reference, checked against
+    /// the table before).
+    pub(crate) fn slots_mut(&mut self) -> &mut [Value] {
+        &mut self.slots
+    }
+
     /// The table these values belong to.
     pub fn info(&self) -> &'static ModelInfo {
         self.info
