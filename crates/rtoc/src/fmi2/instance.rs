@@ -334,9 +334,10 @@ impl<M: Model> FmuState<M> {
     /// The serialized bytes (FMI 2.0 section 2.1.8), see [`super::state`].
     pub fn to_bytes(&self) -> Vec<u8> {
         let c = &self.core;
+        let values = c.values.to_slots();
         let repr = CoreRef {
             state: c.state,
-            values: c.values.slots(),
+            values: &values,
             model: &c.model,
             time: c.time,
             experiment: c.experiment,
@@ -765,7 +766,7 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.prepare_get(Call::GetReal, Access::Real, vrs) {
             return s;
         }
-        self.read_reals(vrs, out);
+        self.core.values.get_reals(vrs, out);
         Status::OK
     }
 
@@ -778,9 +779,14 @@ impl<M: Model> Instance<M> {
         if self.core.state != MachineState::StepComplete {
             return None;
         }
+        // Equal lengths (as the C layer passes them) spare the copy below
+        // from keeping both across the model's call.
+        let n = vrs.len();
+        let out = out.get_mut(..n)?;
+        let meta = self.meta;
         let mut calculated = false;
         for &vr in vrs {
-            match self.meta.get(vr as usize) {
+            match meta.get(vr as usize) {
                 Some(m) if m.access == Access::Real => calculated |= m.calculated,
                 _ => return None,
             }
@@ -795,19 +801,8 @@ impl<M: Model> Instance<M> {
             }
             core.outputs_stale = false;
         }
-        self.read_reals(vrs, out);
+        self.core.values.get_reals(vrs, out);
         Some(Status::OK)
-    }
-
-    /// Copies the Reals `vrs` to `out` (checked before).
-    #[inline(always)]
-    fn read_reals(&self, vrs: &[u32], out: &mut [f64]) {
-        let slots = self.core.values.slots();
-        for (&vr, o) in vrs.iter().zip(out) {
-            if let Some(Value::Real(x)) = slots.get(vr as usize) {
-                *o = *x;
-            }
-        }
     }
 
     /// `fmi2GetInteger` (Integers and Enumerations).
@@ -817,8 +812,8 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
-            if let Some(Value::Integer(x) | Value::Enumeration(x)) = self.core.values.get(vr) {
-                *o = *x;
+            if let Some(x) = self.core.values.integer_of(vr) {
+                *o = x;
             }
         }
         Status::OK
@@ -831,8 +826,8 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
-            if let Some(Value::Boolean(x)) = self.core.values.get(vr) {
-                *o = *x;
+            if let Some(x) = self.core.values.boolean_of(vr) {
+                *o = x;
             }
         }
         Status::OK
@@ -845,7 +840,7 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
-            if let Some(Value::String(x)) = self.core.values.get(vr) {
+            if let Some(x) = self.core.values.string_of(vr) {
                 x.clone_into(o);
             }
         }
@@ -897,12 +892,7 @@ impl<M: Model> Instance<M> {
         if !valid {
             return false;
         }
-        let slots = self.core.values.slots_mut();
-        for (&vr, &x) in vrs.iter().zip(values) {
-            if let Some(Value::Real(slot)) = slots.get_mut(vr as usize) {
-                *slot = x;
-            }
-        }
+        self.core.values.put_reals(vrs, values);
         // `after_set` between steps: no parameter invalidates the model then.
         self.core.outputs_stale = true;
         true
@@ -930,11 +920,7 @@ impl<M: Model> Instance<M> {
 
     #[inline]
     fn write_reals(&mut self, vrs: &[u32], values: &[f64]) {
-        for (&vr, &x) in vrs.iter().zip(values) {
-            if let Some(Value::Real(slot)) = self.core.values.get_mut(vr) {
-                *slot = x;
-            }
-        }
+        self.core.values.put_reals(vrs, values);
         self.after_set(vrs);
     }
 
@@ -962,11 +948,7 @@ impl<M: Model> Instance<M> {
             }
         }
         for (&vr, &x) in vrs.iter().zip(values) {
-            if let Some(Value::Integer(slot) | Value::Enumeration(slot)) =
-                self.core.values.get_mut(vr)
-            {
-                *slot = x;
-            }
+            self.core.values.put_integer(vr, x);
         }
         self.after_set(vrs);
         Status::OK
@@ -979,9 +961,7 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
-            if let Some(Value::Boolean(slot)) = self.core.values.get_mut(vr) {
-                *slot = x;
-            }
+            self.core.values.put_boolean(vr, x);
         }
         self.after_set(vrs);
         Status::OK
@@ -994,9 +974,7 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
-            if let Some(Value::String(slot)) = self.core.values.get_mut(vr) {
-                x.clone_into(slot);
-            }
+            self.core.values.put_string(vr, x);
         }
         self.after_set(vrs);
         Status::OK
