@@ -186,7 +186,11 @@ fn main() {
                 // holds the body at rest while |force| <= 0.3, and a step
                 // in which friction would reverse the velocity ends at rest
                 if x2 != 0.0 || force.abs() > 0.3 {
-                    let dir = if x2 != 0.0 { x2.signum() } else { force.signum() };
+                    let dir = if x2 != 0.0 {
+                        x2.signum()
+                    } else {
+                        force.signum()
+                    };
                     let a = force - 0.3 * dir;
                     let v = x2 + a * h;
                     if v * dir < 0.0 {

@@ -161,6 +161,9 @@ pub struct ClosedLoop {
     latch: Option<Latch>,
     last_sign: f64,
     switch_count: u64,
+    /// The configuration [`rest_step`](Self::rest_step) answers for: the
+    /// proportional actuator and the bang-bang law without velocity limit.
+    shortcut: bool,
 }
 
 /// The state in the target frame, mirrored so that `w >= 0`.
@@ -185,7 +188,11 @@ impl ClosedLoop {
                  (their control takes every value in [-1, 1])",
             ));
         }
+        let shortcut = params.actuator == Actuator::Proportional
+            && params.law.structure == Structure::BangBang
+            && params.law.velocity_limit.is_none();
         Ok(Self {
+            shortcut,
             law: Law::new(params.law)?,
             actuator: params.actuator,
             position_tolerance: params.position_tolerance,
@@ -320,10 +327,41 @@ impl ClosedLoop {
         inputs: &Inputs,
         h: Option<f64>,
     ) -> Result<Decision, InputError> {
-        if let Some(d) = self.rest_step(inputs, h) {
-            return Ok(d);
+        let shortcut = if self.latch.is_some() {
+            self.hold_step(inputs, h)
+        } else {
+            self.rest_step(inputs, h)
+        };
+        match shortcut {
+            Some(d) => Ok(d),
+            None => self.evaluate_in_general(time, inputs, h),
         }
-        self.evaluate_in_general(time, inputs, h)
+    }
+
+    /// The other common step, decided as directly: holding a reached rest
+    /// target with the proportional actuator, at rest within twice the
+    /// position tolerance (the hysteresis of [`evaluate`](Self::evaluate)),
+    /// where the control is 0 and stiction holds the body. The general
+    /// route's computation for exactly those states; `None` elsewhere.
+    /// Property-tested to agree with it.
+    #[inline(always)]
+    fn hold_step(&self, inputs: &Inputs, h: Option<f64>) -> Option<Decision> {
+        let latch = self.latch?;
+        let h = h?;
+        let x1 = inputs.position - inputs.target_position;
+        if self.actuator != Actuator::Proportional
+            || inputs.velocity != 0.0
+            || inputs.target_velocity != 0.0
+            || latch.velocity != 0.0
+            || latch.position != inputs.target_position
+            || !(h > 0.0 && finite(h))
+            || !finite(inputs.position)
+            || !finite(inputs.target_position)
+            || x1.abs() > 2.0 * self.position_tolerance
+        {
+            return None;
+        }
+        Some(self.decision(0.0, Region::Target, true, Mode::Hold))
     }
 
     /// The most common step, decided with the configuration's and the
@@ -340,9 +378,7 @@ impl ClosedLoop {
     fn rest_step(&self, inputs: &Inputs, h: Option<f64>) -> Option<Decision> {
         let p = self.law.params();
         let h = h?;
-        if p.structure != Structure::BangBang
-            || self.actuator != Actuator::Proportional
-            || p.velocity_limit.is_some()
+        if !self.shortcut
             || self.latch.is_some()
             || inputs.target_velocity != 0.0
             || !(h > 0.0 && finite(h))
@@ -796,22 +832,28 @@ mod tests {
     }
 
     proptest! {
-        /// The shortcut of the common step decides exactly as the general
-        /// route wherever it answers.
+        /// The shortcuts of the common steps decide exactly as the general
+        /// route wherever they answer.
         #[test]
         fn rest_step_is_the_general_decision(
             x1 in -0.5f64..0.5, x2 in -1.0f64..1.0, target in -1.0f64..1.0,
             tv in prop_oneof![Just(0.0), Just(-0.0), -0.5f64..0.5],
             h in prop_oneof![Just(1e-3), Just(1e-2), 1e-4f64..0.05], i in 0usize..18,
             last_sign in prop_oneof![Just(-1.0), Just(0.0), Just(1.0)],
-            latched in proptest::bool::weighted(0.2),
+            latched in proptest::bool::weighted(0.3),
+            at_rest in proptest::bool::weighted(0.3),
+            latch_shift in prop_oneof![Just(0.0), -3e-3f64..3e-3],
         ) {
             let mut cl = closed_loops()[i].clone();
             cl.last_sign = last_sign;
             cl.switch_count = 3;
             if latched {
-                cl.latch = Some(Latch { position: target, velocity: tv, time: 0.0 });
+                // the latched target itself, or one moved by up to 3 mm
+                let position = target + latch_shift;
+                cl.latch = Some(Latch { position, velocity: tv, time: 0.0 });
             }
+            // at rest and within 5 mm of the target in a part of the cases
+            let (x1, x2) = if at_rest { (x1 * 1e-2, 0.0) } else { (x1, x2) };
             let inputs = Inputs {
                 position: target + x1,
                 velocity: x2,
@@ -821,6 +863,13 @@ mod tests {
             if let Some(d) = cl.rest_step(&inputs, Some(h)) {
                 prop_assert_eq!(Ok(d), cl.evaluate_in_general(0.0, &inputs, Some(h)));
             }
+            if let Some(d) = cl.hold_step(&inputs, Some(h)) {
+                prop_assert_eq!(Ok(d), cl.evaluate_in_general(0.0, &inputs, Some(h)));
+            }
+            prop_assert_eq!(
+                cl.evaluate(0.0, &inputs, Some(h)),
+                cl.evaluate_in_general(0.0, &inputs, Some(h))
+            );
         }
     }
 

@@ -45,5 +45,5 @@ pub use table::{
     Unit, VarType, Variability, Variable,
 };
 pub use types::Status;
-pub use values::{Value, Values};
+pub use values::{BooleanVar, IntegerVar, RealVar, Value, Values};
 pub use xml::model_description;

@@ -390,6 +390,38 @@ impl Values {
         }
     }
 
+    /// The Real `var` (see [`RealVar`]).
+    #[inline(always)]
+    pub fn real_of(&self, var: RealVar) -> f64 {
+        let s = self.slots[var.0 as usize];
+        debug_assert_eq!(s.kind, Kind::Real);
+        s.as_f64()
+    }
+
+    /// Sets the Real `var`.
+    #[inline(always)]
+    pub fn set_real_of(&mut self, var: RealVar, x: f64) {
+        let s = &mut self.slots[var.0 as usize];
+        debug_assert_eq!(s.kind, Kind::Real);
+        s.bits = x.to_bits();
+    }
+
+    /// Sets the Integer `var`.
+    #[inline(always)]
+    pub fn set_integer_of(&mut self, var: IntegerVar, x: i32) {
+        let s = &mut self.slots[var.0 as usize];
+        debug_assert_eq!(s.kind, Kind::Integer);
+        s.bits = u64::from(x as u32);
+    }
+
+    /// Sets the Boolean `var`.
+    #[inline(always)]
+    pub fn set_boolean_of(&mut self, var: BooleanVar, x: bool) {
+        let s = &mut self.slots[var.0 as usize];
+        debug_assert_eq!(s.kind, Kind::Boolean);
+        s.bits = u64::from(x);
+    }
+
     /// The panic of the `*_at` accessors (a bug of the model glue), out of
     /// line so that their fast paths keep nothing for its message.
     #[cold]
@@ -423,5 +455,48 @@ impl Values {
     pub fn set_string(&mut self, name: &str, x: &str) {
         let i = self.slot_of(name, Kind::String, "a String");
         x.clone_into(&mut self.strings[self.slots[i].bits as usize]);
+    }
+}
+
+/// A variable of the table checked once to be a Real, for the models' hot
+/// paths: [`Values::real_of`] and [`Values::set_real_of`] are an indexed
+/// load or store (bounds-checked) without the type test of
+/// [`Values::real_at`]. Made only by [`RealVar::of`], from the table the
+/// values are built from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RealVar(u32);
+
+/// A variable checked once to be an Integer (see [`RealVar`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct IntegerVar(u32);
+
+/// A variable checked once to be a Boolean (see [`RealVar`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct BooleanVar(u32);
+
+/// The value reference of `name` in `info` if it has the type `is`.
+fn typed(info: &ModelInfo, name: &str, is: fn(&VarType) -> bool) -> Option<u32> {
+    let vr = info.vr(name)?;
+    is(&info.variables[vr as usize].ty).then_some(vr)
+}
+
+impl RealVar {
+    /// The Real `name` of `info`; `None` if there is none of that type.
+    pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
+        typed(info, name, |t| matches!(t, VarType::Real { .. })).map(Self)
+    }
+}
+
+impl IntegerVar {
+    /// The Integer `name` of `info`; `None` if there is none of that type.
+    pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
+        typed(info, name, |t| matches!(t, VarType::Integer { .. })).map(Self)
+    }
+}
+
+impl BooleanVar {
+    /// The Boolean `name` of `info`; `None` if there is none of that type.
+    pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
+        typed(info, name, |t| matches!(t, VarType::Boolean { .. })).map(Self)
     }
 }

@@ -23,42 +23,44 @@ use crate::control::law::{LawParams, Structure, VelocityLimit};
 use crate::control::openloop::{OpenLoop, OpenLoopKind, OpenLoopParams};
 use crate::control::oracle::Mechanics;
 use crate::error::{ParamError, non_negative, positive};
-use crate::fmi2::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
+use crate::fmi2::{
+    BooleanVar, Experiment, IntegerVar, Logger, Model, ModelError, ModelInfo, RealVar, Values,
+};
 use crate::fmus::params;
 use crate::plant::process::FrictionProcess;
 
-/// Value references of the variables read or written every step.
+/// The variables read or written every step, checked once for their type.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 struct Refs {
-    position: u32,
-    velocity: u32,
-    target_position: u32,
-    target_velocity: u32,
-    u: u32,
-    force: u32,
-    region: u32,
-    reached: u32,
-    nu_hat: u32,
-    switch_count: u32,
+    position: RealVar,
+    velocity: RealVar,
+    target_position: RealVar,
+    target_velocity: RealVar,
+    u: RealVar,
+    force: RealVar,
+    region: IntegerVar,
+    reached: BooleanVar,
+    nu_hat: RealVar,
+    switch_count: IntegerVar,
 }
 
 impl Refs {
     fn resolve(info: &ModelInfo) -> Self {
-        let vr = |name: &str| {
-            info.vr(name)
-                .unwrap_or_else(|| panic!("`{name}` missing from the table"))
-        };
+        fn found<T>(var: Option<T>, name: &str) -> T {
+            var.unwrap_or_else(|| panic!("`{name}` missing from the table or of another type"))
+        }
+        let real = |name: &str| found(RealVar::of(info, name), name);
         Self {
-            position: vr("position"),
-            velocity: vr("velocity"),
-            target_position: vr("target_position"),
-            target_velocity: vr("target_velocity"),
-            u: vr("u"),
-            force: vr("force"),
-            region: vr("region"),
-            reached: vr("reached"),
-            nu_hat: vr("nu_hat"),
-            switch_count: vr("switch_count"),
+            position: real("position"),
+            velocity: real("velocity"),
+            target_position: real("target_position"),
+            target_velocity: real("target_velocity"),
+            u: real("u"),
+            force: real("force"),
+            region: found(IntegerVar::of(info, "region"), "region"),
+            reached: found(BooleanVar::of(info, "reached"), "reached"),
+            nu_hat: real("nu_hat"),
+            switch_count: found(IntegerVar::of(info, "switch_count"), "switch_count"),
         }
     }
 }
@@ -150,10 +152,10 @@ impl Controller {
     #[inline(always)]
     fn inputs(&self, v: &Values) -> Inputs {
         Inputs {
-            position: v.real_at(self.refs.position),
-            velocity: v.real_at(self.refs.velocity),
-            target_position: v.real_at(self.refs.target_position),
-            target_velocity: v.real_at(self.refs.target_velocity),
+            position: v.real_of(self.refs.position),
+            velocity: v.real_of(self.refs.velocity),
+            target_position: v.real_of(self.refs.target_position),
+            target_velocity: v.real_of(self.refs.target_velocity),
         }
     }
 
@@ -346,12 +348,12 @@ impl Model for Controller {
     ) -> Result<(), ModelError> {
         let d = self.decide(v, time)?;
         let r = self.refs;
-        v.set_real_at(r.u, d.u);
-        v.set_real_at(r.force, d.u * self.force_max);
-        v.set_integer_at(r.region, d.region.code());
-        v.set_boolean_at(r.reached, d.reached);
-        v.set_real_at(r.nu_hat, self.closed.nu_hat());
-        v.set_integer_at(
+        v.set_real_of(r.u, d.u);
+        v.set_real_of(r.force, d.u * self.force_max);
+        v.set_integer_of(r.region, d.region.code());
+        v.set_boolean_of(r.reached, d.reached);
+        v.set_real_of(r.nu_hat, self.closed.nu_hat());
+        v.set_integer_of(
             r.switch_count,
             i32::try_from(d.switch_count).unwrap_or(i32::MAX),
         );
@@ -418,8 +420,8 @@ impl Controller {
             // the target is only needed to latch a reached one
             let (target_position, target_velocity) = if d.reached {
                 (
-                    v.real_at(refs.target_position),
-                    v.real_at(refs.target_velocity),
+                    v.real_of(refs.target_position),
+                    v.real_of(refs.target_velocity),
                 )
             } else {
                 (0.0, 0.0)
