@@ -390,12 +390,11 @@ impl ClosedLoop {
             return None;
         }
         let x1 = position - target;
-        // not inside the target's tolerances, and too fast to arrive within
-        // the step (the pre-check of `arrival`)
+        // not inside the target's tolerances; too fast to arrive within the
+        // step (`arrival` needs |x2| <= 2·a_max·h) follows from the step
+        // tests below, which need |x2| > 3·a_max·h
         let a_max = p.a_max;
-        if (x1.abs() <= self.position_tolerance && x2.abs() <= self.velocity_tolerance)
-            || x2.abs() <= 2.0 * a_max * h
-        {
+        if x1.abs() <= self.position_tolerance && x2.abs() <= self.velocity_tolerance {
             return None;
         }
         let inner = self.law.inner_at(x2, 0.0);

@@ -390,6 +390,17 @@ impl Values {
         }
     }
 
+    /// The number of variables (value references `0..len`).
+    #[inline(always)]
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// `true` for a table without variables.
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+
     /// The Real `var` (see [`RealVar`]).
     #[inline(always)]
     pub fn real_of(&self, var: RealVar) -> f64 {
@@ -485,6 +496,14 @@ impl RealVar {
     pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
         typed(info, name, |t| matches!(t, VarType::Real { .. })).map(Self)
     }
+
+    /// The Real at value reference `vr` of a table known at compile time,
+    /// for a constant: the model's tests check it against the table with
+    /// [`of`](Self::of) (a wrong one reads another variable's bits, or is
+    /// out of bounds and panics; it is never unsafe).
+    pub const fn known(vr: u32) -> Self {
+        Self(vr)
+    }
 }
 
 impl IntegerVar {
@@ -492,11 +511,21 @@ impl IntegerVar {
     pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
         typed(info, name, |t| matches!(t, VarType::Integer { .. })).map(Self)
     }
+
+    /// As [`RealVar::known`].
+    pub const fn known(vr: u32) -> Self {
+        Self(vr)
+    }
 }
 
 impl BooleanVar {
     /// The Boolean `name` of `info`; `None` if there is none of that type.
     pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
         typed(info, name, |t| matches!(t, VarType::Boolean { .. })).map(Self)
+    }
+
+    /// As [`RealVar::known`].
+    pub const fn known(vr: u32) -> Self {
+        Self(vr)
     }
 }

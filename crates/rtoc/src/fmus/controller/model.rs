@@ -45,6 +45,8 @@ struct Refs {
 }
 
 impl Refs {
+    /// The variables by name, checked for their type.
+    #[cfg(test)]
     fn resolve(info: &ModelInfo) -> Self {
         fn found<T>(var: Option<T>, name: &str) -> T {
             var.unwrap_or_else(|| panic!("`{name}` missing from the table or of another type"))
@@ -65,6 +67,42 @@ impl Refs {
     }
 }
 
+/// The variables read or written every step: the table's first ten (their
+/// value references are part of the model description; the tests check
+/// these against the table). Constants, so that one length check covers
+/// every access.
+const REFS: Refs = Refs {
+    position: RealVar::known(0),
+    velocity: RealVar::known(1),
+    target_position: RealVar::known(2),
+    target_velocity: RealVar::known(3),
+    u: RealVar::known(4),
+    force: RealVar::known(5),
+    region: IntegerVar::known(6),
+    reached: BooleanVar::known(7),
+    nu_hat: RealVar::known(8),
+    switch_count: IntegerVar::known(9),
+};
+
+/// The number of variables [`REFS`] covers.
+const HOT: usize = 10;
+
+/// Panics unless `v` holds the [`REFS`] (it always does: the values are
+/// built from the same table): checked once so that the accesses after it
+/// need no bounds check of their own.
+#[inline(always)]
+fn holds_refs(v: &Values) {
+    if v.len() < HOT {
+        too_few_variables(v.len());
+    }
+}
+
+#[cold]
+#[inline(never)]
+fn too_few_variables(n: usize) -> ! {
+    panic!("{n} values for the controller's {HOT} step variables")
+}
+
 /// An open-loop profile and the time it starts at.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct Plan {
@@ -83,7 +121,6 @@ pub struct Controller {
     actuator: Actuator,
     sample_period: Option<f64>,
     last_step: Option<f64>,
-    refs: Refs,
     /// The last decision and what it was computed for: `fmi2DoStep`
     /// commits the decision the master read, without evaluating the law
     /// again.
@@ -151,11 +188,12 @@ fn structure(v: &Values) -> Result<Kind, ParamError> {
 impl Controller {
     #[inline(always)]
     fn inputs(&self, v: &Values) -> Inputs {
+        holds_refs(v);
         Inputs {
-            position: v.real_of(self.refs.position),
-            velocity: v.real_of(self.refs.velocity),
-            target_position: v.real_of(self.refs.target_position),
-            target_velocity: v.real_of(self.refs.target_velocity),
+            position: v.real_of(REFS.position),
+            velocity: v.real_of(REFS.velocity),
+            target_position: v.real_of(REFS.target_position),
+            target_velocity: v.real_of(REFS.target_velocity),
         }
     }
 
@@ -335,7 +373,6 @@ impl Model for Controller {
             actuator,
             sample_period: (sample_period > 0.0).then_some(sample_period),
             last_step: None,
-            refs: Refs::resolve(Self::info()),
             kept: None,
         })
     }
@@ -346,8 +383,9 @@ impl Model for Controller {
         time: f64,
         _log: &Logger,
     ) -> Result<(), ModelError> {
+        holds_refs(v);
         let d = self.decide(v, time)?;
-        let r = self.refs;
+        let r = REFS;
         v.set_real_of(r.u, d.u);
         v.set_real_of(r.force, d.u * self.force_max);
         v.set_integer_of(r.region, d.region.code());
@@ -391,7 +429,7 @@ impl Controller {
         // The master's communication point and the instance's clock may
         // differ in the last bit (t + h against the next point).
         self.kept
-            .is_some_and(|k| (k.time - time).abs() <= 1e-12 * time.abs().max(1.0))
+            .is_some_and(|k| k.time == time || (k.time - time).abs() <= 1e-12 * time.abs().max(1.0))
     }
 
     /// [`decide`](Self::decide), out of line for the rare step that needs it.
@@ -407,7 +445,6 @@ impl Controller {
         let Self {
             kept,
             closed,
-            refs,
             last_step,
             ..
         } = self;
@@ -420,8 +457,8 @@ impl Controller {
             // the target is only needed to latch a reached one
             let (target_position, target_velocity) = if d.reached {
                 (
-                    v.real_of(refs.target_position),
-                    v.real_of(refs.target_velocity),
+                    v.real_of(REFS.target_position),
+                    v.real_of(REFS.target_velocity),
                 )
             } else {
                 (0.0, 0.0)
@@ -450,5 +487,17 @@ impl Controller {
         log.event(&format!(
             "t = {time}: target ({target_position}, {target_velocity}) reached"
         ));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The constant value references are the table's.
+    #[test]
+    fn refs_are_the_tables() {
+        assert_eq!(Refs::resolve(Controller::info()), REFS);
+        assert!(Controller::info().variables.len() >= HOT);
     }
 }
