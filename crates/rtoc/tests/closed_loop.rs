@@ -1,7 +1,7 @@
-//! Sampled closed loops of the controller with the plant (issue: core
-//! library, "what it must show"): the law is evaluated every `h`, its
-//! output held, the plant advanced exactly; results are checked against
-//! the Theorem 8 oracle and against the paper's stated behaviours.
+//! Sampled closed loops of the controller with the plant: the law is
+//! evaluated every `h`, its output held, the plant advanced exactly;
+//! results are checked against the Theorem 8 oracle and against the
+//! paper's stated behaviours.
 
 use rtoc::control::controller::{Actuator, ClosedLoop, ControllerParams, Inputs};
 use rtoc::control::law::{LawParams, Structure, VelocityLimit};

@@ -1,6 +1,6 @@
 //! Coulomb friction at a constant level against hand-computed kinematics
-//! (SPEC section 1; issue 3, "closed forms, end state within 1e-12
-//! relative, for h = 1e-3, h = 0.05 and an uneven step sequence").
+//! (SPEC section 1): closed forms, the end state within 1e-12 relative,
+//! for h = 1e-3, h = 0.05 and an uneven step sequence.
 //!
 //! Every reference is `x = x0 + v0·t + a·t²/2`, `v = v0 + a·t` with the
 //! acceleration of the phase written out by hand: `a = a_max·(u − ν·σ)`,

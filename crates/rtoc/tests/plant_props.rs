@@ -1,5 +1,5 @@
-//! Physical invariants of the plant over random parameters and inputs
-//! (issue 3): no sign change of the velocity without a stop, stuck ⇒
+//! Physical invariants of the plant over random parameters and inputs:
+//! no sign change of the velocity without a stop, stuck ⇒
 //! velocity exactly 0, no creep at rest, bounded friction, dissipation.
 
 use proptest::prelude::*;
