@@ -94,10 +94,15 @@ fn controller(c: &mut Criterion) {
             velocity_tolerance: 1e-3,
         })
         .unwrap();
-        // a state well inside R+ (no switch in the step) and one on the curve
+        // a state well inside R+ (no switch in the step), one on the curve
+        // (braking along it: the law holds over the step) and one just left
+        // of it (the switch falls inside the step: the duty cycle that
+        // lands on the curve)
+        let on = -0.5f64.powi(2) / 2.6;
         for (case, x) in [
             ("cruise", (-0.6, 0.3)),
-            ("switch", (-0.5f64.powi(2) / 2.6, 0.5)),
+            ("switch", (on, 0.5)),
+            ("landing", (on - 1e-4, 0.5)),
         ] {
             let inputs = Inputs {
                 position: x.0,
