@@ -827,14 +827,26 @@ fn instantiate_rejects_bad_arguments_with_a_message_and_ignores_resources() {
         };
         let f = Fmu::instantiate(kind, &how).expect("no callbacks");
         assert_eq!(f.step(0.0, 1e-3), Status::Error);
-        // Logging off: nothing is logged, statuses are the same.
+        // Logging off: no debug logging (events), the same statuses, and an
+        // error still comes with its reason.
         let how = Instantiation {
             logging_on: false,
             ..Instantiation::of(kind)
         };
         let f = Fmu::instantiate(kind, &how).expect("logging off");
-        assert_eq!(f.step(0.0, 1e-3), Status::Error);
+        f.ok(f.setup(0.0, None), "setup");
+        f.ok(f.enter_init(), "enter");
+        f.ok(f.exit_init(), "exit");
+        f.ok(f.step(0.0, 1e-3), "step");
         assert!(f.messages().is_empty(), "{:?}", f.messages());
+        assert_eq!(f.step(1e-3, -1.0), Status::Error);
+        let messages = f.messages();
+        assert_eq!(messages.len(), 1, "{messages:?}");
+        assert_eq!(messages[0].category, "logStatusError");
+        assert!(
+            messages[0].text.contains("communicationStepSize"),
+            "{messages:?}"
+        );
         f.ok(f.reset(), "reset");
         // fmi2SetDebugLogging: no categories switch all on; unknown ones warn.
         // SAFETY: nCategories = 0.

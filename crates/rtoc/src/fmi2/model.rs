@@ -161,6 +161,14 @@ pub enum Category {
 
 const ALL_CATEGORIES: u32 = (1 << LOG_CATEGORIES.len()) - 1;
 
+/// The categories of the messages that explain a status other than
+/// `fmi2OK`: on from `fmi2Instantiate` whatever `loggingOn` says (which
+/// switches the debug logging, `logEvents`), so that an error never comes
+/// without its reason; `fmi2SetDebugLogging` can still switch them off.
+const STATUS_CATEGORIES: u32 = (1 << Category::StatusWarning as u32)
+    | (1 << Category::StatusError as u32)
+    | (1 << Category::StatusFatal as u32);
+
 impl Category {
     fn bit(self) -> u32 {
         1 << self as u32
@@ -217,12 +225,18 @@ pub struct Logger {
 }
 
 impl Logger {
-    /// A logger for instance `instance_name`, all categories on or off.
+    /// A logger for instance `instance_name`: with `logging_on` every
+    /// category, else the warnings and errors only (the messages that
+    /// explain a status; the debug logging, `logEvents`, is off).
     pub fn new(target: LogTarget, instance_name: &str, logging_on: bool) -> Self {
         Self {
             target,
             instance_name: c_string(instance_name),
-            enabled: if logging_on { ALL_CATEGORIES } else { 0 },
+            enabled: if logging_on {
+                ALL_CATEGORIES
+            } else {
+                STATUS_CATEGORIES
+            },
         }
     }
 

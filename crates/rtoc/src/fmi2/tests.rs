@@ -896,11 +896,19 @@ fn reset_restores_the_start_values() {
 
 #[test]
 fn logging_honours_the_categories() {
-    // Off at instantiation: nothing, not even errors.
+    // Off at instantiation: no events, but an error still comes with its
+    // reason.
     let f = Fmu::new(false);
-    assert_eq!(f.step(0.0, 0.1), Status::Error);
-    assert!(f.messages().is_empty());
-    // Events only (errors still come while logging is on).
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
+    assert!(f.messages().is_empty(), "{:#?}", f.messages());
+    assert_eq!(f.set_real(Y, 0.0), Status::Error);
+    let messages = f.messages();
+    assert_eq!(messages.len(), 1, "{messages:#?}");
+    assert_eq!(messages[0].category, "logStatusError");
+    assert_eq!(messages[0].status, Status::Error);
+    // Events on as well: the events, and the warning of a step from another
+    // time.
     let f = Fmu::new(false);
     f.ok(unsafe { set_debug_logging::<M>(f.c, fmi2True, 1, [c"logEvents".as_ptr()].as_ptr()) });
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
@@ -910,7 +918,7 @@ fn logging_honours_the_categories() {
     let categories: Vec<String> = f.messages().into_iter().map(|m| m.category).collect();
     assert_eq!(
         categories,
-        ["logEvents", "logEvents", "logEvents"],
+        ["logEvents", "logEvents", "logStatusWarning", "logEvents"],
         "{:#?}",
         f.messages()
     );
