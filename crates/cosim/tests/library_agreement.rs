@@ -66,18 +66,9 @@ impl Case {
     }
 
     fn scenario(&self) -> Scenario {
-        let structure = match self.structure {
-            Structure::BangBang => "closed_loop_bang_bang",
-            Structure::Continuous => "closed_loop_continuous",
-            Structure::BoundaryLayer => "closed_loop_boundary_layer",
-        };
-        let actuator = match self.actuator {
-            Actuator::Proportional => "proportional",
-            Actuator::OnOff => "on_off",
-        };
-        let mut s = Scenario::new(self.name, self.h, self.stop)
-            .controller("structure", structure)
-            .controller("actuator", actuator)
+        Scenario::new(self.name, self.h, self.stop)
+            .structure(self.structure)
+            .actuator(self.actuator)
             .controller("sample_period", self.sample_period)
             .both("mass", self.mass)
             .both("force_max", self.force_max)
@@ -96,44 +87,10 @@ impl Case {
             .controller("position_tolerance", 1e-3)
             .controller("velocity_tolerance", 1e-3)
             .start(self.start.0, self.start.1)
-            .target(self.target.0, self.target.1);
-        s = match self.friction {
-            FrictionShape::Coulomb => s.both("friction_model", "coulomb"),
-            FrictionShape::Stribeck {
-                coulomb_ratio,
-                stribeck_velocity,
-                stribeck_exponent,
-            } => s
-                .both("friction_model", "stribeck")
-                .both("coulomb_ratio", coulomb_ratio)
-                .both("stribeck_velocity", stribeck_velocity)
-                .both("stribeck_exponent", stribeck_exponent),
-            FrictionShape::CoulombViscous {
-                coulomb_ratio,
-                viscous_k,
-            } => s
-                .both("friction_model", "coulomb_viscous")
-                .both("coulomb_ratio", coulomb_ratio)
-                .both("viscous_k", viscous_k),
-        };
-        s = match self.process {
-            ProcessKind::Constant => s.plant("process", "constant"),
-            ProcessKind::Ou { tau } => s.plant("process", "ou").plant("tau", tau),
-            ProcessKind::Position { ell } => s.plant("process", "position").plant("ell", ell),
-        };
-        match self.rule {
-            Rule::Bayes { p, q } => s
-                .controller("rule", "bayes")
-                .controller("loss_p", p)
-                .controller("loss_q", q),
-            Rule::Minimax { p, q } => s
-                .controller("rule", "minimax")
-                .controller("loss_p", p)
-                .controller("loss_q", q),
-            Rule::MinimaxNoOvershoot => s.controller("rule", "minimax_no_overshoot"),
-            Rule::MinimaxNoSliding => s.controller("rule", "minimax_no_sliding"),
-            Rule::Fixed(nu) => s.controller("rule", "fixed").controller("nu_hat_fixed", nu),
-        }
+            .target(self.target.0, self.target.1)
+            .friction(self.friction)
+            .process(self.process)
+            .rule(self.rule)
     }
 
     fn density(support: (f64, f64)) -> Density {

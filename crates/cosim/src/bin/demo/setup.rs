@@ -101,15 +101,9 @@ impl Setup {
     /// The same loop as FMU parameters.
     pub fn scenario(&self, name: &str) -> Scenario {
         let s = Scenario::new(name, STEP, STOP)
-            .controller("structure", structure_item(self.structure))
-            .controller(
-                "actuator",
-                match self.actuator {
-                    Actuator::Proportional => "proportional",
-                    Actuator::OnOff => "on_off",
-                },
-            )
-            .both("friction_model", "coulomb")
+            .structure(self.structure)
+            .actuator(self.actuator)
+            .friction(FrictionShape::Coulomb)
             .controller("nu_min", self.support.0)
             .controller("nu_max", self.support.1)
             .controller("nu_tilde_offset", self.offset)
@@ -117,8 +111,8 @@ impl Setup {
             .controller("velocity_limit_tilde", self.limit.1)
             .start(self.start.0, self.start.1)
             .target(self.target.0, self.target.1)
-            .stop_after_arrival(AFTER_ARRIVAL);
-        let s = with_rule(s, self.rule);
+            .stop_after_arrival(AFTER_ARRIVAL)
+            .rule(self.rule);
         match self.plant {
             Level::Known(nu) => s.plant("nu_min", nu).plant("nu_max", nu),
             Level::Drawn { seed } => s
@@ -127,29 +121,5 @@ impl Setup {
                 .plant("process", "constant")
                 .plant("seed", seed),
         }
-    }
-}
-
-fn structure_item(s: Structure) -> &'static str {
-    match s {
-        Structure::BangBang => "closed_loop_bang_bang",
-        Structure::Continuous => "closed_loop_continuous",
-        Structure::BoundaryLayer => "closed_loop_boundary_layer",
-    }
-}
-
-fn with_rule(s: Scenario, rule: Rule) -> Scenario {
-    match rule {
-        Rule::Bayes { p, q } => s
-            .controller("rule", "bayes")
-            .controller("loss_p", p)
-            .controller("loss_q", q),
-        Rule::Minimax { p, q } => s
-            .controller("rule", "minimax")
-            .controller("loss_p", p)
-            .controller("loss_q", q),
-        Rule::MinimaxNoOvershoot => s.controller("rule", "minimax_no_overshoot"),
-        Rule::MinimaxNoSliding => s.controller("rule", "minimax_no_sliding"),
-        Rule::Fixed(nu) => s.controller("rule", "fixed").controller("nu_hat_fixed", nu),
     }
 }
