@@ -263,6 +263,19 @@ impl Run<'_> {
         None
     }
 
+    /// The function of the first variable's type `ty` for a get or set
+    /// (0 Real, 1 Integer or Enumeration, 2 Boolean, 3 String); any of the
+    /// four when `stray` or when the value reference is unknown.
+    fn type_index(&mut self, stray: bool, ty: Option<VarType>) -> usize {
+        match (stray, ty) {
+            (true, _) | (_, None) => self.rng.below(4),
+            (_, Some(VarType::Real { .. })) => 0,
+            (_, Some(VarType::Integer { .. } | VarType::Enumeration { .. })) => 1,
+            (_, Some(VarType::Boolean { .. })) => 2,
+            (_, Some(VarType::String { .. })) => 3,
+        }
+    }
+
     fn vr(&mut self) -> u32 {
         let n = self.kind.info().variables.len() as u32;
         match self.rng.below(20) {
@@ -328,13 +341,8 @@ impl Run<'_> {
         let var = |vr: u32| info.variable(vr);
         // The function: mostly the one of the first variable's type.
         let ty = var(vrs[0]).map(|v| v.ty);
-        let which = match (if valid { 1 } else { self.rng.below(10) }, ty) {
-            (0, _) | (_, None) => self.rng.below(4),
-            (_, Some(VarType::Real { .. })) => 0,
-            (_, Some(VarType::Integer { .. } | VarType::Enumeration { .. })) => 1,
-            (_, Some(VarType::Boolean { .. })) => 2,
-            (_, Some(VarType::String { .. })) => 3,
-        };
+        let stray = !valid && self.rng.below(10) == 0;
+        let which = self.type_index(stray, ty);
         let func = [
             Func::SetReal,
             Func::SetInteger,
@@ -473,13 +481,8 @@ impl Run<'_> {
         let nvr = 1 + self.rng.below(4);
         let vrs: Vec<u32> = (0..nvr).map(|_| self.vr()).collect();
         let ty = info.variable(vrs[0]).map(|v| v.ty);
-        let which = match (self.rng.below(10), ty) {
-            (0, _) | (_, None) => self.rng.below(4),
-            (_, Some(VarType::Real { .. })) => 0,
-            (_, Some(VarType::Integer { .. } | VarType::Enumeration { .. })) => 1,
-            (_, Some(VarType::Boolean { .. })) => 2,
-            (_, Some(VarType::String { .. })) => 3,
-        };
+        let stray = self.rng.below(10) == 0;
+        let which = self.type_index(stray, ty);
         let func = [
             Func::GetReal,
             Func::GetInteger,
