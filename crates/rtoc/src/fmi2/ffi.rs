@@ -142,9 +142,22 @@ unsafe fn guard<M: Model>(
     let Some(inst) = (unsafe { instance::<M>(c) }) else {
         return Status::Error;
     };
+    match contain(inst, call, f) {
+        Ok(status) | Err(status) => status,
+    }
+}
+
+/// Runs `f` on `inst` with panics contained: its result, or the
+/// `fmi2Fatal` of a contained panic of `call`.
+#[inline(always)]
+fn contain<M: Model, T>(
+    inst: &mut Instance<M>,
+    call: Call,
+    f: impl FnOnce(&mut Instance<M>) -> T,
+) -> Result<T, Status> {
     match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
-        Ok(status) => status,
-        Err(payload) => contained(inst, call, payload),
+        Ok(value) => Ok(value),
+        Err(payload) => Err(contained(inst, call, payload)),
     }
 }
 
@@ -467,10 +480,9 @@ pub unsafe extern "C" fn get_real<M: Model>(
         // SAFETY: caller contract.
         && let (Some(vrs), Some(out)) = unsafe { (slice(vr, nvr), slice_mut(value, nvr)) }
     {
-        match catch_unwind(AssertUnwindSafe(|| inst.try_get_real(vrs, out))) {
-            Ok(Some(status)) => return status,
+        match contain(inst, Call::GetReal, |i| i.try_get_real(vrs, out)) {
+            Ok(Some(status)) | Err(status) => return status,
             Ok(None) => {}
-            Err(payload) => return contained(inst, Call::GetReal, payload),
         }
     }
     // SAFETY: caller contract.
@@ -603,10 +615,10 @@ pub unsafe extern "C" fn set_real<M: Model>(
         // `try_set_real` cannot panic (it calls nothing), so this
         // `catch_unwind` costs nothing; it stays for the rule that no entry
         // point can unwind.
-        match catch_unwind(AssertUnwindSafe(|| inst.try_set_real(vrs, values))) {
+        match contain(inst, Call::SetReal, |i| i.try_set_real(vrs, values)) {
             Ok(true) => return Status::OK,
             Ok(false) => {}
-            Err(payload) => return contained(inst, Call::SetReal, payload),
+            Err(status) => return status,
         }
     }
     // SAFETY: caller contract.
@@ -956,10 +968,9 @@ pub unsafe extern "C" fn do_step<M: Model>(
     let (t, h) = (current_communication_point, communication_step_size);
     // SAFETY: caller contract.
     if let Some(inst) = unsafe { known_instance::<M>(c) } {
-        match catch_unwind(AssertUnwindSafe(|| inst.try_do_step(t, h))) {
-            Ok(Some(status)) => return status,
+        match contain(inst, Call::DoStep, |i| i.try_do_step(t, h)) {
+            Ok(Some(status)) | Err(status) => return status,
             Ok(None) => {}
-            Err(payload) => return contained(inst, Call::DoStep, payload),
         }
     }
     // SAFETY: caller contract.
