@@ -43,17 +43,6 @@ pub fn run_all() -> Result<()> {
     Ok(())
 }
 
-/// Installs valgrind when absent (Debian's package; we run as root on the
-/// project's machines).
-fn ensure_valgrind() -> Result<()> {
-    if output(Command::new("valgrind").arg("--version")).is_ok() {
-        return Ok(());
-    }
-    println!("valgrind not found: installing Debian's valgrind");
-    run(Command::new("apt-get").arg("update"))?;
-    run(Command::new("apt-get").args(["install", "-y", "--no-install-recommends", "valgrind"]))
-}
-
 /// Instructions callgrind counts for `case` over `steps` steps.
 fn instructions(case: &str, steps: usize, dry: bool) -> Result<u64> {
     let exe = target_dir().join("release/step_cost");
@@ -122,7 +111,7 @@ fn fmpy_share() -> Result<()> {
 }
 
 fn step_costs() -> Result<()> {
-    ensure_valgrind()?;
+    crate::valgrind::ensure_valgrind()?;
     let per_step = |case: &str, dry: bool| -> Result<f64> {
         let a = instructions(case, STEPS.0, dry)?;
         let b = instructions(case, STEPS.1, dry)?;

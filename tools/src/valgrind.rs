@@ -45,7 +45,7 @@ const TESTS: [Run; 5] = [
 ];
 
 /// Installs valgrind when absent (Debian's package; CI runs as root).
-fn ensure_valgrind() -> Result<()> {
+pub fn ensure_valgrind() -> Result<()> {
     if output(Command::new("valgrind").arg("--version")).is_ok() {
         return Ok(());
     }
