@@ -372,15 +372,6 @@ impl Values {
         }
     }
 
-    /// Sets the Integer at value reference `vr`.
-    #[inline]
-    pub fn set_integer_at(&mut self, vr: u32, x: i32) {
-        match self.slots.get_mut(vr as usize) {
-            Some(s) if s.kind == Kind::Integer => *s = Slot::int(Kind::Integer, x),
-            _ => self.wrong_type(vr, "an Integer"),
-        }
-    }
-
     /// Sets the Boolean at value reference `vr`.
     #[inline]
     pub fn set_boolean_at(&mut self, vr: u32, x: bool) {
@@ -474,15 +465,15 @@ impl Values {
 /// load or store (bounds-checked) without the type test of
 /// [`Values::real_at`]. Made only by [`RealVar::of`], from the table the
 /// values are built from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RealVar(u32);
 
 /// A variable checked once to be an Integer (see [`RealVar`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct IntegerVar(u32);
 
 /// A variable checked once to be a Boolean (see [`RealVar`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BooleanVar(u32);
 
 /// The value reference of `name` in `info` if it has the type `is`.

@@ -30,7 +30,7 @@ use crate::fmus::params;
 use crate::plant::process::FrictionProcess;
 
 /// The variables read or written every step, checked once for their type.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Refs {
     position: RealVar,
     velocity: RealVar,
