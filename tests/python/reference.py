@@ -1,5 +1,5 @@
 """An independent Python reference for the fmpy suite: Coulomb friction with a
-constant level, in closed form (SPEC sections 1, 2, 4, 5).
+constant level, in closed form (docs/design.md sections 1, 2, 4, 5).
 
 Nothing here calls the library; the formulas are derived from the equations
 of motion

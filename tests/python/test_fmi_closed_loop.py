@@ -31,7 +31,7 @@ def closed_loop(controller, plant, h=1e-3, stop=5.0, nu=0.2, **controller_start)
 
 
 def time_optimal_rest_to_rest(d, a_max, nu):
-    """SPEC section 2: T* = w/a1 + w/a2, w = sqrt(2 d a1 a2/(a1 + a2))."""
+    """docs/design.md section 2: T* = w/a1 + w/a2, w = sqrt(2 d a1 a2/(a1 + a2))."""
     a1, a2 = a_max * (1 - nu), a_max * (1 + nu)
     w = math.sqrt(2 * d * a1 * a2 / (a1 + a2))
     return w / a1 + w / a2

@@ -1,4 +1,4 @@
-"""The open-loop structures at FMU level (SPEC section 4, Examples 9
+"""The open-loop structures at FMU level (docs/design.md section 4, Examples 9
 and 10): planned at fmi2ExitInitializationMode from start_position,
 start_velocity and the target inputs, over mc_samples realisations.
 

@@ -1,5 +1,5 @@
 """Closed-loop bang-bang (Example 11) through the fmpy master: the estimate
-nu_hat against the true level nu (SPEC section 3, paper Figs. 3-6).
+nu_hat against the true level nu (docs/design.md section 3, paper Figs. 3-6).
 
 * Fig. 3, nu_hat = nu: time-optimal, |T - T*| <= 0.005 T* + 3h;
 * Fig. 4, nu_hat > nu: overshoot (the closed-form first overshoot) and
@@ -80,7 +80,7 @@ def test_fig3_a_known_level_is_time_optimal(loop, nu, mass, force_max, d, v0):
 
 
 def test_fig3_without_friction_the_target_is_held_without_drift_or_limit_cycle(loop):
-    """SPEC section 7: nu = 0, nothing but the controller holds the body: it
+    """docs/design.md section 7: nu = 0, nothing but the controller holds the body: it
     must stay inside the tolerances, come to rest, and stop switching."""
     tr = loop(ctrl=level(0.0, target_position=1.0), plnt=level(0.0), h=H, stop=6.0)
     t = arrived(tr, 1.0)

@@ -1,5 +1,5 @@
 """The controller alone: its outputs against the laws evaluated independently
-in reference.py (SPEC sections 2, 4, 5, 7; [21]-[24], [45]-[49], [56]-[60]).
+in reference.py (docs/design.md sections 2, 4, 5, 7; [21]-[24], [45]-[49], [56]-[60]).
 
 Before the first fmi2DoStep, with sample_period = 0, the controller outputs
 the continuous-time law at the inputs just set (direct feedthrough); with
@@ -132,7 +132,7 @@ def ramp(v, b, bt):
 
 
 def test_the_soft_velocity_limit_of_the_banded_laws(controller, make):
-    """SPEC section 5: u = min(law, r(x2)) for x2 >= 0, max(law, -r(-x2)) below."""
+    """docs/design.md section 5: u = min(law, r(x2)) for x2 >= 0, max(law, -r(-x2)) below."""
     b, bt, off = 0.5, 0.3, 0.1
     s = make(structure="closed_loop_boundary_layer", nu_tilde_offset=off,
              velocity_limit=b, velocity_limit_tilde=bt)
@@ -188,7 +188,7 @@ def test_on_off_outputs_the_sampled_law_after_steps(controller, make):
 
 @pytest.mark.parametrize("x2", [0.6, -0.9])
 def test_the_proportional_duty_cycle_lands_on_the_curve(controller, make, x2):
-    """SPEC section 7: in a step where the law switches, u is the duty cycle
+    """docs/design.md section 7: in a step where the law switches, u is the duty cycle
     that ends the step (model: nu_hat, Coulomb, exact) on the switching curve;
     the test finds that u itself by bisection on the reference plant."""
     h = 1e-3

@@ -1,4 +1,4 @@
-"""A target with non-zero velocity through the fmpy master (SPEC section 5,
+"""A target with non-zero velocity through the fmpy master (docs/design.md section 5,
 [60], paper Figs. 10-11): pass target_position at target_velocity within the
 tolerances, report `reached`, then hold the cruise speed."""
 

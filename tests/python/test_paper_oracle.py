@@ -2,7 +2,7 @@
 checked on its own and against the controller FMU's oracle.
 
 * The closed form drives the exact reference plant onto the target.
-* Rest to rest it is T* = 2 sqrt(d / (a (1 - nu^2))) (SPEC section 2).
+* Rest to rest it is T* = 2 sqrt(d / (a (1 - nu^2))) (docs/design.md section 2).
 * With nu_min == nu_max and one realisation, the open-loop structure of the
   controller logs E[t_s] and E[t_f] of its own oracle: they are t_s, t_f of
   the closed form.

@@ -1,4 +1,4 @@
-"""Time- and position-varying friction levels in the plant (SPEC section 1,
+"""Time- and position-varying friction levels in the plant (docs/design.md section 1,
 processes `ou` and `position`) with the closed loop, the controller given the
 support [nu_min, nu_max]: arrival in finite time for paths inside the support.
 

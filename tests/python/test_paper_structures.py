@@ -1,8 +1,8 @@
 """The banded structures and the velocity limit through the fmpy master
-(SPEC sections 4-5, paper Figs. 7-9).
+(docs/design.md sections 4-5, paper Figs. 7-9).
 
 * Fig. 7: Example 12 ("continuous", as the paper states it) arrives for
-  every level of the support, and - as SPEC section 4 predicts - still
+  every level of the support, and - as docs/design.md section 4 predicts - still
   chatters on the outer curve when nu > nu_hat; the boundary layer with
   minimax_no_overshoot neither overshoots nor chatters.
 * Figs. 8-9: the velocity limit b holds to within one step's acceleration,
@@ -49,7 +49,7 @@ def test_fig7_the_banded_structures_arrive_for_every_level(loop, structure, nu):
 
 @pytest.mark.parametrize("nu", [0.4, HI])
 def test_fig7_the_continuous_structure_still_chatters_above_its_estimate(loop, nu):
-    """SPEC section 4: for nu > nu_hat the state is pushed onto the outer
+    """docs/design.md section 4: for nu > nu_hat the state is pushed onto the outer
     (nu_tilde) curve, where u jumps between -1 and 1 - (nu_hat - nu_tilde)."""
     tr = loop(ctrl=dict(structure="closed_loop_continuous", nu_min=LO, nu_max=HI, rule="bayes",
                         nu_tilde_offset=0.1, target_position=1.0),

@@ -1,4 +1,4 @@
-"""The plant alone under force steps and ramps against closed forms (SPEC
+"""The plant alone under force steps and ramps against closed forms (docs/design.md
 section 1): Coulomb friction with a constant level, stiction, stick-slip
 transitions integrated exactly."""
 

@@ -1,4 +1,4 @@
-"""Seeded reproducibility and replay (SPEC sections 1 and 6): the same seed
+"""Seeded reproducibility and replay (docs/design.md sections 1 and 6): the same seed
 gives bit-identical runs, another seed another run; the friction realisation
 does not depend on the communication step; FMU states roll the coupled pair
 back and replay it bit-identically (in memory and serialised, into fresh

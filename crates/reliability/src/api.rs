@@ -20,8 +20,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use rtoc::fmi2::ModelInfo;
-use rtoc::fmi2::types::{
+use fmi2_export::ModelInfo;
+use fmi2_export::types::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
 };
@@ -42,8 +42,8 @@ impl Kind {
     /// The variable table the library was built from.
     pub fn info(self) -> &'static ModelInfo {
         match self {
-            Kind::Controller => &rtoc::fmus::controller::variables::INFO,
-            Kind::Plant => &rtoc::fmus::plant::variables::INFO,
+            Kind::Controller => &rtoc_fmus::controller::variables::INFO,
+            Kind::Plant => &rtoc_fmus::plant::variables::INFO,
         }
     }
 
@@ -200,7 +200,7 @@ pub struct Api {
 }
 
 // SAFETY: the table holds plain function pointers into a library that is never
-// unloaded; the FMU's functions are reentrant for distinct instances (SPEC 6).
+// unloaded; the FMU's functions are reentrant for distinct instances (docs/design.md section 6).
 unsafe impl Sync for Api {}
 unsafe impl Send for Api {}
 

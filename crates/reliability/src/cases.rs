@@ -18,7 +18,7 @@
 
 use std::collections::BTreeMap;
 
-use rtoc::fmi2::{Causality, VarType, Variable};
+use fmi2_export::{Causality, VarType, Variable};
 use serde_json::Value as Json;
 
 use crate::Status;

@@ -9,11 +9,11 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::ptr;
 use std::sync::Mutex;
 
-use rtoc::fmi2::types::{
+use fmi2_export::types::{
     fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate,
     fmi2False, fmi2String, fmi2True, fmi2Type,
 };
-use rtoc::fmi2::{Status, VarType, Variable};
+use fmi2_export::{Status, VarType, Variable};
 
 use crate::api::{Api, Kind};
 
@@ -170,7 +170,7 @@ pub struct Fmu {
     _callbacks: Box<fmi2CallbackFunctions>,
 }
 
-// SAFETY: an instance may be used from any one thread at a time (SPEC 6).
+// SAFETY: an instance may be used from any one thread at a time (docs/design.md section 6).
 unsafe impl Send for Fmu {}
 
 fn c_opt(s: &Option<String>) -> Option<CString> {
@@ -536,7 +536,7 @@ impl Val {
 impl Fmu {
     /// The machine state the FMU itself holds, read without changing it:
     /// `fmi2GetFMUstate` + `fmi2SerializeFMUstate`, then the first payload
-    /// byte (see `rtoc::fmi2::state`: a 28-byte header plus the GUID, then
+    /// byte (see `fmi2_export::state`: a 28-byte header plus the GUID, then
     /// the postcard payload whose first field is the machine state, a
     /// variant index: 0 instantiated, 1 initialisation mode, 2 step
     /// complete, 3 terminated, 4 error, 5 fatal). `None` if the FMU refuses.

@@ -26,8 +26,8 @@ pub mod oracle;
 pub mod rng;
 
 pub use api::{Api, Kind};
+pub use fmi2_export::Status;
 pub use fmu::{Fmu, Instantiation, Message, Val, status};
-pub use rtoc::fmi2::Status;
 
 /// The resident set size of this process in bytes (`/proc/self/statm`).
 pub fn rss_bytes() -> u64 {

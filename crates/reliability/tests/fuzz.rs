@@ -22,11 +22,11 @@ use std::collections::BTreeMap;
 use std::ffi::{CString, c_int};
 use std::ptr;
 
+use fmi2_export::types::{fmi2FMUstate, fmi2String};
+use fmi2_export::{Causality, VarType, Variable};
 use reliability::oracle::{Func, State, settable};
 use reliability::rng::Rng;
 use reliability::{Fmu, Instantiation, Kind, Status, env_count, status};
-use rtoc::fmi2::types::{fmi2FMUstate, fmi2String};
-use rtoc::fmi2::{Causality, VarType, Variable};
 
 /// A value of a variable as the master set it.
 #[derive(Clone, Debug, PartialEq)]

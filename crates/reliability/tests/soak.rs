@@ -7,8 +7,8 @@
 
 use std::thread;
 
+use fmi2_export::types::fmi2LastSuccessfulTime;
 use reliability::{Fmu, Kind, Status, Val, env_count, status};
-use rtoc::fmi2::types::fmi2LastSuccessfulTime;
 
 fn last_successful_time(f: &Fmu) -> f64 {
     let mut t = f64::NAN;

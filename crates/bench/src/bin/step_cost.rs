@@ -17,7 +17,7 @@
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 use std::hint::black_box;
 
-use rtoc::fmi2::ModelInfo;
+use fmi2_export::ModelInfo;
 
 type Comp = *mut c_void;
 #[repr(C)]
@@ -40,7 +40,7 @@ struct Fmu {
 fn enum_value(info: &ModelInfo, var: &str, item: &str) -> c_int {
     let v = &info.variables[info.vr(var).expect("variable") as usize];
     let ty = match &v.ty {
-        rtoc::fmi2::VarType::Enumeration { type_name, .. } => *type_name,
+        fmi2_export::VarType::Enumeration { type_name, .. } => *type_name,
         _ => panic!("{var} is not an enumeration"),
     };
     let e = info.enumeration(ty).expect("type");
@@ -140,8 +140,8 @@ fn main() {
     let started = std::time::Instant::now();
     let dir = std::env::var("RTOC_FMU_LIB_DIR").unwrap_or_else(|_| "target/release".into());
     let h = 1e-3;
-    let controller = &rtoc::fmus::controller::variables::INFO;
-    let plant = &rtoc::fmus::plant::variables::INFO;
+    let controller = &rtoc_fmus::controller::variables::INFO;
+    let plant = &rtoc_fmus::plant::variables::INFO;
     match case {
         "controller_coulomb_bang_bang" | "controller_stribeck_boundary_layer" => {
             let lib = format!("{dir}/libfmu_controller.so");

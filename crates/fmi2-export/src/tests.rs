@@ -1,0 +1,1198 @@
+//! Tests of the layer through its C ABI, on a small test model.
+
+use std::ffi::{CStr, CString, c_char, c_void};
+use std::ptr;
+use std::sync::Mutex;
+
+use serde::{Deserialize, Serialize};
+
+use super::ffi::*;
+use super::types::*;
+use super::*;
+
+// ---------------------------------------------------------------- the test model
+
+const MODE: EnumerationType = EnumerationType {
+    name: "mode",
+    description: "How y is formed",
+    items: &[
+        EnumItem {
+            name: "add",
+            description: "y = gain x + offset",
+        },
+        EnumItem {
+            name: "multiply",
+            description: "y = gain x offset",
+        },
+    ],
+};
+
+static VARIABLES: &[Variable] = &[
+    Variable::parameter_real("gain", 2.0, "", "Gain, > 0.").min(0.0),
+    Variable::parameter_real("offset", 0.5, "m", "Offset, tunable.").tunable(),
+    Variable::parameter_enumeration("mode", "mode", "add", "How y is formed."),
+    Variable::parameter_string("label", "hello", "A label echoed to `echo`."),
+    Variable::parameter_boolean("explode", false, "Panic in the next step."),
+    Variable::input_real("x", 1.0, "m", "The input."),
+    Variable::output_real("y", "m", "gain x + offset: direct feedthrough."),
+    Variable::output_real("area", "m", "Integral of y over time.").depends_on(&[]),
+    Variable::output_integer("steps", "Steps taken.").depends_on(&[]),
+    Variable::output_boolean("positive", "y > 0."),
+];
+
+static INFO: ModelInfo = ModelInfo::new(
+    "TestModel",
+    "A model to test the FMI layer",
+    VARIABLES,
+    &[MODE],
+    &[Unit {
+        name: "m",
+        kg: 0,
+        m: 1,
+        s: 0,
+    }],
+    DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 10.0,
+        step_size: 0.1,
+    },
+);
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct TestModel {
+    gain: f64,
+    area: f64,
+    steps: i32,
+}
+
+impl Model for TestModel {
+    fn info() -> &'static ModelInfo {
+        &INFO
+    }
+
+    fn initialize(v: &Values, _e: &Experiment, log: &Logger) -> Result<Self, ModelError> {
+        let gain = v.real("gain");
+        if !(gain.is_finite() && gain > 0.0) {
+            return Err(ModelError::new(format!(
+                "invalid value {gain} for `gain`: allowed 0 < gain < inf"
+            )));
+        }
+        log.event("initialised");
+        Ok(Self {
+            gain,
+            area: 0.0,
+            steps: 0,
+        })
+    }
+
+    fn calculate_outputs(
+        &mut self,
+        v: &mut Values,
+        _t: f64,
+        _log: &Logger,
+    ) -> Result<(), ModelError> {
+        let (x, offset) = (v.real("x"), v.real("offset"));
+        let y = match v.enumeration("mode") {
+            "add" => self.gain * x + offset,
+            _ => self.gain * x * offset,
+        };
+        v.set_real("y", y);
+        v.set_real("area", self.area);
+        v.set_integer("steps", self.steps);
+        v.set_boolean("positive", y > 0.0);
+        Ok(())
+    }
+
+    fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
+        if v.boolean("explode") {
+            panic!("boom");
+        }
+        // Something that is not associative, so replays must really be identical.
+        self.area += (v.real("y") * h).sin() + 1e-3 * (self.area * 7.1).cos();
+        self.steps += 1;
+        log.event(&format!("step {}", self.steps));
+        Ok(())
+    }
+}
+
+mod exported {
+    crate::export_fmi2!(super::TestModel);
+}
+
+/// A second model of the layer (the test model under another name), to check
+/// that the handles of one are refused by the other.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct OtherModel(TestModel);
+
+static OTHER_INFO: ModelInfo = ModelInfo::new(
+    "OtherModel",
+    "Another model of the FMI layer",
+    VARIABLES,
+    &[MODE],
+    &[Unit {
+        name: "m",
+        kg: 0,
+        m: 1,
+        s: 0,
+    }],
+    DefaultExperiment {
+        start_time: 0.0,
+        stop_time: 10.0,
+        step_size: 0.1,
+    },
+);
+
+impl Model for OtherModel {
+    fn info() -> &'static ModelInfo {
+        &OTHER_INFO
+    }
+
+    fn initialize(v: &Values, e: &Experiment, log: &Logger) -> Result<Self, ModelError> {
+        TestModel::initialize(v, e, log).map(Self)
+    }
+
+    fn calculate_outputs(
+        &mut self,
+        v: &mut Values,
+        t: f64,
+        log: &Logger,
+    ) -> Result<(), ModelError> {
+        self.0.calculate_outputs(v, t, log)
+    }
+
+    fn do_step(&mut self, v: &mut Values, t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
+        self.0.do_step(v, t, h, log)
+    }
+}
+
+// ---------------------------------------------------------------- the harness
+
+const GAIN: u32 = 0;
+const OFFSET: u32 = 1;
+const MODE_VR: u32 = 2;
+const LABEL: u32 = 3;
+const EXPLODE: u32 = 4;
+const X: u32 = 5;
+const Y: u32 = 6;
+const AREA: u32 = 7;
+const STEPS: u32 = 8;
+const POSITIVE: u32 = 9;
+
+type M = TestModel;
+
+#[derive(Debug, Clone, PartialEq)]
+struct Message {
+    instance: String,
+    status: Status,
+    category: String,
+    text: String,
+}
+
+type Log = Mutex<Vec<Message>>;
+
+/// The logger of the tests. Stable Rust cannot define a C-variadic function;
+/// on the System V x86-64 and the Linux AArch64 ABIs a variadic call whose
+/// arguments are all pointers is laid out like a non-variadic one, so this
+/// function receives the layer's single `"%s"` argument as `arg`.
+unsafe extern "C" fn record(
+    env: fmi2ComponentEnvironment,
+    instance: fmi2String,
+    status: Status,
+    category: fmi2String,
+    format: fmi2String,
+    arg: *const c_char,
+) {
+    let s = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+    assert_eq!(s(format), "%s", "the message must be passed as data");
+    let log = unsafe { &*(env as *const Log) };
+    log.lock().unwrap().push(Message {
+        instance: s(instance),
+        status,
+        category: s(category),
+        text: s(arg),
+    });
+}
+
+fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    type Fixed = unsafe extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        Status,
+        fmi2String,
+        fmi2String,
+        *const c_char,
+    );
+    // SAFETY: see `record`.
+    let logger = unsafe {
+        std::mem::transmute::<
+            Fixed,
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                Status,
+                fmi2String,
+                fmi2String,
+                ...
+            ),
+        >(record)
+    };
+    fmi2CallbackFunctions {
+        logger: Some(logger),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut c_void,
+    }
+}
+
+/// One instance with its log.
+struct Fmu {
+    c: fmi2Component,
+    log: Box<Log>,
+    _callbacks: Box<fmi2CallbackFunctions>,
+}
+
+impl Fmu {
+    fn new(logging_on: bool) -> Self {
+        Self::try_new(INFO.guid(), logging_on).expect("instantiated")
+    }
+
+    fn try_new(guid: &str, logging_on: bool) -> Result<Self, Vec<Message>> {
+        let log: Box<Log> = Box::default();
+        let cb = Box::new(callbacks(&log));
+        let name = c"test instance";
+        let guid = CString::new(guid).unwrap();
+        let c = unsafe {
+            instantiate::<M>(
+                name.as_ptr(),
+                fmi2CoSimulation,
+                guid.as_ptr(),
+                ptr::null(),
+                &*cb,
+                fmi2False,
+                logging_on as i32,
+            )
+        };
+        if c.is_null() {
+            return Err(log.lock().unwrap().clone());
+        }
+        Ok(Self {
+            c,
+            log,
+            _callbacks: cb,
+        })
+    }
+
+    /// Instantiated, set up and initialised with the start values.
+    fn running() -> Self {
+        let f = Self::new(true);
+        f.ok(unsafe { setup_experiment::<M>(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
+        f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+        f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
+        f
+    }
+
+    fn ok(&self, s: Status) {
+        assert_eq!(s, Status::OK, "log: {:#?}", self.messages());
+    }
+
+    fn messages(&self) -> Vec<Message> {
+        self.log.lock().unwrap().clone()
+    }
+
+    fn clear(&self) {
+        self.log.lock().unwrap().clear();
+    }
+
+    /// The last error message.
+    fn last_error(&self) -> String {
+        self.messages()
+            .iter()
+            .rev()
+            .find(|m| m.status >= Status::Error)
+            .map(|m| m.text.clone())
+            .unwrap_or_default()
+    }
+
+    fn get_real(&self, vr: u32) -> f64 {
+        let mut x = f64::NAN;
+        self.ok(unsafe { get_real::<M>(self.c, &vr, 1, &mut x) });
+        x
+    }
+
+    fn get_integer(&self, vr: u32) -> i32 {
+        let mut x = 0;
+        self.ok(unsafe { get_integer::<M>(self.c, &vr, 1, &mut x) });
+        x
+    }
+
+    fn set_real(&self, vr: u32, x: f64) -> Status {
+        unsafe { set_real::<M>(self.c, &vr, 1, &x) }
+    }
+
+    fn set_integer(&self, vr: u32, x: i32) -> Status {
+        unsafe { set_integer::<M>(self.c, &vr, 1, &x) }
+    }
+
+    fn step(&self, t: f64, h: f64) -> Status {
+        unsafe { do_step::<M>(self.c, t, h, fmi2True) }
+    }
+
+    fn state(&self) -> MachineState {
+        unsafe { machine_state::<M>(self.c) }.expect("a live instance")
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        unsafe { free_instance::<M>(self.c) };
+    }
+}
+
+// ---------------------------------------------------------------- the tests
+
+#[test]
+fn the_table_is_valid() {
+    assert_eq!(INFO.check(), Vec::<String>::new());
+}
+
+#[test]
+fn platform_and_version() {
+    let s = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_string();
+    assert_eq!(s(get_types_platform()), "default");
+    assert_eq!(s(get_version()), "2.0");
+    // The same through the exported C names.
+    assert_eq!(s(exported::fmi2GetTypesPlatform()), "default");
+    assert_eq!(s(exported::fmi2GetVersion()), "2.0");
+}
+
+#[test]
+fn exported_functions_work_end_to_end() {
+    let log: Box<Log> = Box::default();
+    let cb = callbacks(&log);
+    let guid = CString::new(INFO.guid()).unwrap();
+    unsafe {
+        let c = exported::fmi2Instantiate(
+            c"e".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            c"file:///nowhere".as_ptr(),
+            &cb,
+            0,
+            1,
+        );
+        assert!(!c.is_null());
+        assert_eq!(
+            exported::fmi2SetupExperiment(c, 0, 0.0, 0.0, 1, 1.0),
+            Status::OK
+        );
+        assert_eq!(exported::fmi2EnterInitializationMode(c), Status::OK);
+        assert_eq!(exported::fmi2ExitInitializationMode(c), Status::OK);
+        assert_eq!(exported::fmi2DoStep(c, 0.0, 0.5, 1), Status::OK);
+        let mut y = 0.0;
+        assert_eq!(exported::fmi2GetReal(c, &Y, 1, &mut y), Status::OK);
+        assert_eq!(y, 2.5);
+        assert_eq!(exported::fmi2Terminate(c), Status::OK);
+        exported::fmi2FreeInstance(c);
+        exported::fmi2FreeInstance(ptr::null_mut());
+    }
+}
+
+#[test]
+fn instantiate_checks_guid_type_and_name() {
+    let err = Fmu::try_new("{00000000-0000-0000-0000-000000000000}", true)
+        .err()
+        .unwrap();
+    assert!(
+        err[0]
+            .text
+            .contains("GUID {00000000-0000-0000-0000-000000000000} does not match"),
+        "{err:?}"
+    );
+    assert_eq!(err[0].status, Status::Error);
+    assert_eq!(err[0].category, "logStatusError");
+    assert_eq!(err[0].instance, "test instance");
+
+    let log: Box<Log> = Box::default();
+    let cb = callbacks(&log);
+    let guid = CString::new(INFO.guid()).unwrap();
+    let me = unsafe {
+        instantiate::<M>(
+            c"me".as_ptr(),
+            fmi2ModelExchange,
+            guid.as_ptr(),
+            ptr::null(),
+            &cb,
+            0,
+            1,
+        )
+    };
+    assert!(me.is_null());
+    assert!(log.lock().unwrap()[0].text.contains("Co-Simulation"));
+    let nameless = unsafe {
+        instantiate::<M>(
+            ptr::null(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            &cb,
+            0,
+            1,
+        )
+    };
+    assert!(nameless.is_null());
+    let no_guid = unsafe {
+        instantiate::<M>(
+            c"n".as_ptr(),
+            fmi2CoSimulation,
+            ptr::null(),
+            ptr::null(),
+            &cb,
+            0,
+            1,
+        )
+    };
+    assert!(no_guid.is_null());
+
+    // No callbacks at all, or a null logger: works, logs nothing.
+    let c = unsafe {
+        instantiate::<M>(
+            c"quiet".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            ptr::null(),
+            0,
+            1,
+        )
+    };
+    assert!(!c.is_null());
+    assert_eq!(unsafe { do_step::<M>(c, 0.0, 1.0, 0) }, Status::Error);
+    unsafe { free_instance::<M>(c) };
+    let silent = fmi2CallbackFunctions { logger: None, ..cb };
+    let c = unsafe {
+        instantiate::<M>(
+            c"quiet".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            &silent,
+            0,
+            1,
+        )
+    };
+    assert!(!c.is_null());
+    unsafe { free_instance::<M>(c) };
+    // Null instance pointers.
+    unsafe { free_instance::<M>(ptr::null_mut()) };
+    assert_eq!(
+        unsafe { do_step::<M>(ptr::null_mut(), 0.0, 1.0, 0) },
+        Status::Error
+    );
+}
+
+#[test]
+fn calls_out_of_order_are_errors_that_name_function_and_state() {
+    let f = Fmu::new(true);
+    assert_eq!(f.step(0.0, 0.1), Status::Error);
+    assert!(
+        f.last_error()
+            .contains("fmi2DoStep: not allowed in state Instantiated"),
+        "{}",
+        f.last_error()
+    );
+    assert_eq!(f.state(), MachineState::Error);
+    // In the Error state: values can be read, nothing can be stepped, reset recovers.
+    let mut g = 0.0;
+    assert_eq!(unsafe { get_real::<M>(f.c, &GAIN, 1, &mut g) }, Status::OK);
+    assert_eq!(g, 2.0);
+    assert_eq!(
+        unsafe { enter_initialization_mode::<M>(f.c) },
+        Status::Error
+    );
+    assert!(
+        f.last_error()
+            .contains("fmi2EnterInitializationMode: not allowed in state Error")
+    );
+    f.ok(unsafe { reset::<M>(f.c) });
+    assert_eq!(f.state(), MachineState::Instantiated);
+
+    let f = Fmu::new(true);
+    assert_eq!(unsafe { exit_initialization_mode::<M>(f.c) }, Status::Error);
+    let f = Fmu::running();
+    assert_eq!(
+        unsafe { setup_experiment::<M>(f.c, 0, 0.0, 0.0, 0, 0.0) },
+        Status::Error
+    );
+    assert!(
+        f.last_error()
+            .contains("fmi2SetupExperiment: not allowed in state StepComplete")
+    );
+    let f = Fmu::running();
+    f.ok(unsafe { terminate::<M>(f.c) });
+    assert_eq!(f.state(), MachineState::Terminated);
+    assert_eq!(f.step(0.0, 0.1), Status::Error);
+    assert!(f.last_error().contains("state Terminated"));
+}
+
+#[test]
+fn the_standard_sequence_runs_and_time_comes_from_the_master() {
+    let f = Fmu::new(true);
+    f.ok(unsafe { setup_experiment::<M>(f.c, fmi2True, 1e-6, 1.0, fmi2True, 2.0) });
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    assert_eq!(f.state(), MachineState::InitializationMode);
+    f.ok(f.set_real(X, 3.0));
+    // Outputs in initialisation mode are computed on demand.
+    assert_eq!(f.get_real(Y), 6.5);
+    f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
+    assert_eq!(f.state(), MachineState::StepComplete);
+    // Variable step sizes; time = currentCommunicationPoint + h, never a sum.
+    let mut t = 1.0;
+    for h in [0.1, 0.25, 0.05, 0.6] {
+        f.ok(f.step(t, h));
+        t += h;
+    }
+    assert_eq!(f.get_integer(STEPS), 4);
+    let mut last = 0.0;
+    f.ok(unsafe { get_real_status::<M>(f.c, fmi2LastSuccessfulTime, &mut last) });
+    assert_eq!(last, 1.0 + 0.1 + 0.25 + 0.05 + 0.6);
+    // A step past stopTime is an error.
+    assert_eq!(f.step(2.0, 0.5), Status::Error);
+    assert!(f.last_error().contains("stopTime"), "{}", f.last_error());
+}
+
+#[test]
+fn a_mismatched_communication_point_warns_and_is_used() {
+    let f = Fmu::running();
+    assert_eq!(f.step(0.5, 0.25), Status::Warning);
+    let warning = f
+        .messages()
+        .into_iter()
+        .find(|m| m.status == Status::Warning)
+        .unwrap();
+    assert!(
+        warning.text.contains("currentCommunicationPoint = 0.5"),
+        "{}",
+        warning.text
+    );
+    let mut t = 0.0;
+    f.ok(unsafe { get_real_status::<M>(f.c, fmi2LastSuccessfulTime, &mut t) });
+    assert_eq!(t, 0.75);
+}
+
+#[test]
+fn bad_step_sizes_name_the_argument() {
+    for (t, h) in [
+        (0.0, 0.0),
+        (0.0, -1.0),
+        (0.0, f64::NAN),
+        (0.0, f64::INFINITY),
+        (f64::NAN, 0.1),
+    ] {
+        let f = Fmu::running();
+        assert_eq!(f.step(t, h), Status::Error);
+        let e = f.last_error();
+        assert!(
+            e.contains("communicationStepSize") || e.contains("currentCommunicationPoint"),
+            "{e}"
+        );
+        assert_eq!(f.state(), MachineState::Error);
+    }
+}
+
+#[test]
+fn outputs_follow_inputs_before_the_step() {
+    let f = Fmu::running();
+    assert_eq!(f.get_real(Y), 2.5);
+    f.ok(f.set_real(X, -1.0));
+    assert_eq!(f.get_real(Y), -1.5, "direct feedthrough: no step needed");
+    let mut positive = 1;
+    f.ok(unsafe { get_boolean::<M>(f.c, &POSITIVE, 1, &mut positive) });
+    assert_eq!(positive, fmi2False);
+    // Tunable parameters may change between steps.
+    f.ok(f.set_real(OFFSET, 10.0));
+    assert_eq!(f.get_real(Y), 8.0);
+}
+
+#[test]
+fn null_pointers_with_a_count_are_errors() {
+    let f = Fmu::running();
+    let mut x = 0.0;
+    assert_eq!(
+        unsafe { get_real::<M>(f.c, ptr::null(), 1, &mut x) },
+        Status::Error
+    );
+    assert!(
+        f.last_error()
+            .contains("fmi2GetReal: vr is NULL but its length is 1"),
+        "{}",
+        f.last_error()
+    );
+    let f = Fmu::running();
+    assert_eq!(
+        unsafe { get_real::<M>(f.c, &Y, 1, ptr::null_mut()) },
+        Status::Error
+    );
+    assert!(f.last_error().contains("value is NULL"));
+    let f = Fmu::running();
+    assert_eq!(
+        unsafe { set_string::<M>(f.c, &LABEL, 1, [ptr::null()].as_ptr()) },
+        Status::Error
+    );
+    assert!(f.last_error().contains("NULL"));
+    // A zero count needs no arrays.
+    let f = Fmu::running();
+    f.ok(unsafe { get_real::<M>(f.c, ptr::null(), 0, ptr::null_mut()) });
+    f.ok(unsafe { set_integer::<M>(f.c, ptr::null(), 0, ptr::null()) });
+    let mut s = ptr::null_mut();
+    assert_eq!(
+        unsafe { get_fmu_state::<M>(f.c, ptr::null_mut()) },
+        Status::Error
+    );
+    let f = Fmu::running();
+    assert_eq!(unsafe { set_fmu_state::<M>(f.c, s) }, Status::Error);
+    let f = Fmu::running();
+    f.ok(unsafe { free_fmu_state::<M>(f.c, &mut s) });
+}
+
+#[test]
+fn unknown_references_and_wrong_types_are_named() {
+    let f = Fmu::running();
+    let mut x = 0.0;
+    assert_eq!(unsafe { get_real::<M>(f.c, &99, 1, &mut x) }, Status::Error);
+    assert!(
+        f.last_error()
+            .contains("fmi2GetReal: unknown value reference 99"),
+        "{}",
+        f.last_error()
+    );
+    let f = Fmu::running();
+    assert_eq!(
+        unsafe { get_real::<M>(f.c, &STEPS, 1, &mut x) },
+        Status::Error
+    );
+    assert!(
+        f.last_error()
+            .contains("`steps` (value reference 8) is Integer, not Real"),
+        "{}",
+        f.last_error()
+    );
+    let f = Fmu::running();
+    assert_eq!(f.set_integer(GAIN, 1), Status::Error);
+    assert!(f.last_error().contains("`gain`"));
+}
+
+#[test]
+fn what_may_be_set_depends_on_causality_variability_and_state() {
+    // Outputs: never.
+    let f = Fmu::new(true);
+    assert_eq!(f.set_real(Y, 1.0), Status::Error);
+    assert!(f.last_error().contains("variable `y` (causality output, variability continuous) cannot be set in state Instantiated"));
+    // Fixed parameters: before the end of initialisation only.
+    let f = Fmu::new(true);
+    f.ok(f.set_real(GAIN, 3.0));
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    f.ok(f.set_real(GAIN, 4.0));
+    f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
+    assert_eq!(f.get_real(Y), 4.5);
+    assert_eq!(f.set_real(GAIN, 5.0), Status::Error);
+    assert!(f.last_error().contains("variable `gain` (causality parameter, variability fixed) cannot be set in state StepComplete"));
+    // Inputs and tunable parameters: any time after instantiation.
+    let f = Fmu::running();
+    f.ok(f.set_real(X, 2.0));
+    f.ok(f.set_real(OFFSET, 1.0));
+    f.ok(f.step(0.0, 0.1));
+    f.ok(f.set_real(X, 3.0));
+    assert_eq!(f.get_real(Y), 7.0);
+}
+
+#[test]
+fn a_parameter_set_after_an_early_read_rebuilds_the_model() {
+    let f = Fmu::new(true);
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    assert_eq!(f.get_real(Y), 2.5);
+    f.ok(f.set_real(GAIN, 10.0));
+    assert_eq!(f.get_real(Y), 10.5);
+}
+
+#[test]
+fn non_finite_and_out_of_range_reals_are_rejected_by_name() {
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let f = Fmu::running();
+        assert_eq!(f.set_real(X, bad), Status::Error);
+        assert!(f.last_error().contains("`x` = "), "{}", f.last_error());
+        assert!(f.last_error().contains("must be a finite number"));
+    }
+    // Regression: a non-finite value of a variable with a declared range
+    // names that range too, not only what is wrong.
+    let f = Fmu::new(true);
+    assert_eq!(f.set_real(GAIN, f64::NAN), Status::Error);
+    assert!(
+        f.last_error()
+            .contains("`gain` = NaN: must be a finite number in the allowed range [0, inf]"),
+        "{}",
+        f.last_error()
+    );
+    let f = Fmu::new(true);
+    assert_eq!(f.set_real(GAIN, -1.0), Status::Error);
+    assert!(
+        f.last_error()
+            .contains("`gain` = -1: outside the allowed range [0, inf]"),
+        "{}",
+        f.last_error()
+    );
+    // Atomic: nothing was set.
+    let vrs = [X, OFFSET];
+    let f = Fmu::running();
+    assert_eq!(
+        unsafe { set_real::<M>(f.c, vrs.as_ptr(), 2, [5.0, f64::NAN].as_ptr()) },
+        Status::Error
+    );
+    let mut x = 0.0;
+    f.ok(unsafe { get_real::<M>(f.c, &X, 1, &mut x) });
+    assert_eq!(x, 1.0);
+}
+
+#[test]
+fn model_validation_errors_are_logged_verbatim() {
+    let f = Fmu::new(true);
+    f.ok(f.set_real(GAIN, 0.0));
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    assert_eq!(unsafe { exit_initialization_mode::<M>(f.c) }, Status::Error);
+    let texts: Vec<String> = f.messages().into_iter().map(|m| m.text).collect();
+    assert!(
+        texts.contains(&"invalid value 0 for `gain`: allowed 0 < gain < inf".to_string()),
+        "{texts:?}"
+    );
+    assert_eq!(f.state(), MachineState::Error);
+}
+
+#[test]
+fn enumerations_are_integers_restricted_to_their_items() {
+    let f = Fmu::new(true);
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    assert_eq!(f.get_integer(MODE_VR), 1);
+    f.ok(f.set_integer(MODE_VR, 2));
+    f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
+    assert_eq!(f.get_integer(MODE_VR), 2);
+    assert_eq!(f.get_real(Y), 1.0);
+    let f = Fmu::new(true);
+    assert_eq!(f.set_integer(MODE_VR, 3), Status::Error);
+    assert!(
+        f.last_error()
+            .contains("`mode` = 3 is not an item of `mode`: allowed 1 = add, 2 = multiply"),
+        "{}",
+        f.last_error()
+    );
+}
+
+#[test]
+fn strings_are_copied_and_stay_valid_until_the_next_call() {
+    let f = Fmu::new(true);
+    let text = CString::new("a label, then changed").unwrap();
+    f.ok(unsafe { set_string::<M>(f.c, &LABEL, 1, [text.as_ptr()].as_ptr()) });
+    drop(text);
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    let mut out = [ptr::null(); 2];
+    f.ok(unsafe { get_string::<M>(f.c, [LABEL, LABEL].as_ptr(), 2, out.as_mut_ptr()) });
+    let read = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_string();
+    assert_eq!(read(out[0]), "a label, then changed");
+    assert_eq!(read(out[1]), "a label, then changed");
+    f.ok(f.set_real(X, 2.0));
+    assert_eq!(
+        read(out[0]),
+        "a label, then changed",
+        "valid until the next fmi2GetString"
+    );
+}
+
+#[test]
+fn fmu_states_round_trip_bit_identically() {
+    let f = Fmu::running();
+    f.ok(f.set_real(X, 0.7));
+    for n in 0..5 {
+        f.ok(f.step(f64::from(n) * 0.1, 0.1));
+    }
+    let mut saved = ptr::null_mut();
+    f.ok(unsafe { get_fmu_state::<M>(f.c, &mut saved) });
+    let run = |f: &Fmu| -> Vec<u64> {
+        let mut out = Vec::new();
+        let mut t = 0.0;
+        f.ok(unsafe { get_real_status::<M>(f.c, fmi2LastSuccessfulTime, &mut t) });
+        for n in 0..7 {
+            f.ok(f.set_real(X, 0.3 * f64::from(n)));
+            f.ok(f.step(t, 0.05));
+            t += 0.05;
+            out.push(f.get_real(AREA).to_bits());
+        }
+        out
+    };
+    let first = run(&f);
+    f.ok(unsafe { set_fmu_state::<M>(f.c, saved) });
+    assert_eq!(f.get_integer(STEPS), 5);
+    assert_eq!(run(&f), first, "replay after fmi2SetFMUstate");
+
+    // Serialize, deserialize into a fresh instance: the same again.
+    let mut size = 0;
+    f.ok(unsafe { serialized_fmu_state_size::<M>(f.c, saved, &mut size) });
+    let mut bytes = vec![0 as c_char; size];
+    assert_eq!(
+        unsafe { serialize_fmu_state::<M>(f.c, saved, bytes.as_mut_ptr(), size - 1) },
+        Status::Error
+    );
+    let f = Fmu::running();
+    let other = Fmu::running();
+    let mut saved = ptr::null_mut();
+    f.ok(unsafe { get_fmu_state::<M>(f.c, &mut saved) });
+    f.ok(unsafe { serialize_fmu_state::<M>(f.c, saved, bytes.as_mut_ptr(), size) });
+    let mut restored = ptr::null_mut();
+    other.ok(unsafe { deserialize_fmu_state::<M>(other.c, bytes.as_ptr(), size, &mut restored) });
+    other.ok(unsafe { set_fmu_state::<M>(other.c, restored) });
+    assert_eq!(run(&other), run(&f));
+    // Deserializing into an existing state overwrites it.
+    other.ok(unsafe { deserialize_fmu_state::<M>(other.c, bytes.as_ptr(), size, &mut restored) });
+    // In-place fmi2GetFMUstate into an existing state.
+    other.ok(unsafe { get_fmu_state::<M>(other.c, &mut restored) });
+    other.ok(unsafe { free_fmu_state::<M>(other.c, &mut restored) });
+    assert!(restored.is_null());
+    f.ok(unsafe { free_fmu_state::<M>(f.c, &mut saved) });
+}
+
+#[test]
+fn serialized_states_keep_everything() {
+    // Through the safe API, which the C functions wrap.
+    let mut inst = Instance::<M>::new(INFO.guid(), Logger::silent()).unwrap();
+    assert_eq!(inst.enter_initialization_mode(), Status::OK);
+    assert_eq!(inst.exit_initialization_mode(), Status::OK);
+    assert_eq!(inst.set_real(&[X], &[0.9]), Status::OK);
+    assert_eq!(inst.do_step(0.0, 0.5), Status::OK);
+    let state = inst.get_fmu_state().unwrap();
+    let bytes = state.to_bytes();
+    let back = FmuState::<M>::from_bytes(&bytes).unwrap();
+    assert_eq!(back.to_bytes(), bytes);
+    assert_eq!(back.machine_state(), MachineState::StepComplete);
+    assert_eq!(back.time(), 0.5);
+    let mut other = Instance::<M>::new(INFO.guid(), Logger::silent()).unwrap();
+    assert_eq!(other.set_fmu_state(&back), Status::OK);
+    assert_eq!(other.values(), inst.values());
+    assert_eq!(other.model(), inst.model());
+    assert_eq!(other.time(), 0.5);
+}
+
+#[test]
+fn foreign_or_corrupt_serialized_states_are_rejected() {
+    let f = Fmu::running();
+    let mut s = ptr::null_mut();
+    f.ok(unsafe { get_fmu_state::<M>(f.c, &mut s) });
+    let mut size = 0;
+    f.ok(unsafe { serialized_fmu_state_size::<M>(f.c, s, &mut size) });
+    let mut bytes = vec![0 as c_char; size];
+    f.ok(unsafe { serialize_fmu_state::<M>(f.c, s, bytes.as_mut_ptr(), size) });
+    f.ok(unsafe { free_fmu_state::<M>(f.c, &mut s) });
+    let cases: Vec<(Vec<c_char>, &str)> = vec![
+        (bytes[..size - 3].to_vec(), "payload bytes"),
+        (
+            b"definitely not a state"
+                .iter()
+                .map(|&b| b as c_char)
+                .collect(),
+            "magic",
+        ),
+        (
+            {
+                let mut b = bytes.clone();
+                let last = b.len() - 1;
+                b[last] ^= 0x10;
+                b
+            },
+            "checksum",
+        ),
+        (
+            {
+                let mut b = bytes.clone();
+                b[14] ^= 0x01; // inside the GUID
+                b
+            },
+            "GUID",
+        ),
+    ];
+    for (bad, expected) in cases {
+        let g = Fmu::running();
+        let mut out = ptr::null_mut();
+        assert_eq!(
+            unsafe { deserialize_fmu_state::<M>(g.c, bad.as_ptr(), bad.len(), &mut out) },
+            Status::Error
+        );
+        assert!(out.is_null());
+        assert!(
+            g.last_error().contains(expected),
+            "{expected}: {}",
+            g.last_error()
+        );
+    }
+}
+
+#[test]
+fn reset_restores_the_start_values() {
+    let f = Fmu::running();
+    f.ok(f.set_real(X, 5.0));
+    f.ok(f.step(0.0, 0.1));
+    f.ok(unsafe { reset::<M>(f.c) });
+    assert_eq!(f.state(), MachineState::Instantiated);
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    assert_eq!(f.get_real(X), 1.0);
+    assert_eq!(f.get_integer(STEPS), 0);
+    assert_eq!(f.get_real(AREA), 0.0);
+}
+
+#[test]
+fn logging_honours_the_categories() {
+    // Off at instantiation: no events, but an error still comes with its
+    // reason.
+    let f = Fmu::new(false);
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
+    assert!(f.messages().is_empty(), "{:#?}", f.messages());
+    assert_eq!(f.set_real(Y, 0.0), Status::Error);
+    let messages = f.messages();
+    assert_eq!(messages.len(), 1, "{messages:#?}");
+    assert_eq!(messages[0].category, "logStatusError");
+    assert_eq!(messages[0].status, Status::Error);
+    // Events on as well: the events, and the warning of a step from another
+    // time.
+    let f = Fmu::new(false);
+    f.ok(unsafe { set_debug_logging::<M>(f.c, fmi2True, 1, [c"logEvents".as_ptr()].as_ptr()) });
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
+    f.ok(f.step(0.0, 0.1));
+    assert_eq!(f.step(5.0, 0.1), Status::Warning);
+    let categories: Vec<String> = f.messages().into_iter().map(|m| m.category).collect();
+    assert_eq!(
+        categories,
+        ["logEvents", "logEvents", "logStatusWarning", "logEvents"],
+        "{:#?}",
+        f.messages()
+    );
+    assert_eq!(f.set_real(Y, 0.0), Status::Error);
+    assert_eq!(f.messages().last().unwrap().category, "logStatusError");
+    // All on, then all off again.
+    let f = Fmu::new(false);
+    f.ok(unsafe { set_debug_logging::<M>(f.c, fmi2True, 0, ptr::null()) });
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
+    assert_eq!(f.messages().len(), 1);
+    f.ok(unsafe { set_debug_logging::<M>(f.c, fmi2False, 0, ptr::null()) });
+    f.ok(f.step(0.0, 0.1));
+    assert_eq!(f.messages().len(), 1);
+    // Only warnings: logStatusWarning.
+    let f = Fmu::running();
+    f.ok(unsafe { set_debug_logging::<M>(f.c, fmi2False, 0, ptr::null()) });
+    f.ok(unsafe {
+        set_debug_logging::<M>(f.c, fmi2True, 1, [c"logStatusWarning".as_ptr()].as_ptr())
+    });
+    f.clear();
+    assert_eq!(f.step(1.0, 0.1), Status::Warning);
+    assert_eq!(f.messages().len(), 1);
+    assert_eq!(f.messages()[0].category, "logStatusWarning");
+    // Unknown categories: a warning naming them.
+    let f = Fmu::running();
+    assert_eq!(
+        unsafe { set_debug_logging::<M>(f.c, fmi2True, 1, [c"logNonsense".as_ptr()].as_ptr()) },
+        Status::Warning
+    );
+    assert!(f.messages().last().unwrap().text.contains("logNonsense"));
+    assert_eq!(f.state(), MachineState::StepComplete);
+}
+
+#[test]
+fn a_panicking_model_gives_fatal_not_an_abort() {
+    let f = Fmu::new(true);
+    let on = fmi2True;
+    f.ok(unsafe { set_boolean::<M>(f.c, &EXPLODE, 1, &on) });
+    f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
+    assert_eq!(f.step(0.0, 0.1), Status::Fatal);
+    let last = f.messages().pop().unwrap();
+    assert_eq!(last.status, Status::Fatal);
+    assert_eq!(last.category, "logStatusFatal");
+    assert!(
+        last.text.contains("fmi2DoStep: panic in the FMU") && last.text.contains("boom"),
+        "{}",
+        last.text
+    );
+    assert_eq!(f.state(), MachineState::Fatal);
+    assert_eq!(f.step(0.1, 0.1), Status::Error);
+    assert_eq!(unsafe { reset::<M>(f.c) }, Status::Error);
+    assert_eq!(f.state(), MachineState::Fatal);
+}
+
+#[test]
+fn unsupported_features_are_errors_with_a_reason() {
+    let f = Fmu::running();
+    let mut dv = 0.0;
+    assert_eq!(
+        unsafe { get_directional_derivative::<M>(f.c, &Y, 1, &X, 1, &1.0, &mut dv) },
+        Status::Error
+    );
+    assert!(f.last_error().contains("providesDirectionalDerivative"));
+    let f = Fmu::running();
+    assert_eq!(
+        unsafe { set_real_input_derivatives::<M>(f.c, &X, 1, &1, &1.0) },
+        Status::Error
+    );
+    assert!(f.last_error().contains("canInterpolateInputs"));
+    let f = Fmu::running();
+    assert_eq!(
+        unsafe { get_real_output_derivatives::<M>(f.c, &Y, 1, &1, &mut dv) },
+        Status::Error
+    );
+    assert!(f.last_error().contains("maxOutputDerivativeOrder"));
+    let f = Fmu::running();
+    assert_eq!(unsafe { cancel_step::<M>(f.c) }, Status::Error);
+    assert!(f.last_error().contains("canRunAsynchronuously"));
+}
+
+#[test]
+fn status_queries() {
+    let f = Fmu::running();
+    let mut status = Status::Pending;
+    assert_eq!(
+        unsafe { get_status::<M>(f.c, fmi2DoStepStatus, &mut status) },
+        Status::Discard
+    );
+    let mut terminated = 1;
+    f.ok(unsafe { get_boolean_status::<M>(f.c, fmi2Terminated, &mut terminated) });
+    assert_eq!(terminated, fmi2False);
+    let mut i = 0;
+    assert_eq!(
+        unsafe { get_integer_status::<M>(f.c, fmi2DoStepStatus, &mut i) },
+        Status::Discard
+    );
+    let mut s = ptr::null();
+    assert_eq!(
+        unsafe { get_string_status::<M>(f.c, fmi2PendingStatus, &mut s) },
+        Status::Discard
+    );
+    assert_eq!(f.state(), MachineState::StepComplete);
+}
+
+#[test]
+fn many_instances_on_many_threads_agree_bit_for_bit() {
+    fn trajectory() -> Vec<u64> {
+        let f = Fmu::running();
+        let mut out = Vec::new();
+        for n in 0..200 {
+            f.ok(f.set_real(X, (f64::from(n) * 0.37).sin()));
+            f.ok(f.step(f64::from(n) * 0.01, 0.01));
+            out.push(f.get_real(AREA).to_bits());
+        }
+        out
+    }
+    let alone = trajectory();
+    let threads: Vec<_> = (0..8).map(|_| std::thread::spawn(trajectory)).collect();
+    for t in threads {
+        assert_eq!(t.join().unwrap(), alone);
+    }
+}
+
+#[test]
+fn the_model_description_is_well_formed() {
+    let xml = model_description(&INFO);
+    let mut reader = quick_xml::Reader::from_str(&xml);
+    let mut names = Vec::new();
+    loop {
+        match reader.read_event().expect("well-formed XML") {
+            quick_xml::events::Event::Eof => break,
+            quick_xml::events::Event::Start(e) | quick_xml::events::Event::Empty(e)
+                if e.name().0 == "ScalarVariable" =>
+            {
+                let name = e.try_get_attribute("name").unwrap().unwrap();
+                names.push(
+                    name.normalized_value(quick_xml::XmlVersion::Implicit1_0)
+                        .unwrap()
+                        .into_owned(),
+                );
+            }
+            _ => {}
+        }
+    }
+    assert_eq!(names, VARIABLES.iter().map(|v| v.name).collect::<Vec<_>>());
+    assert!(
+        xml.contains("<Unknown index=\"7\" dependencies=\"6\" dependenciesKind=\"dependent\"/>"),
+        "{xml}"
+    );
+    assert!(xml.contains("<Unknown index=\"8\" dependencies=\"\" dependenciesKind=\"\"/>"));
+    assert!(xml.contains(&format!("guid=\"{}\"", INFO.guid())));
+}
+
+#[test]
+fn the_guid_is_a_stable_uuid_of_the_interface() {
+    let g = INFO.guid();
+    assert_eq!(g.len(), 38);
+    assert!(g.starts_with('{') && g.ends_with('}'));
+    assert_eq!(&g[15..16], "8", "version 8");
+    assert_eq!(super::xml::derive_guid(&INFO), g);
+    static OTHER: ModelInfo = ModelInfo::new(
+        "TestModel",
+        "A model to test the FMI layer",
+        VARIABLES.split_at(9).0,
+        &[MODE],
+        &[Unit {
+            name: "m",
+            kg: 0,
+            m: 1,
+            s: 0,
+        }],
+        DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 10.0,
+            step_size: 0.1,
+        },
+    );
+    assert_ne!(OTHER.guid(), g);
+}
+
+#[test]
+fn a_handle_or_state_of_another_model_is_refused_not_misread() {
+    // Regression: the handles had Rust's default layout (the tag at a
+    // model-dependent offset) and one tag for every model, so a pointer of
+    // another FMU built from this layer was read, and freed, as one's own.
+    type P = OtherModel;
+    let f = Fmu::running();
+    assert_eq!(unsafe { do_step::<P>(f.c, 0.0, 0.1, 0) }, Status::Error);
+    assert_eq!(unsafe { reset::<P>(f.c) }, Status::Error);
+    unsafe { free_instance::<P>(f.c) }; // refused: must not free it
+    f.ok(f.step(0.0, 0.1));
+    let guid = CString::new(P::info().guid()).unwrap();
+    let p = unsafe {
+        instantiate::<P>(
+            c"other".as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            ptr::null(),
+            ptr::null(),
+            0,
+            0,
+        )
+    };
+    assert!(!p.is_null());
+    let mut s: fmi2FMUstate = ptr::null_mut();
+    f.ok(unsafe { get_fmu_state::<M>(f.c, &mut s) });
+    assert_eq!(unsafe { set_fmu_state::<P>(p, s) }, Status::Error);
+    assert_eq!(unsafe { free_fmu_state::<P>(p, &mut s) }, Status::Error);
+    assert!(!s.is_null(), "the foreign state was not freed");
+    f.ok(unsafe { free_fmu_state::<M>(f.c, &mut s) });
+    unsafe { free_instance::<P>(p) };
+}
+
+#[test]
+fn enumeration_values_at_the_ends_of_i32_are_refused_not_overflowed() {
+    // Regression: `item(i32::MIN)` computed `i32::MIN - 1`.
+    assert!(MODE.item(i32::MIN).is_none());
+    assert!(MODE.item(i32::MAX).is_none());
+    assert!(MODE.item(0).is_none());
+    assert_eq!(MODE.item(1).unwrap().name, "add");
+    let f = Fmu::running();
+    assert_eq!(f.set_integer(MODE_VR, i32::MIN), Status::Error);
+    assert_eq!(f.state(), MachineState::Error);
+}

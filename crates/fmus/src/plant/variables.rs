@@ -1,0 +1,90 @@
+//! The variable table of `RandomFrictionPlant` (docs/design.md section 6): the single
+//! source of truth of its interface. The value reference of a variable is its
+//! position here; append new variables at the end.
+
+use crate::{DEFAULT_EXPERIMENT, UNITS, shared, types};
+use fmi2_export::{ModelInfo, Variable};
+
+/// The variables, value reference = position.
+pub static VARIABLES: &[Variable] = &[
+    // Input.
+    Variable::input_real(
+        "force",
+        0.0,
+        "N",
+        "Actuator force F on the body (N), held over the communication step; connect the controller's force. u = force/force_max.",
+    ),
+    // Outputs: the state has no direct feedthrough from the force; the acceleration has.
+    Variable::output_real("position", "m", "Position x1 of the body (m).").depends_on(&[]),
+    Variable::output_real("velocity", "m/s", "Velocity x2 of the body (m/s).").depends_on(&[]),
+    Variable::output_real(
+        "acceleration",
+        "m/s2",
+        "Acceleration x2' (m/s2) under the current force: a_max (u - V f(x2)) while sliding, 0 while stuck.",
+    )
+    .depends_on(&["force"]),
+    Variable::output_real(
+        "friction_force",
+        "N",
+        "Friction force on the body (N), opposing the motion: -force_max V f(velocity) while sliding; while stuck, the static reaction that balances the force.",
+    )
+    .depends_on(&["force"]),
+    Variable::output_real("nu", "", "The current friction level V(t), in [nu_min, nu_max].").depends_on(&[]),
+    Variable::output_boolean(
+        "stuck",
+        "True while the body is at rest and held by stiction (|u| <= stiction max(V, 0)).",
+    )
+    .depends_on(&["force"]),
+    // Parameters.
+    shared::MASS,
+    shared::FORCE_MAX,
+    Variable::parameter_real("position_start", 0.0, "m", "Initial position x1(0) (m)."),
+    Variable::parameter_real("velocity_start", 0.0, "m/s", "Initial velocity x2(0) (m/s)."),
+    shared::FRICTION_MODEL,
+    shared::COULOMB_RATIO,
+    shared::STRIBECK_VELOCITY,
+    shared::STRIBECK_EXPONENT,
+    shared::VISCOUS_K,
+    shared::STICTION,
+    shared::NU_MIN,
+    shared::NU_MAX,
+    shared::DENSITY,
+    shared::DENSITY_MEAN,
+    shared::DENSITY_STD,
+    shared::BETA_A,
+    shared::BETA_B,
+    shared::TRIANGULAR_MODE,
+    shared::DENSITY_SAMPLES,
+    shared::PROCESS,
+    shared::TAU,
+    shared::ELL,
+    Variable::parameter_integer(
+        "seed",
+        1,
+        "Seed of the friction-level process: the same seed gives the same realisation whatever the communication step.",
+    ),
+    Variable::parameter_real(
+        "actuator_time_constant",
+        0.0,
+        "s",
+        "Time constant T_a (s), >= 0, of a first-order lag T_a F' = force - F between the force input and the body; 0 = no lag.",
+    )
+    .min(0.0),
+    Variable::parameter_real(
+        "tolerance",
+        1e-9,
+        "",
+        "Relative tolerance of the integrator and its event location, > 0; 0 = the tolerance of fmi2SetupExperiment when the master defines one, else 1e-9.",
+    )
+    .min(0.0),
+];
+
+/// The model description of `RandomFrictionPlant`.
+pub static INFO: ModelInfo = ModelInfo::new(
+    "RandomFrictionPlant",
+    "A mass on a guideway with random friction: x1' = x2, x2' in a_max (u - V(t) F(x2)), with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions.",
+    VARIABLES,
+    &[types::FRICTION_MODEL, types::DENSITY, types::PROCESS],
+    UNITS,
+    DEFAULT_EXPERIMENT,
+);

@@ -1,0 +1,962 @@
+//! The sampled-data closed-loop controller (docs/design.md sections 4, 5 and 7).
+//!
+//! A co-simulation controller sees the state only at communication points
+//! and its output is held over the step. This wraps a continuous-time
+//! [`Law`] so that it is exact at the step it runs at:
+//!
+//! * `actuator = on_off`: the law sampled as it is, values −1, 0, +1 only —
+//!   the paper's ±1 actuator of Examples 10-11, with its chattering on
+//!   sliding trajectories (Fig. 5).
+//! * `actuator = proportional` (any `u` in `[−1, 1]`): the controller
+//!   predicts the step with its own model ([`Model`]: `ν̂`, the assumed
+//!   shape, `a_max`).
+//!   - Bang-bang: when the law would switch inside the step, the output is
+//!     the duty cycle that makes the model end the step exactly on the
+//!     switching surface it was heading for (the switching curve, or the
+//!     velocity limit `|x2| = b`), so the switch lands where it should and
+//!     the following steps run along the curve with the held `σ`. A
+//!     sliding estimate `ν̂ < ν` thereby shows as a fractional control
+//!     instead of chattering.
+//!   - Banded laws: the step average of the continuous law along the
+//!     model's trajectory (midpoint rule, with the midpoint state to the
+//!     rule's own order: see [`Model::midpoint`]).
+//!   - Arrival: in the step where the model can bring the velocity to the
+//!     target velocity and the position within `position_tolerance` of the
+//!     target, it outputs the control that does exactly that.
+//!   - Terminal mode: once inside the tolerances the target is `reached`
+//!     (latched until the target changes); a rest target is held by
+//!     nulling the remaining velocity in one step, then `u = 0`, which
+//!     stiction holds — with no friction at all too; a moving target is
+//!     followed with the friction-compensating cruise control `ν̂·f(w_f)`
+//!     plus a one-step velocity correction.
+//!
+//! Evaluation is pure ([`ClosedLoop::evaluate`]: the FMU calls it whenever
+//! outputs are read, so a master that sets inputs and reads outputs gets no
+//! extra delay); the memory (latch, switch counter) changes only in
+//! [`ClosedLoop::commit`], once per communication step.
+
+use serde::{Deserialize, Serialize};
+
+use super::geometry::Part;
+use super::law::{Law, LawParams, LawValue, Structure};
+use super::model::Model;
+use super::region::Region;
+use crate::error::{ParamError, ParamResult, positive};
+use crate::numerics::root::brent_with;
+
+/// What the actuator can produce.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Actuator {
+    /// Any `u ∈ [−1, 1]`.
+    Proportional,
+    /// Only −1, 0, +1.
+    OnOff,
+}
+
+/// Validated settings of the sampled controller.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ControllerParams {
+    /// The law and its model data.
+    pub law: LawParams,
+    /// The actuator.
+    pub actuator: Actuator,
+    /// `position_tolerance` (m), `> 0`.
+    pub position_tolerance: f64,
+    /// `velocity_tolerance` (m/s), `> 0`.
+    pub velocity_tolerance: f64,
+}
+
+/// The measured state and the target at one communication point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Inputs {
+    /// `position` (m).
+    pub position: f64,
+    /// `velocity` (m/s).
+    pub velocity: f64,
+    /// `target_position` `p_f` (m).
+    pub target_position: f64,
+    /// `target_velocity` `w_f` (m/s).
+    pub target_velocity: f64,
+}
+
+/// What the controller does in a step (for logging and tests).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Mode {
+    /// The law, held for the step.
+    Law,
+    /// A switch inside the step, honoured by the duty cycle.
+    Switch,
+    /// The step reaches the target.
+    Arrive,
+    /// Holding a reached rest target.
+    Hold,
+    /// Cruising after a reached moving target.
+    Cruise,
+}
+
+/// The controller's answer at one communication point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Decision {
+    /// The control `u ∈ [−1, 1]`.
+    pub u: f64,
+    /// The region of the state (`Target` once reached).
+    pub region: Region,
+    /// `true` once the target has been reached (latched).
+    pub reached: bool,
+    /// The number of sign changes of `u` including this one.
+    pub switch_count: u64,
+    /// What the step does.
+    pub mode: Mode,
+}
+
+/// The sign of `u` for the sign-change count: values below `1e-12` (the
+/// rounding residue of nulling a velocity, for instance) count as zero.
+fn sign_of(u: f64) -> f64 {
+    if u > 1e-12 {
+        1.0
+    } else if u < -1e-12 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// `x.is_finite()` as one comparison, `|x| <= f64::MAX`: every evaluation
+/// checks its inputs, and `is_finite` (and `|x| < inf`, which the compiler
+/// turns into it) becomes a test of the exponent bits of about ten
+/// instructions.
+#[inline(always)]
+fn finite(x: f64) -> bool {
+    x.abs() <= f64::MAX
+}
+
+/// An input the controller cannot act on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputError(pub ParamError);
+
+impl std::fmt::Display for InputError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
+impl std::error::Error for InputError {}
+
+/// The target that was reached.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Latch {
+    position: f64,
+    velocity: f64,
+    time: f64,
+}
+
+/// The sampled-data closed-loop controller (Examples 11-12, the boundary
+/// layer, with velocity limit and general target).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ClosedLoop {
+    law: Law,
+    actuator: Actuator,
+    position_tolerance: f64,
+    velocity_tolerance: f64,
+    latch: Option<Latch>,
+    last_sign: f64,
+    switch_count: u64,
+    /// The configuration [`rest_step`](Self::rest_step) answers for: the
+    /// proportional actuator and the bang-bang law without velocity limit.
+    shortcut: bool,
+}
+
+/// The state in the target frame, mirrored so that `w >= 0`.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    m: f64,
+    x1: f64,
+    x2: f64,
+    w: f64,
+}
+
+impl ClosedLoop {
+    /// Validates the settings and builds the curves.
+    pub fn new(params: ControllerParams) -> ParamResult<Self> {
+        positive("position_tolerance", params.position_tolerance)?;
+        positive("velocity_tolerance", params.velocity_tolerance)?;
+        if params.actuator == Actuator::OnOff && params.law.structure != Structure::BangBang {
+            return Err(ParamError::new(
+                "actuator",
+                "on_off",
+                "proportional for closed_loop_continuous and closed_loop_boundary_layer \
+                 (their control takes every value in [-1, 1])",
+            ));
+        }
+        let shortcut = params.actuator == Actuator::Proportional
+            && params.law.structure == Structure::BangBang
+            && params.law.velocity_limit.is_none();
+        Ok(Self {
+            shortcut,
+            law: Law::new(params.law)?,
+            actuator: params.actuator,
+            position_tolerance: params.position_tolerance,
+            velocity_tolerance: params.velocity_tolerance,
+            latch: None,
+            last_sign: 0.0,
+            switch_count: 0,
+        })
+    }
+
+    /// The law.
+    pub fn law(&self) -> &Law {
+        &self.law
+    }
+
+    /// The estimate `ν̂` in use.
+    pub fn nu_hat(&self) -> f64 {
+        self.law.params().nu_hat
+    }
+
+    /// The number of committed sign changes of `u`.
+    pub fn switch_count(&self) -> u64 {
+        self.switch_count
+    }
+
+    /// `true` while a reached target is latched.
+    pub fn has_reached(&self) -> bool {
+        self.latch.is_some()
+    }
+
+    /// Forgets the latch and the counter (a new manoeuvre).
+    pub fn reset(&mut self) {
+        self.latch = None;
+        self.last_sign = 0.0;
+        self.switch_count = 0;
+    }
+
+    #[inline]
+    fn check(inputs: &Inputs) -> Result<(), InputError> {
+        let Inputs {
+            position,
+            velocity,
+            target_position,
+            target_velocity,
+        } = *inputs;
+        if finite(position)
+            && finite(velocity)
+            && finite(target_position)
+            && finite(target_velocity)
+        {
+            return Ok(());
+        }
+        Self::not_finite(inputs)
+    }
+
+    /// The error of [`check`](Self::check), naming the first input that is
+    /// not finite.
+    #[cold]
+    fn not_finite(inputs: &Inputs) -> Result<(), InputError> {
+        for (name, v) in [
+            ("position", inputs.position),
+            ("velocity", inputs.velocity),
+            ("target_position", inputs.target_position),
+            ("target_velocity", inputs.target_velocity),
+        ] {
+            if !v.is_finite() {
+                return Err(InputError(ParamError::new(name, v, "a finite number")));
+            }
+        }
+        Ok(())
+    }
+
+    #[inline(always)]
+    fn frame(&self, inp: &Inputs) -> Result<Frame, InputError> {
+        Self::check(inp)?;
+        if let Some(lim) = self.law.params().velocity_limit
+            && inp.target_velocity.abs() >= lim.b
+        {
+            return Err(InputError(ParamError::new(
+                "target_velocity",
+                inp.target_velocity,
+                format!("|target_velocity| < velocity_limit = {}", lim.b),
+            )));
+        }
+        let m = if inp.target_velocity < 0.0 { -1.0 } else { 1.0 };
+        Ok(Frame {
+            m,
+            x1: m * (inp.position - inp.target_position),
+            x2: m * inp.velocity,
+            w: m * inp.target_velocity,
+        })
+    }
+
+    /// `true` when the latch belongs to this target: the same target
+    /// velocity, and the same target position or one that moved with it.
+    #[inline(always)]
+    fn latched(&self, time: f64, inp: &Inputs) -> bool {
+        self.latch.is_some() && self.latched_to(time, inp.target_position, inp.target_velocity)
+    }
+
+    /// [`latched`](Self::latched) for the target `(p, w)`.
+    #[inline(always)]
+    fn latched_to(&self, time: f64, p: f64, w: f64) -> bool {
+        self.latch.is_some_and(|l| {
+            l.velocity == w
+                && (l.position == p
+                    || (p - (l.position + l.velocity * (time - l.time))).abs()
+                        <= self.position_tolerance)
+        })
+    }
+
+    /// The controller's model for target velocity `w >= 0` (frame).
+    fn model(&self, w: f64) -> Model {
+        let p = self.law.params();
+        let inner = self.law.inner(w);
+        Model {
+            a_max: p.a_max,
+            shape: p.shape,
+            // the levels of the inner curve's parts (Law::model_level)
+            levels: [inner.reverse.nu(), inner.below.nu(), inner.above.nu()],
+            w,
+        }
+    }
+
+    /// The control at time `time` for `inputs`, with sampling period `h`
+    /// (`None` before the first step when no `sample_period` is given: the
+    /// continuous-time law is output). Pure: call it as often as needed.
+    #[inline]
+    pub fn evaluate(
+        &self,
+        time: f64,
+        inputs: &Inputs,
+        h: Option<f64>,
+    ) -> Result<Decision, InputError> {
+        let shortcut = if self.latch.is_some() {
+            self.hold_step(inputs, h)
+        } else {
+            self.rest_step(inputs, h)
+        };
+        match shortcut {
+            Some(d) => Ok(d),
+            None => self.evaluate_in_general(time, inputs, h),
+        }
+    }
+
+    /// The other common step, decided as directly: holding a reached rest
+    /// target with the proportional actuator, at rest within twice the
+    /// position tolerance (the hysteresis of [`evaluate`](Self::evaluate)),
+    /// where the control is 0 and stiction holds the body. The general
+    /// route's computation for exactly those states; `None` elsewhere.
+    /// Property-tested to agree with it.
+    #[inline(always)]
+    fn hold_step(&self, inputs: &Inputs, h: Option<f64>) -> Option<Decision> {
+        let latch = self.latch?;
+        let h = h?;
+        let x1 = inputs.position - inputs.target_position;
+        if self.actuator != Actuator::Proportional
+            || inputs.velocity != 0.0
+            || inputs.target_velocity != 0.0
+            || latch.velocity != 0.0
+            || latch.position != inputs.target_position
+            || !(h > 0.0 && finite(h))
+            || !finite(inputs.position)
+            || !finite(inputs.target_position)
+            || x1.abs() > 2.0 * self.position_tolerance
+        {
+            return None;
+        }
+        Some(self.decision(0.0, Region::Target, true, Mode::Hold))
+    }
+
+    /// The most common step, decided with the configuration's and the
+    /// state's conditions tested once: the sampled proportional bang-bang
+    /// law of a rest target (no velocity limit, nothing latched), away from
+    /// the target and from the arrival step, where the law holds over the
+    /// whole step ([`along_curve`](Self::along_curve) or
+    /// [`no_switch_within`](Self::no_switch_within)). It is the general
+    /// route's computation for exactly those states (the frame is the
+    /// identity there), made of the same functions; `None` wherever any
+    /// condition fails, and [`evaluate`](Self::evaluate) takes the general
+    /// route. Property-tested to agree with it.
+    #[inline(always)]
+    fn rest_step(&self, inputs: &Inputs, h: Option<f64>) -> Option<Decision> {
+        let p = self.law.params();
+        let h = h?;
+        if !self.shortcut
+            || self.latch.is_some()
+            || inputs.target_velocity != 0.0
+            || !(h > 0.0 && finite(h))
+        {
+            return None;
+        }
+        let (position, x2, target) = (inputs.position, inputs.velocity, inputs.target_position);
+        if !(finite(position) && finite(x2) && finite(target)) {
+            return None;
+        }
+        let x1 = position - target;
+        // not inside the target's tolerances; too fast to arrive within the
+        // step (`arrival` needs |x2| <= 2·a_max·h) follows from the step
+        // tests below, which need |x2| > 3·a_max·h
+        let a_max = p.a_max;
+        if x1.abs() <= self.position_tolerance && x2.abs() <= self.velocity_tolerance {
+            return None;
+        }
+        let inner = self.law.inner_at(x2, 0.0);
+        let v0 = self.law.bang_given(x1, x2, 0.0, inner);
+        let f = Frame {
+            m: 1.0,
+            x1,
+            x2,
+            w: 0.0,
+        };
+        // the levels of a rest target's model are all ν̂ (see `model`)
+        let nu_max = 0.0f64.max(p.nu_hat.abs());
+        if v0.u == 0.0
+            || !(Self::along_curve(&f, &v0, a_max, h)
+                || Self::no_switch_within(&f, &v0, a_max, nu_max, h))
+        {
+            return None;
+        }
+        let region = self.law.region_given(x1, x2, 0.0, inner);
+        Some(self.decision(v0.u, region, false, Mode::Law))
+    }
+
+    /// [`evaluate`](Self::evaluate) for any state and configuration.
+    #[inline(never)]
+    fn evaluate_in_general(
+        &self,
+        time: f64,
+        inputs: &Inputs,
+        h: Option<f64>,
+    ) -> Result<Decision, InputError> {
+        let f = self.frame(inputs)?;
+        let in_box =
+            f.x1.abs() <= self.position_tolerance && (f.x2 - f.w).abs() <= self.velocity_tolerance;
+        let mut latched = self.latched(time, inputs);
+        // A held rest target that was pushed well out of the tolerances is
+        // controlled again (hysteresis of a factor 2).
+        if latched
+            && f.w == 0.0
+            && (f.x1.abs() > 2.0 * self.position_tolerance
+                || f.x2.abs() > 2.0 * self.velocity_tolerance)
+        {
+            latched = false;
+        }
+        let h = h.filter(|h| *h > 0.0 && finite(*h));
+        let (u, mode, region) = if latched || in_box {
+            let (u, mode) = self.terminal(&f, h);
+            (u, mode, Region::Target)
+        } else {
+            match (self.actuator, h) {
+                (Actuator::OnOff, _) | (Actuator::Proportional, None) => {
+                    let u = self.law.control(f.x1, f.x2, f.w).u;
+                    (u, Mode::Law, self.region_of(&f))
+                }
+                (Actuator::Proportional, Some(h)) => {
+                    // the inner curve's position at the state, which the
+                    // step and the region both need
+                    let inner = self.law.inner_at(f.x2, f.w);
+                    let (u, mode) = self.proportional(&f, h, inner);
+                    let region = self.law.region_given(f.x1, f.x2, f.w, inner);
+                    (u, mode, Self::mirrored(&f, region))
+                }
+            }
+        };
+        Ok(self.decision(f.m * u, region, latched || in_box, mode))
+    }
+
+    /// The region of a frame state for the support (mirrored back).
+    #[inline(always)]
+    fn region_of(&self, f: &Frame) -> Region {
+        Self::mirrored(f, self.law.region(f.x1, f.x2, f.w))
+    }
+
+    /// A region of the frame, mirrored back.
+    #[inline(always)]
+    fn mirrored(f: &Frame, r: Region) -> Region {
+        if f.m < 0.0 { r.mirrored() } else { r }
+    }
+
+    /// The decision for a control `u` chosen elsewhere (the open-loop
+    /// structures): region, `reached` and the sign-change count of `u`.
+    pub fn observe(&self, time: f64, inputs: &Inputs, u: f64) -> Result<Decision, InputError> {
+        let f = self.frame(inputs)?;
+        let in_box =
+            f.x1.abs() <= self.position_tolerance && (f.x2 - f.w).abs() <= self.velocity_tolerance;
+        let reached = in_box || self.latched(time, inputs);
+        let region = if reached {
+            Region::Target
+        } else {
+            self.region_of(&f)
+        };
+        Ok(self.decision(u, region, reached, Mode::Law))
+    }
+
+    fn decision(&self, u: f64, region: Region, reached: bool, mode: Mode) -> Decision {
+        // A sign change: `sign_of(u)` and the last sign (−1, 0 or +1) both
+        // non-zero and opposite, which is one product: `|u| > 1e-12` with
+        // the sign opposite to a non-zero last sign.
+        let switched = u * self.last_sign < -1e-12;
+        Decision {
+            u,
+            region,
+            reached,
+            switch_count: self.switch_count + u64::from(switched),
+            mode,
+        }
+    }
+
+    /// Makes `decision` (evaluated at `time` for `inputs`) the memory of
+    /// this communication point: the latch and the sign-change counter.
+    pub fn commit(&mut self, time: f64, inputs: &Inputs, decision: &Decision) {
+        self.commit_target(
+            time,
+            inputs.target_position,
+            inputs.target_velocity,
+            decision,
+        );
+    }
+
+    /// [`commit`](Self::commit) with only the target of the inputs, which
+    /// only a reached target needs (to latch it).
+    #[inline]
+    pub fn commit_target(
+        &mut self,
+        time: f64,
+        target_position: f64,
+        target_velocity: f64,
+        decision: &Decision,
+    ) {
+        self.switch_count = decision.switch_count;
+        let sign = sign_of(decision.u);
+        if sign != 0.0 {
+            self.last_sign = sign;
+        }
+        if decision.reached {
+            if !self.latched_to(time, target_position, target_velocity) {
+                self.latch = Some(Latch {
+                    position: target_position,
+                    velocity: target_velocity,
+                    time,
+                });
+            }
+        } else {
+            self.latch = None;
+        }
+    }
+
+    /// The terminal mode: hold a rest target, cruise with a moving one.
+    fn terminal(&self, f: &Frame, h: Option<f64>) -> (f64, Mode) {
+        // Holding and cruising use the one estimate ν̂ (docs/design.md section 5:
+        // `ν̂·f(w_f)`): the part levels ν̂1 < ν̂2 on either side of w_f would
+        // make the velocity correction alternate every step.
+        let nu_hat = self.nu_hat();
+        let model = Model {
+            levels: [nu_hat; 3],
+            ..self.model(f.w)
+        };
+        let mode = if f.w == 0.0 { Mode::Hold } else { Mode::Cruise };
+        let u = match (self.actuator, h) {
+            (Actuator::OnOff, _) => {
+                if f.w == 0.0 {
+                    0.0
+                } else if f.x2 < f.w {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            (Actuator::Proportional, None) => {
+                if f.w == 0.0 {
+                    0.0
+                } else {
+                    model.velocity_control(f.w, f.w, 1.0)
+                }
+            }
+            (Actuator::Proportional, Some(h)) => {
+                // A rest target: once friction alone stops the body within
+                // the step, u = 0 and stiction holds it; else null the
+                // velocity in one step.
+                if f.w == 0.0 && (f.x2 == 0.0 || model.stops_within((f.x1, f.x2), h)) {
+                    0.0
+                } else {
+                    model.velocity_control(f.x2, f.w, h)
+                }
+            }
+        };
+        (u.clamp(-1.0, 1.0), mode)
+    }
+
+    /// The proportional actuator's step (not yet at the target).
+    /// `inner`: [`Law::inner_at`] the state.
+    fn proportional(&self, f: &Frame, h: f64, inner: f64) -> (f64, Mode) {
+        let model = self.model(f.w);
+        if let Some(u) = self.arrival(f, &model, h) {
+            return (u, Mode::Arrive);
+        }
+        let (u, mode) = match self.law.params().structure {
+            Structure::BangBang => self.bang_bang_step(f, &model, h, inner),
+            Structure::Continuous | Structure::BoundaryLayer => {
+                // Where the band is thinner than one step's travel (near the
+                // target) the sampling cannot resolve it: the banded law then
+                // acts as the bang-bang law on its inner curve.
+                let band = self.law.band_given(f.x2, f.w, inner);
+                let outer = band.1;
+                let travel = f.x2.abs() * h + self.law.params().a_max * h * h;
+                if (outer - inner).abs() < 2.0 * travel {
+                    let (u, mode) = self.bang_bang_step(f, &model, h, inner);
+                    // the soft velocity limit still applies (docs/design.md section 5)
+                    let u = match self.law.params().velocity_limit {
+                        Some(lim) => self.law.limit(&lim, u, f.x2),
+                        None => u,
+                    };
+                    (u, mode)
+                } else {
+                    // the law with its velocity ramp, averaged over the step
+                    let u0 = self.law.control_in(f.x1, f.x2, f.w, band).u;
+                    let mid = model.midpoint((f.x1, f.x2), u0, 0.5 * h);
+                    (self.law.control(mid.0, mid.1, f.w).u, Mode::Law)
+                }
+            }
+        };
+        self.velocity_cap(f, &model, h, u, mode)
+    }
+
+    /// The control that makes this step end at the target velocity with the
+    /// position within tolerance, when the actuator allows it.
+    fn arrival(&self, f: &Frame, model: &Model, h: f64) -> Option<f64> {
+        let p = self.law.params();
+        let dv = (f.w - f.x2).abs();
+        // cheap pre-check: the velocity change must fit in one step
+        if dv > 2.0 * p.a_max * h {
+            return None;
+        }
+        let u = model.velocity_control(f.x2, f.w, h);
+        if u.is_nan() || u.abs() > 1.0 {
+            return None;
+        }
+        let (x1, _) = model.advance((f.x1, f.x2), u, h);
+        (x1.abs() <= self.position_tolerance).then_some(u)
+    }
+
+    /// Bang-bang with the duty cycle that lands on the switching curve.
+    #[inline(always)]
+    fn bang_bang_step(&self, f: &Frame, model: &Model, h: f64, inner: f64) -> (f64, Mode) {
+        let v0 = self.law.bang_given(f.x1, f.x2, f.w, inner);
+        let u0 = v0.u;
+        if u0 == 0.0 {
+            return (0.0, Mode::Law);
+        }
+        // Just right of part 2 of a moving target's curve (too close to
+        // reach w_f with the level ν̂2 = ν+) the law says: go back round.
+        // When the true level is ν+ itself any rounding puts the state
+        // there, and no control can bring it back. A shift of the curve
+        // that only costs a velocity error at the target within half the
+        // velocity tolerance is accepted instead: full +1 along the curve.
+        if v0.part == Part::Below && v0.switching > 0.0 {
+            let below = self.law.inner(f.w).below;
+            let v_low = (f.w - 0.5 * self.velocity_tolerance).max(0.0);
+            if v0.switching <= below.drive(f.w) - below.drive(v_low) {
+                return (1.0, Mode::Law);
+            }
+        }
+        if f.x2 == 0.0 {
+            // At rest a duty cycle is no use: one that the true friction
+            // holds (it may exceed the model's) would keep the body at rest
+            // for ever.
+            return (u0, Mode::Law);
+        }
+        let nu_max = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
+        if Self::along_curve(f, &v0, model.a_max, h)
+            || Self::no_switch_within(f, &v0, model.a_max, nu_max, h)
+        {
+            return (u0, Mode::Law);
+        }
+        self.switch_within(f, model, h, &v0)
+    }
+
+    /// `true` when the law's control `v0.u` at `f` is the control `σ` that
+    /// moves along the curve's part and no control can take the velocity
+    /// off that part within the step `h`: then the law holds for the whole
+    /// step and the end-of-step prediction need not be made.
+    ///
+    /// The part is a trajectory of the model under `σ` (the model uses the
+    /// part's level), and the model's velocity equation does not involve
+    /// `x1`, so its trajectory under `σ` from `f` is the part shifted by the
+    /// switching function `x1 − X(x2)`, which therefore keeps its value and
+    /// sign through the step. The part cannot change: the velocity moves by
+    /// less than `3·a_max·h` (see [`no_switch_within`](Self::no_switch_within)),
+    /// and is farther than that from `0` and from `w`.
+    #[inline(always)]
+    fn along_curve(f: &Frame, v0: &LawValue, a_max: f64, h: f64) -> bool {
+        let dv = 3.0 * a_max * h;
+        v0.u == v0.part.sigma() && f.x2.abs() > dv && (f.x2 - f.w).abs() > dv
+    }
+
+    /// The rest of [`bang_bang_step`](Self::bang_bang_step), near the
+    /// switching curve: the prediction of the step, and the duty cycle when
+    /// the law switches inside it.
+    #[inline(never)]
+    fn switch_within(&self, f: &Frame, model: &Model, h: f64, v0: &LawValue) -> (f64, Mode) {
+        let u0 = v0.u;
+        let end = model.advance((f.x1, f.x2), u0, h);
+        let ve = self.law.bang(end.0, end.1, f.w);
+        if ve.u == u0 {
+            return (u0, Mode::Law);
+        }
+        // The switch happens inside the step: find the duty cycle whose end
+        // state lies on the switching curve (the switching function rises
+        // with u).
+        let g = |u: f64| {
+            let e = model.advance((f.x1, f.x2), u, h);
+            self.law.bang(e.0, e.1, f.w).switching
+        };
+        let (ga, gb) = (g(-1.0), g(1.0));
+        if ga <= 0.0 && gb >= 0.0 {
+            // u to 1e-12: far below any actuator's resolution
+            let tol = 1e-12;
+            let mut gg = g;
+            if let Ok(u) = brent_with(&mut gg, -1.0, 1.0, ga, gb, tol, 100) {
+                return (u, Mode::Switch);
+            }
+        }
+        // Not landable (for instance a transversal crossing): the step
+        // average of the switched control, with the crossing located by
+        // bisection on the model.
+        let (mut lo, mut hi) = (0.0, h);
+        let s0 = v0.switching.signum();
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            let e = model.advance((f.x1, f.x2), u0, mid);
+            if self.law.bang(e.0, e.1, f.w).switching.signum() == s0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let tau = 0.5 * (lo + hi);
+        ((u0 * tau + ve.u * (h - tau)) / h, Mode::Switch)
+    }
+
+    /// `true` when the state `f`, where the law says `v0`, is too far from
+    /// the switching curve for any control to bring the model onto it, or
+    /// onto another part of it, within a step `h`: then the end-of-step
+    /// prediction would find the law unchanged and need not be made. `nu`:
+    /// the largest `|ν|` of the model's levels.
+    ///
+    /// The model's acceleration is at most `a_max·(1 + |ν|) < 3·a_max`
+    /// (Runge–Kutta combines values within that bound too), so over the step
+    /// the velocity moves by less than `dv = 3·a_max·h`, the position by less
+    /// than `(|x2| + dv)·h`, and the curve, whose slope is
+    /// `|dX/dx2| = |x2| / (a_max·(1 ± ν·g)) <= (|x2| + dv) / (a_max·(1 − |ν|))`
+    /// there, by less than that slope times `dv`. Twice the sum, plus room
+    /// for rounding, separates the state from the curve.
+    #[inline(always)]
+    fn no_switch_within(f: &Frame, v0: &LawValue, a_max: f64, nu: f64, h: f64) -> bool {
+        let dv = 3.0 * a_max * h;
+        let speed = f.x2.abs() + dv;
+        // the part cannot change: no velocity within dv of 0 or of w
+        if f.x2.abs() <= dv || (f.x2 - f.w).abs() <= dv {
+            return false;
+        }
+        let travel = speed * h;
+        let shift = speed * dv / (a_max * (1.0 - nu));
+        let curve = f.x1 - v0.switching;
+        v0.switching.abs() > 2.0 * (travel + shift) + 1e-9 * (1.0 + f.x1.abs() + curve.abs())
+    }
+
+    /// The velocity limit for the proportional actuator: the control never
+    /// drives the model's velocity past `±b` within the step; at the limit
+    /// this is the friction-compensating cruise control of [57]-[58].
+    fn velocity_cap(&self, f: &Frame, model: &Model, h: f64, u: f64, mode: Mode) -> (f64, Mode) {
+        let p = self.law.params();
+        let Some(lim) = p.velocity_limit else {
+            return (u, mode);
+        };
+        let reach = 2.0 * p.a_max * h;
+        if f.x2 > lim.b - reach && f.x2 > 0.0 {
+            let cap = model.velocity_control(f.x2, lim.b, h);
+            if u > cap {
+                return (cap.max(-1.0), Mode::Law);
+            }
+        } else if f.x2 < -lim.b + reach && f.x2 < 0.0 {
+            let cap = model.velocity_control(f.x2, -lim.b, h);
+            if u < cap {
+                return (cap.min(1.0), Mode::Law);
+            }
+        }
+        (u, mode)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::density::Support;
+    use crate::friction::FrictionShape;
+    use proptest::prelude::*;
+
+    /// Bang-bang closed loops for three shapes, three estimates, two
+    /// `a_max`, built once (the Stribeck tables take a while in debug).
+    fn closed_loops() -> &'static Vec<ClosedLoop> {
+        static LOOPS: std::sync::OnceLock<Vec<ClosedLoop>> = std::sync::OnceLock::new();
+        LOOPS.get_or_init(|| {
+            let mut v = Vec::new();
+            for shape in [
+                FrictionShape::Coulomb,
+                FrictionShape::stribeck(0.5, 0.05, 2.0).unwrap(),
+                FrictionShape::coulomb_viscous(0.3, 2.0).unwrap(),
+            ] {
+                for nu_hat in [-0.3, 0.3, 0.8] {
+                    for a_max in [0.5, 4.0] {
+                        let law = LawParams {
+                            structure: Structure::BangBang,
+                            shape,
+                            a_max,
+                            support: Support::new(-0.3, 0.8).unwrap(),
+                            nu_hat,
+                            nu_tilde_offset: 0.0,
+                            velocity_limit: None,
+                        };
+                        v.push(
+                            ClosedLoop::new(ControllerParams {
+                                law,
+                                actuator: Actuator::Proportional,
+                                position_tolerance: 1e-3,
+                                velocity_tolerance: 1e-3,
+                            })
+                            .unwrap(),
+                        );
+                    }
+                }
+            }
+            v
+        })
+    }
+
+    proptest! {
+        /// The shortcuts of the common steps decide exactly as the general
+        /// route wherever they answer.
+        #[test]
+        fn rest_step_is_the_general_decision(
+            x1 in -0.5f64..0.5, x2 in -1.0f64..1.0, target in -1.0f64..1.0,
+            tv in prop_oneof![Just(0.0), Just(-0.0), -0.5f64..0.5],
+            h in prop_oneof![Just(1e-3), Just(1e-2), 1e-4f64..0.05], i in 0usize..18,
+            last_sign in prop_oneof![Just(-1.0), Just(0.0), Just(1.0)],
+            latched in proptest::bool::weighted(0.3),
+            at_rest in proptest::bool::weighted(0.3),
+            latch_shift in prop_oneof![Just(0.0), -3e-3f64..3e-3],
+        ) {
+            let mut cl = closed_loops()[i].clone();
+            cl.last_sign = last_sign;
+            cl.switch_count = 3;
+            if latched {
+                // the latched target itself, or one moved by up to 3 mm
+                let position = target + latch_shift;
+                cl.latch = Some(Latch { position, velocity: tv, time: 0.0 });
+            }
+            // at rest and within 5 mm of the target in a part of the cases
+            let (x1, x2) = if at_rest { (x1 * 1e-2, 0.0) } else { (x1, x2) };
+            let inputs = Inputs {
+                position: target + x1,
+                velocity: x2,
+                target_position: target,
+                target_velocity: tv,
+            };
+            if let Some(d) = cl.rest_step(&inputs, Some(h)) {
+                prop_assert_eq!(Ok(d), cl.evaluate_in_general(0.0, &inputs, Some(h)));
+            }
+            if let Some(d) = cl.hold_step(&inputs, Some(h)) {
+                prop_assert_eq!(Ok(d), cl.evaluate_in_general(0.0, &inputs, Some(h)));
+            }
+            prop_assert_eq!(
+                cl.evaluate(0.0, &inputs, Some(h)),
+                cl.evaluate_in_general(0.0, &inputs, Some(h))
+            );
+        }
+    }
+
+    /// The shortcut does answer the common step (far from the target and
+    /// from the curve, and moving along the curve), and leaves the rest to
+    /// the general route.
+    #[test]
+    fn rest_step_answers_the_common_step() {
+        let cl = &closed_loops()[0];
+        let inputs = |position: f64, velocity: f64| Inputs {
+            position,
+            velocity,
+            target_position: 0.0,
+            target_velocity: 0.0,
+        };
+        // far left of K−, accelerating
+        assert!(cl.rest_step(&inputs(-1.0, 0.2), Some(1e-3)).is_some());
+        // right of K−, braking along it
+        let x2: f64 = 0.5;
+        let on = -x2 * x2 / (2.0 * cl.law.params().a_max * (1.0 + cl.nu_hat()));
+        assert!(cl.rest_step(&inputs(on + 1e-6, x2), Some(1e-3)).is_some());
+        // near the curve on the +1 side: the prediction is needed
+        assert!(cl.rest_step(&inputs(on - 1e-6, x2), Some(1e-3)).is_none());
+        // at rest, arriving, a moving target, no period: the general route
+        assert!(cl.rest_step(&inputs(-1.0, 0.0), Some(1e-3)).is_none());
+        assert!(cl.rest_step(&inputs(1e-4, 1e-4), Some(1e-3)).is_none());
+        let moving = Inputs {
+            target_velocity: 0.1,
+            ..inputs(-1.0, 0.2)
+        };
+        assert!(cl.rest_step(&moving, Some(1e-3)).is_none());
+        assert!(cl.rest_step(&inputs(-1.0, 0.2), None).is_none());
+    }
+
+    proptest! {
+        /// Where the control moves along the curve's part and the part
+        /// cannot change, predicting the step finds the switching function
+        /// unchanged, and so the law (away from the curve by more than the
+        /// prediction's own error, where either control is the curve's).
+        #[test]
+        fn along_curve_means_the_law_holds(
+            x1 in -0.5f64..0.5, x2 in -1.0f64..1.0, w in prop_oneof![Just(0.0), 0.0f64..0.5],
+            h in prop_oneof![Just(1e-3), Just(1e-2), 1e-4f64..0.05], i in 0usize..18,
+        ) {
+            let cl = &closed_loops()[i];
+            let f = Frame { m: 1.0, x1, x2, w };
+            let model = cl.model(w);
+            let v0 = cl.law.bang(x1, x2, w);
+            if v0.u != 0.0 && ClosedLoop::along_curve(&f, &v0, model.a_max, h) {
+                let e = model.advance((x1, x2), v0.u, h);
+                let ve = cl.law.bang(e.0, e.1, w);
+                prop_assert_eq!(ve.part, v0.part);
+                // the switching function is carried along unchanged, up to
+                // the model's integration error (Runge–Kutta for the shapes
+                // other than Coulomb, at steps up to 50 ms), a small part of
+                // the step's travel; without the invariance it would change
+                // by about the travel
+                let travel = x2.abs() * h + 3.0 * model.a_max * h * h;
+                let tol = 1e-3 * travel + 1e-12 * (1.0 + x1.abs());
+                prop_assert!((ve.switching - v0.switching).abs() <= tol,
+                    "{} -> {}", v0.switching, ve.switching);
+                if v0.switching.abs() > tol {
+                    prop_assert_eq!(ve.u, v0.u);
+                }
+            }
+        }
+    }
+
+    proptest! {
+        /// Where the prediction is skipped, making it would have found the
+        /// law unchanged at the end of the step, whatever the control.
+        #[test]
+        fn no_switch_within_means_the_law_holds(
+            x1 in -0.5f64..0.5, x2 in -1.0f64..1.0, w in prop_oneof![Just(0.0), 0.0f64..0.5],
+            h in prop_oneof![Just(1e-3), Just(1e-2), 1e-4f64..0.05], i in 0usize..18,
+            u in -1.0f64..1.0,
+        ) {
+            let cl = &closed_loops()[i];
+            let f = Frame { m: 1.0, x1, x2, w };
+            let model = cl.model(w);
+            let v0 = cl.law.bang(x1, x2, w);
+            let nu = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
+            if v0.u != 0.0 && ClosedLoop::no_switch_within(&f, &v0, model.a_max, nu, h) {
+                for u in [u, v0.u, -1.0, 1.0] {
+                    let e = model.advance((x1, x2), u, h);
+                    prop_assert_eq!(cl.law.bang(e.0, e.1, w).u, v0.u, "u = {}", u);
+                }
+            }
+        }
+    }
+}

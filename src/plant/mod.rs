@@ -1,0 +1,494 @@
+//! The random-friction plant: friction-level processes and exact stick-slip integration.
+//!
+//! One degree of freedom under a held force and uncertain friction
+//! (docs/design.md section 1, paper [18]-[19]):
+//!
+//! ```text
+//! x1' = x2,    x2' ∈ a_max·(u − V(t)·F(x2)),    a_max = force_max/mass,  u = F_applied/force_max
+//! ```
+//!
+//! `F(z) = f(z)` for `z ≠ 0` ([`FrictionShape`]) and the set `[−s, s]` at
+//! rest; `V` is a [`FrictionProcess`]. The plant applies the force it is
+//! given (through the optional lag): **no saturation** at `force_max`, so
+//! `|u| > 1` is simulated as given; limiting the force is the controller's
+//! business.
+//!
+//! # Stick and slip
+//! At rest the body is held while `|u| <= hold(V)`,
+//! `hold(V) = max(s, f(0+))·max(V, 0)`, and breaks away as soon as `|u|`
+//! exceeds it. The `max(s, f(0+))` is the Filippov resolution for a
+//! stiction factor below the sliding friction at zero speed: with
+//! `s·V < |u| <= f(0+)·V` a body set in motion would decelerate at once, so
+//! it stays at rest instead of chattering; for `s >= f(0+)` (the physical
+//! case, and the default `s = 1` for every shape) it is `s·max(V, 0)` as in
+//! docs/design.md. A moving body that reaches zero velocity stops there (velocity
+//! exactly `0.0`) and then obeys the same rule: it sticks, or slides off in
+//! the direction of `u` (a reversal).
+//!
+//! **Negative levels** (`V < 0`, allowed by the support `(−1, 1)`) model a
+//! friction that pushes along the motion: at rest with `V <= 0` the holding
+//! threshold is `0`, so any `u ≠ 0` breaks away (and `u = 0` stays at
+//! rest); while sliding the "friction" accelerates the body.
+//!
+//! # Integration
+//! Coulomb friction with the `constant` process and no lag has
+//! piecewise-constant acceleration and is stepped in closed form
+//! ([`coulomb`]); everything else goes through Dormand–Prince 5(4) with
+//! event location ([`integrate`], [`crate::numerics::ode`]) at the relative
+//! tolerance `tolerance` with absolute tolerances `tolerance·v_ref` (m/s)
+//! and `tolerance·v_ref·1 s` (m), `v_ref = min(a_max·1 s, the shape's
+//! speed scale)` (`stribeck_velocity`, the knee `(1 − c)/k` of the viscous
+//! shape), so that slow creep near a stop is resolved as finely as the
+//! shape varies. The end state of a step does not depend on how the
+//! master slices time beyond that tolerance (the `ou` grid, the stops and
+//! the breakaways are located in absolute time).
+//!
+//! # Outputs
+//! `friction_force` is defined by `mass·acceleration = applied − friction_force`:
+//! `force_max·V·f(x2)` while sliding, the applied force itself while
+//! stuck (the stiction balances it). See [`Plant::outputs`].
+//!
+//! # Example
+//! ```
+//! use rtoc::density::{Density, DensityKind, Support};
+//! use rtoc::friction::FrictionShape;
+//! use rtoc::plant::{Plant, PlantParams, ProcessKind};
+//!
+//! let density = Density::new(Support::new(0.2, 0.4)?, DensityKind::Uniform)?;
+//! let mut params = PlantParams::new(density);
+//! params.friction = FrictionShape::stribeck(0.5, 0.05, 2.0)?;
+//! params.process = ProcessKind::Ou { tau: 0.1 };
+//! params.seed = 42;
+//! let mut plant = Plant::new(&params)?; // typed, named errors
+//! let oracle_view = plant.process().clone(); // the realisation, in advance
+//! let out = plant.outputs(0.0); // before the first step: at rest, held
+//! assert!(out.stuck && out.velocity == 0.0);
+//! for k in 1..=100 {
+//!     plant.step_to(0.8, k as f64 * 1e-3)?; // 0.8 N held for 1 ms
+//! }
+//! let out = plant.outputs(0.8);
+//! assert!(out.velocity > 0.0 && out.nu == oracle_view.clone().level(0.1, out.position));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod actuator;
+mod coulomb;
+mod integrate;
+pub mod process;
+mod rank_map;
+
+use serde::{Deserialize, Serialize};
+
+use self::actuator::ForceProfile;
+use self::coulomb::CoulombStep;
+use self::integrate::{Kinematics, Motion};
+pub use self::process::{FrictionProcess, ProcessKind};
+use crate::density::Density;
+use crate::error::{ParamError, ParamResult, finite, non_negative, positive};
+use crate::friction::FrictionShape;
+use crate::numerics::ode::{OdeError, Options};
+
+/// The least relative tolerance the integrator can honour in `f64`.
+const TOLERANCE_MIN: f64 = 1e-14;
+/// The largest relative tolerance that still means something.
+const TOLERANCE_MAX: f64 = 0.1;
+
+/// The parameters of the plant, with their FMU names (docs/design.md section 6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlantParams {
+    /// `mass` (kg), `> 0`.
+    pub mass: f64,
+    /// `force_max` (N), `> 0`: the force at `u = ±1`.
+    pub force_max: f64,
+    /// `position_start` (m).
+    pub position_start: f64,
+    /// `velocity_start` (m/s).
+    pub velocity_start: f64,
+    /// The friction shape `f` (`friction_model` and its parameters).
+    pub friction: FrictionShape,
+    /// `stiction` `s >= 0`.
+    pub stiction: f64,
+    /// The density `h` of the level on `[nu_min, nu_max]` (`density` and its parameters).
+    pub density: Density,
+    /// `process` with `tau` or `ell`.
+    pub process: ProcessKind,
+    /// `seed`.
+    pub seed: u64,
+    /// `actuator_time_constant` `T_a >= 0` (s), `0` = no lag.
+    pub actuator_time_constant: f64,
+    /// `tolerance`: relative tolerance of the integrator, `1e-14 <= tolerance <= 0.1`.
+    pub tolerance: f64,
+    /// The start time (s) of the simulation (`fmi2SetupExperiment`).
+    pub start_time: f64,
+}
+
+impl PlantParams {
+    /// The FMU's start values (`mass = 1`, `force_max = 1`, at rest at 0,
+    /// Coulomb, `s = 1`, `constant`, seed 1, no lag, `tolerance = 1e-9`)
+    /// with the given density.
+    pub fn new(density: Density) -> Self {
+        Self {
+            mass: 1.0,
+            force_max: 1.0,
+            position_start: 0.0,
+            velocity_start: 0.0,
+            friction: FrictionShape::Coulomb,
+            stiction: 1.0,
+            density,
+            process: ProcessKind::Constant,
+            seed: 1,
+            actuator_time_constant: 0.0,
+            tolerance: 1e-9,
+            start_time: 0.0,
+        }
+    }
+}
+
+/// Why a step was refused or failed. The plant's state is unchanged.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepError {
+    /// The input `force` is NaN or infinite.
+    NonFiniteForce {
+        /// The value received.
+        force: f64,
+    },
+    /// The communication step size is not a positive finite number.
+    InvalidStepSize {
+        /// The value received.
+        h: f64,
+    },
+    /// The integrator could not meet its tolerance.
+    Integrator(OdeError),
+    /// More stick/slip switches in one step than any real motion has.
+    TooManySwitches {
+        /// Where it happened.
+        time: f64,
+    },
+}
+
+impl std::fmt::Display for StepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NonFiniteForce { force } => {
+                write!(
+                    f,
+                    "invalid value {force} for `force`: allowed a finite number"
+                )
+            }
+            Self::InvalidStepSize { h } => write!(
+                f,
+                "invalid communication step size {h}: allowed 0 < step size < inf"
+            ),
+            Self::Integrator(e) => write!(f, "plant integration failed: {e}"),
+            Self::TooManySwitches { time } => {
+                write!(
+                    f,
+                    "more than 100000 stick/slip switches in one step at t = {time}"
+                )
+            }
+        }
+    }
+}
+
+impl std::error::Error for StepError {}
+
+/// The FMU outputs at the current time under a given input.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PlantOutputs {
+    /// `position` `x1` (m).
+    pub position: f64,
+    /// `velocity` `x2` (m/s); exactly `0.0` at rest.
+    pub velocity: f64,
+    /// `acceleration` (m/s²) at this instant under this input.
+    pub acceleration: f64,
+    /// `friction_force` (N): `mass·acceleration = applied − friction_force`.
+    pub friction_force: f64,
+    /// `nu`: the current level `V`.
+    pub nu: f64,
+    /// `stuck`: at rest and held by stiction under this input.
+    pub stuck: bool,
+}
+
+/// The validated constants of the motion.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+struct Config {
+    mass: f64,
+    force_max: f64,
+    a_max: f64,
+    shape: FrictionShape,
+    stiction: f64,
+    /// `max(s, f(0+))`.
+    hold_ratio: f64,
+    actuator_time_constant: f64,
+    rtol: f64,
+    atol: [f64; 2],
+}
+
+/// The random-friction plant: state, parameters and friction realisation.
+/// `Clone + Serialize + Deserialize` (an FMU state is a clone or its
+/// serialisation; a restored copy replays bit-identically).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    config: Config,
+    process: FrictionProcess,
+    t: f64,
+    x1: f64,
+    x2: f64,
+    /// `F`, the force applied to the body (the lag's state).
+    applied: f64,
+    /// `V(t, x1)`, cached for [`Plant::outputs`].
+    nu: f64,
+    /// The integrator's last step size (a start value, not a result).
+    h_hint: f64,
+    /// Stops (moving to rest) so far.
+    stops: u64,
+}
+
+impl Plant {
+    /// Validates `p` and builds the plant at `p.start_time`, at rest
+    /// applied force `0`.
+    pub fn new(p: &PlantParams) -> ParamResult<Self> {
+        let config = Config::new(p)?;
+        finite("position_start", p.position_start)?;
+        finite("velocity_start", p.velocity_start)?;
+        finite("start_time", p.start_time)?;
+        let mut process = FrictionProcess::new(p.process, &p.density, p.seed, p.start_time)?;
+        let nu = process.level(p.start_time, p.position_start);
+        Ok(Self {
+            config,
+            process,
+            t: p.start_time,
+            x1: p.position_start,
+            // −0.0 is at rest too; report it as 0.0
+            x2: p.velocity_start + 0.0,
+            applied: 0.0,
+            nu,
+            h_hint: 0.0,
+            stops: 0,
+        })
+    }
+
+    /// The current time (s).
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// `x1` (m).
+    pub fn position(&self) -> f64 {
+        self.x1
+    }
+
+    /// `x2` (m/s).
+    pub fn velocity(&self) -> f64 {
+        self.x2
+    }
+
+    /// The force applied to the body (N): the input without lag, the lag's
+    /// state with it.
+    pub fn applied_force(&self) -> f64 {
+        self.applied
+    }
+
+    /// The current level `V`.
+    pub fn nu(&self) -> f64 {
+        self.nu
+    }
+
+    /// How many times the body has come to rest from a motion so far (a
+    /// velocity changes sign only through one of these).
+    pub fn stop_count(&self) -> u64 {
+        self.stops
+    }
+
+    /// The friction realisation (clone it to know the future in advance).
+    pub fn process(&self) -> &FrictionProcess {
+        &self.process
+    }
+
+    /// `a_max = force_max / mass` (m/s²).
+    pub fn a_max(&self) -> f64 {
+        self.config.a_max
+    }
+
+    /// The holding threshold on `|u|` at rest for a level `nu`:
+    /// `max(s, f(0+))·max(nu, 0)` (module docs).
+    pub fn holding_threshold(&self, nu: f64) -> f64 {
+        self.config.hold_ratio * nu.max(0.0)
+    }
+
+    /// The applied force if `force_in` were set now: the input itself
+    /// without lag (direct feedthrough), the lag's state with it.
+    fn applied_now(&self, force_in: f64) -> f64 {
+        if self.config.actuator_time_constant == 0.0 {
+            force_in
+        } else {
+            self.applied
+        }
+    }
+
+    /// The outputs at the current time with `force_in` as the input (call
+    /// after setting the input, before stepping).
+    pub fn outputs(&self, force_in: f64) -> PlantOutputs {
+        let c = &self.config;
+        let applied = self.applied_now(force_in);
+        let u = applied / c.force_max;
+        let nu = self.nu;
+        let (acceleration, friction_force, stuck) = if self.x2 == 0.0 {
+            if u.abs() <= self.holding_threshold(nu) || !u.is_finite() {
+                (0.0, applied, true)
+            } else {
+                // breaking away now, along u
+                let friction = c.force_max * nu * u.signum() * c.shape.limit_at_zero();
+                ((applied - friction) / c.mass, friction, false)
+            }
+        } else {
+            let friction = c.force_max * nu * c.shape.f(self.x2);
+            ((applied - friction) / c.mass, friction, false)
+        };
+        PlantOutputs {
+            position: self.x1,
+            velocity: self.x2,
+            acceleration,
+            friction_force,
+            nu,
+            stuck,
+        }
+    }
+
+    /// Advances by one communication step of length `h` with `force_in`
+    /// held, to `time() + h`. On error the state is unchanged.
+    pub fn step(&mut self, force_in: f64, h: f64) -> Result<(), StepError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(StepError::InvalidStepSize { h });
+        }
+        self.advance(force_in, self.t + h, h)
+    }
+
+    /// Advances to the time `t_end > time()` with `force_in` held. The FMU
+    /// glue passes `currentCommunicationPoint + communicationStepSize`, so
+    /// the plant's clock is the master's (no drift from summing steps).
+    pub fn step_to(&mut self, force_in: f64, t_end: f64) -> Result<(), StepError> {
+        let h = t_end - self.t;
+        if !(t_end.is_finite() && h > 0.0) {
+            return Err(StepError::InvalidStepSize { h });
+        }
+        self.advance(force_in, t_end, h)
+    }
+
+    fn advance(&mut self, force_in: f64, t_end: f64, h: f64) -> Result<(), StepError> {
+        if !force_in.is_finite() {
+            return Err(StepError::NonFiniteForce { force: force_in });
+        }
+        let c = &self.config;
+        let force = ForceProfile::lagged(force_in, self.applied, self.t, c.actuator_time_constant);
+        let (x1, x2, stops) = if self.closed_form(&force) {
+            CoulombStep {
+                a_max: c.a_max,
+                u: force_in / c.force_max,
+                nu: self.nu,
+                hold: self.holding_threshold(self.nu),
+            }
+            .advance(self.x1, self.x2, h)
+        } else {
+            self.integrate(force, t_end)?
+        };
+        self.t = t_end;
+        self.x1 = x1;
+        self.x2 = x2 + 0.0;
+        self.stops += stops;
+        self.applied = force.at(t_end);
+        self.nu = self.process.level(self.t, self.x1);
+        Ok(())
+    }
+
+    /// Coulomb friction, a constant level and a constant applied force.
+    fn closed_form(&self, force: &ForceProfile) -> bool {
+        self.config.shape.is_coulomb() && force.is_constant() && !self.varying_level()
+    }
+
+    fn varying_level(&self) -> bool {
+        self.process.varies_in_time() || self.process.varies_in_position()
+    }
+
+    /// The event-located step; commits nothing (the caller does).
+    fn integrate(&mut self, force: ForceProfile, t_end: f64) -> Result<(f64, f64, u64), StepError> {
+        let c = &self.config;
+        let nu_min = self.process.density().support().nu_min;
+        let mut h_hint = self.h_hint;
+        let mut k = Kinematics {
+            t: self.t,
+            x1: self.x1,
+            x2: self.x2,
+            stops: 0,
+        };
+        Motion {
+            a_max: c.a_max,
+            force_max: c.force_max,
+            shape: c.shape,
+            hold_ratio: c.hold_ratio,
+            nu_min,
+            process: &mut self.process,
+            force,
+            opts: Options::new(c.rtol, c.atol),
+        }
+        .advance(&mut k, t_end, &mut h_hint)?;
+        self.h_hint = h_hint;
+        Ok((k.x1, k.x2, k.stops))
+    }
+}
+
+impl Config {
+    fn new(p: &PlantParams) -> ParamResult<Self> {
+        let mass = positive("mass", p.mass)?;
+        let force_max = positive("force_max", p.force_max)?;
+        let stiction = non_negative("stiction", p.stiction)?;
+        let actuator_time_constant =
+            non_negative("actuator_time_constant", p.actuator_time_constant)?;
+        let rtol = tolerance(p.tolerance)?;
+        p.friction.validate()?;
+        let a_max = force_max / mass;
+        if !a_max.is_finite() {
+            return Err(crate::error::ParamError::new(
+                "force_max",
+                crate::error::show(force_max),
+                format!(
+                    "force_max / mass finite (mass = {})",
+                    crate::error::show(mass)
+                ),
+            ));
+        }
+        let v_ref = a_max.min(speed_scale(&p.friction));
+        Ok(Self {
+            mass,
+            force_max,
+            a_max,
+            shape: p.friction,
+            stiction,
+            hold_ratio: stiction.max(p.friction.limit_at_zero()),
+            actuator_time_constant,
+            rtol,
+            atol: [rtol * v_ref, rtol * v_ref],
+        })
+    }
+}
+
+fn tolerance(value: f64) -> ParamResult<f64> {
+    let allowed = format!("{TOLERANCE_MIN:e} <= tolerance <= {TOLERANCE_MAX}");
+    positive("tolerance", value)?;
+    if (TOLERANCE_MIN..=TOLERANCE_MAX).contains(&value) {
+        Ok(value)
+    } else {
+        Err(ParamError::new("tolerance", value, allowed))
+    }
+}
+
+/// The speed over which the shape changes (m/s), `inf` for Coulomb.
+fn speed_scale(shape: &FrictionShape) -> f64 {
+    match *shape {
+        FrictionShape::Coulomb => f64::INFINITY,
+        FrictionShape::Stribeck {
+            stribeck_velocity, ..
+        } => stribeck_velocity,
+        FrictionShape::CoulombViscous { .. } => shape.kinks().unwrap_or(f64::INFINITY),
+    }
+}
