@@ -12,13 +12,17 @@
 //!   start inside the switching region `Q` it is the single arc `σ` until
 //!   `E[t_f]` [27]-[28].
 //!
-//! Realisation `i` uses the seed `seed_i = splitmix64(seed ⊕ i·φ)`, so the
-//! profile is the same whatever the number of threads (rayon) that compute
-//! it. Both profiles are piecewise constant; [`OpenLoop::average`] gives the
+//! Realisation `i` uses the seed `seed_i = splitmix64(seed ⊕ i·φ)` and the
+//! means are summed in the order of `i`, so the profile is the same whatever
+//! the number of threads that compute it. Those threads are scoped to the
+//! call: an FMU runs inside someone else's process, which may unload the
+//! library once the instance is freed, so no thread may outlive the FMI call
+//! that started it (no global pool). Both profiles are piecewise constant; [`OpenLoop::average`] gives the
 //! exact mean over a communication step, so a held sampled output carries
 //! the same impulse as the continuous-time profile.
 
-use rayon::prelude::*;
+use std::num::NonZeroUsize;
+use std::ops::Range;
 
 use super::oracle::{Mechanics, Optimal, OracleError, ShootingOptions, coulomb_constant, shoot};
 use super::region::Region;
@@ -98,11 +102,64 @@ fn realisation(p: &OpenLoopParams<'_>, i: usize) -> Result<Optimal, OracleError>
     shoot(&p.mechanics, &mut proc, p.start, p.target, opts)
 }
 
+/// Realisations per thread between two progress reports.
+const BATCH: usize = 256;
+
+/// Solves the realisations `range`, in order, split into at most `threads`
+/// contiguous parts: the first on the calling thread, the others on scoped
+/// threads that are joined before this returns. A panic in a worker is
+/// resumed on the calling thread.
+fn solve(
+    p: &OpenLoopParams<'_>,
+    range: Range<usize>,
+    threads: usize,
+) -> Result<Vec<Optimal>, OracleError> {
+    let part = |r: Range<usize>| r.map(|i| realisation(p, i)).collect::<Result<Vec<_>, _>>();
+    let parts = threads.clamp(1, range.len().max(1));
+    if parts == 1 {
+        return part(range);
+    }
+    let per = range.len().div_ceil(parts);
+    let bounds = |k: usize| {
+        let lo = (range.start + k * per).min(range.end);
+        lo..(lo + per).min(range.end)
+    };
+    std::thread::scope(|s| {
+        let workers: Vec<_> = (1..parts)
+            .map(|k| {
+                let r = bounds(k);
+                s.spawn(move || part(r))
+            })
+            .collect();
+        let mut out = part(bounds(0));
+        for w in workers {
+            let rest = w.join().unwrap_or_else(|e| std::panic::resume_unwind(e));
+            out = out.and_then(|mut o| {
+                o.extend(rest?);
+                Ok(o)
+            });
+        }
+        out
+    })
+}
+
 impl OpenLoop {
-    /// Draws the realisations (in parallel), solves each one and builds the
+    /// Draws the realisations, solves each one (on as many threads as the
+    /// machine has cores, all joined before this returns) and builds the
     /// profile. `progress(done, total)` is called now and then from the
     /// calling thread.
     pub fn new(p: &OpenLoopParams<'_>, progress: &dyn Fn(usize, usize)) -> ParamResult<Self> {
+        let threads = std::thread::available_parallelism().map_or(1, NonZeroUsize::get);
+        Self::on_threads(p, threads, progress)
+    }
+
+    /// As [`OpenLoop::new`], on at most `threads` threads (the calling one
+    /// included). The profile does not depend on `threads`.
+    pub fn on_threads(
+        p: &OpenLoopParams<'_>,
+        threads: usize,
+        progress: &dyn Fn(usize, usize),
+    ) -> ParamResult<Self> {
         if p.samples < 1 {
             return Err(ParamError::new("mc_samples", p.samples, "mc_samples >= 1"));
         }
@@ -122,16 +179,12 @@ impl OpenLoop {
                  (target_position, target_velocity)",
             ));
         }
-        let chunk = 256;
+        let threads = threads.max(1);
         let mut optimal = Vec::with_capacity(p.samples);
         let mut start = 0;
         while start < p.samples {
-            let end = (start + chunk * rayon::current_num_threads()).min(p.samples);
-            let part: Result<Vec<Optimal>, OracleError> = (start..end)
-                .into_par_iter()
-                .map(|i| realisation(p, i))
-                .collect();
-            optimal.extend(part.map_err(|e| {
+            let end = (start + BATCH * threads).min(p.samples);
+            optimal.extend(solve(p, start..end, threads).map_err(|e| {
                 ParamError::new(
                     "start_position",
                     format!("({}, {})", p.start.0, p.start.1),
@@ -401,17 +454,28 @@ mod tests {
     fn profiles_do_not_depend_on_the_thread_count() {
         let proc = process(0.1, 0.5, ProcessKind::Ou { tau: 0.5 });
         let p = params(OpenLoopKind::ExpectedControl, &proc, 16);
-        let one = rayon::ThreadPoolBuilder::new()
-            .num_threads(1)
-            .build()
-            .unwrap();
-        let two = rayon::ThreadPoolBuilder::new()
-            .num_threads(2)
-            .build()
-            .unwrap();
-        let a = one.install(|| OpenLoop::new(&p, &|_, _| {}).unwrap());
-        let b = two.install(|| OpenLoop::new(&p, &|_, _| {}).unwrap());
-        assert_eq!(a, b);
+        let one = OpenLoop::on_threads(&p, 1, &|_, _| {}).unwrap();
+        // 16 realisations on 2, 3 and 5 threads: equal and unequal parts
+        for threads in [2, 3, 5] {
+            assert_eq!(OpenLoop::on_threads(&p, threads, &|_, _| {}).unwrap(), one);
+        }
+        assert_eq!(OpenLoop::new(&p, &|_, _| {}).unwrap(), one);
+    }
+
+    #[test]
+    fn batches_report_progress_and_do_not_change_the_profile() {
+        // closed-form realisations: cheap enough for several batches
+        let proc = process(0.1, 0.5, ProcessKind::Constant);
+        let p = params(OpenLoopKind::ExpectedSwitching, &proc, 3 * BATCH + 7);
+        let one = OpenLoop::on_threads(&p, 1, &|_, _| {}).unwrap();
+        let reports = std::cell::RefCell::new(Vec::new());
+        let two = OpenLoop::on_threads(&p, 2, &|done, total| {
+            reports.borrow_mut().push((done, total))
+        })
+        .unwrap();
+        assert_eq!(two, one);
+        let n = p.samples;
+        assert_eq!(reports.into_inner(), [(2 * BATCH, n), (n, n)]);
     }
 
     #[test]

@@ -235,7 +235,8 @@ impl Contender {
                     target_velocity: sc.target.1,
                 };
                 let start_region = classifier.observe(0.0, &start, 0.0).expect("finite").region;
-                let plan = OpenLoop::new(
+                // One thread: the benchmark already runs its jobs in parallel.
+                let plan = OpenLoop::on_threads(
                     &OpenLoopParams {
                         kind,
                         mechanics: Mechanics {
@@ -250,6 +251,7 @@ impl Contender {
                         seed: 777,
                         start_region,
                     },
+                    1,
                     &|_, _| {},
                 )
                 .expect("plannable");

@@ -15,7 +15,10 @@
 //! * `fuzz`: seeded random call sequences checked against an independent
 //!   model of the FMI 2.0 state machine ([`oracle`]);
 //! * `soak`: 10^7 steps without drift, instantiate/free cycles without
-//!   memory growth, threads, FMU state round trips.
+//!   memory growth, threads, FMU state round trips;
+//! * `threads_freed`: an open-loop controller, whose planning runs on
+//!   several threads, leaves the process with the threads it had once it is
+//!   freed (`/proc/self/task` counted before and after).
 //!
 //! See `docs/reliability.md` for the figures and how to rerun each part.
 
