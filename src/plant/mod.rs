@@ -20,10 +20,10 @@
 //! stiction factor below the sliding friction at zero speed: with
 //! `s·V < |u| <= f(0+)·V` a body set in motion would decelerate at once, so
 //! it stays at rest instead of chattering; for `s >= f(0+)` (the physical
-//! case, and the default `s = 1` for every shape) it is `s·max(V, 0)` as in
-//! docs/design.md. A moving body that reaches zero velocity stops there (velocity
-//! exactly `0.0`) and then obeys the same rule: it sticks, or slides off in
-//! the direction of `u` (a reversal).
+//! case, and the default `s = 1` for every shape) it is `s·max(V, 0)`
+//! (docs/design.md section 1). A moving body that reaches zero velocity
+//! stops there (velocity exactly `0.0`) and then obeys the same rule: it
+//! sticks, or slides off in the direction of `u` (a reversal).
 //!
 //! **Negative levels** (`V < 0`, allowed by the support `(−1, 1)`) model a
 //! friction that pushes along the motion: at rest with `V <= 0` the holding

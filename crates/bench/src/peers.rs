@@ -26,7 +26,7 @@ fn direction(v: f64, acc: f64) -> f64 {
     }
 }
 
-/// Workman's PTOS in the normalised control `u` (the units of docs/design.md).
+/// Workman's PTOS in the normalised control `u` (docs/design.md section 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Ptos {
     /// `a_max` (m/s²).
