@@ -399,13 +399,12 @@ def axis(key, spec, vars):
                 raise ConfigError(f"{where}: {var.name} is an Integer; the range must give whole numbers")
             values = [int(round(v)) for v in values]
         else:
-            values = [float(v) for v in values]
+            values = [float(round(v, 12)) for v in values]  # 1.6, not 1.5999999999999999
         for v in values[:1] + values[-1:]:
             for vv, s in zip(var_list, hit):
-                try:
-                    in_range(vv, v, f"{where}: the point {s}.{name}")
-                except ConfigError as e:
-                    raise ConfigError(f"{where}: invalid range [{r[0]}, {r[1]}]: {e}") from None
+                if (vv.min is not None and v < vv.min) or (vv.max is not None and v > vv.max):
+                    raise ConfigError(f"{where}: invalid range [{r[0]}, {r[1]}]: {v:g} is outside "
+                                      f"the range {vv.describe_range()} of {s}.{name}")
         return Axis(key, "range", values=values)
     return distribution_axis(key, spec, var_list, hit, where)
 

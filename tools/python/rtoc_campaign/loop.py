@@ -40,6 +40,25 @@ class RunError(RuntimeError):
     pass
 
 
+class Log:
+    """The FMUs' log messages. fmpy's logger proxy (it formats the variadic
+    arguments) keeps one Python logger per process, so both FMUs share this one."""
+
+    messages = []
+    callbacks = None
+
+    @classmethod
+    def get(cls):
+        if cls.callbacks is None:
+            def log(_env, _instance, _status, _category, message):
+                cls.messages.append(message.decode(errors="replace"))
+
+            cls.callbacks = fmi2CallbackFunctions()
+            cls.callbacks.logger = fmi2CallbackLoggerTYPE(log)
+            addLoggerProxy(byref(cls.callbacks))
+        return cls
+
+
 class Model:
     """One FMU, extracted and its library loaded once; fresh instances per run."""
 
@@ -49,23 +68,16 @@ class Model:
         self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=extract(path, unzipdir=directory),
                                modelIdentifier=self.md.coSimulation.modelIdentifier,
                                instanceName=self.md.modelName)
-        self.messages = []
-
-        def log(_env, _instance, _status, _category, message):
-            self.messages.append(message.decode(errors="replace"))
-
-        self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = fmi2CallbackLoggerTYPE(log)
-        addLoggerProxy(byref(self.callbacks))
+        self.log = Log.get()
 
     def vr(self, *names):
         return [self.var[n].valueReference for n in names]
 
-    def start(self, values, stop):
+    def start(self, values, stop, logging=False):
         """A fresh instance, start values set (enumerations by item name), initialised."""
-        self.messages.clear()
+        self.log.messages.clear()
         s = self.slave
-        s.instantiate(callbacks=self.callbacks, loggingOn=False)
+        s.instantiate(callbacks=self.log.callbacks, loggingOn=logging)
         try:
             s.setupExperiment(startTime=0.0, stopTime=stop)
             s.enterInitializationMode()
@@ -86,7 +98,7 @@ class Model:
             s.exitInitializationMode()
         except Exception as e:
             self.free()
-            said = "; ".join(self.messages) or str(e)
+            said = "; ".join(self.log.messages) or str(e)
             raise RunError(f"{self.md.modelName}: {said}") from None
         return s
 
@@ -200,9 +212,9 @@ def failed(message, wall):
 def check_initialises(models, params):
     """None if both FMUs accept the start values, else the FMU's message."""
     try:
-        models.controller.start(params["controller"], 1.0)
+        models.controller.start(params["controller"], 1.0, logging=True)
         models.controller.free()
-        models.plant.start(params["plant"], 1.0)
+        models.plant.start(params["plant"], 1.0, logging=True)
         models.plant.free()
     except RunError as e:
         return str(e)

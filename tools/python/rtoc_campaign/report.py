@@ -68,7 +68,8 @@ def figure(rows, group_keys, path):
         if not r.size:
             continue
         name = label if isinstance(label, str) else ", ".join(
-            f"{k.split('.', 1)[1]}={v}" for k, v in zip(group_keys, label if isinstance(label, tuple) else (label,)))
+            f"{k.split('.', 1)[1]}={v:g}" if isinstance(v, float) else f"{k.split('.', 1)[1]}={v}"
+            for k, v in zip(group_keys, label if isinstance(label, tuple) else (label,)))
         ax_h.hist(r, bins=bins, histtype="step", label=name)
         ax_c.step(r, np.arange(1, r.size + 1) / r.size, where="post", label=name)
     for ax in (ax_h, ax_c):
