@@ -7,9 +7,11 @@
 //! cargo xtask demo    build, then the paper's closed loops through the native master: table, CSVs, figures in target/demo
 //! cargo xtask bench   the control-quality benchmark and the instructions per co-simulation step
 //! cargo xtask valgrind the C-API reliability tests, small, under valgrind memcheck (part of test)
+//! cargo xtask campaign CONFIG  a Monte Carlo campaign of the closed loop on dask.distributed (docs/campaigns.md)
 //! ```
 
 mod bench;
+mod campaign;
 mod demo;
 mod fmu;
 mod tests;
@@ -18,7 +20,7 @@ mod valgrind;
 
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | valgrind>
+const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | valgrind | campaign>
 
   gen    regenerate modelDescription/*.xml and docs/parameters.md from the variable tables
   build  gen, cargo build --release of both FMUs, symbol check, write target/fmu/*.fmu
@@ -28,7 +30,11 @@ const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | val
   bench  build, the control-quality benchmark (target/bench/quality.md) and the
          instructions per co-simulation step of the FMUs (callgrind)
   valgrind  the C-API reliability tests (crates/reliability), small, under valgrind
-         memcheck against debug builds of the FMUs (part of test)";
+         memcheck against debug builds of the FMUs (part of test)
+  campaign CONFIG [--out DIR] [--scheduler tcp://host:8786] [--workers N] [--fresh] [--check]
+         build, then a Monte Carlo campaign of the closed loop on dask.distributed
+         (a LocalCluster on all cores by default): rows in OUT/runs.parquet, report
+         in OUT/report.md; `campaign --bench [RUNS]` its throughput (docs/campaigns.md)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -39,6 +45,7 @@ fn main() -> ExitCode {
         Some("demo") => demo::run(),
         Some("bench") => bench::run_all(),
         Some("valgrind") => valgrind::run_all(),
+        Some("campaign") => campaign::run_cli(&args[1..]),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");
             Ok(())

@@ -29,7 +29,8 @@ import atexit
 from ctypes import byref
 
 from fmpy import extract, read_model_description
-from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.fmi2 import (FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2True,
+                        fmi2ValueReference)
 from fmpy.logging import addLoggerProxy
 
 from . import oracle
@@ -38,6 +39,10 @@ from .config import CONTROLLER, PLANT
 
 class RunError(RuntimeError):
     pass
+
+
+def vrs(refs):
+    return (fmi2ValueReference * len(refs))(*refs)
 
 
 class Log:
@@ -150,8 +155,6 @@ def closed_loop(models, params, *, step, stop_time, hold, oracle_kind):
         cm.free()
         raise
     try:
-        x_vr, c_in, c_out = pm.vr("position", "velocity"), cm.vr("position", "velocity"), cm.vr("u", "force")
-        f_in = pm.vr("force")
         target = cm.start_value("target_position", ctrl_p)
         ptol = cm.start_value("position_tolerance", ctrl_p)
         vtol = cm.start_value("velocity_tolerance", ctrl_p)
@@ -160,33 +163,45 @@ def closed_loop(models, params, *, step, stop_time, hold, oracle_kind):
         (nu_hat,) = c.getReal(cm.vr("nu_hat"))
         direction = 1.0 if target >= x0 else -1.0
         n_steps = int(math.floor(stop_time / step + 1e-9))
+        # fmpy's checked FMI functions on arrays made once: its getReal/setReal
+        # build new ctypes arrays at every call, a third of the loop's time
+        x_vr, x = vrs(pm.vr("position", "velocity")), (fmi2Real * 2)()
+        c_in = vrs(cm.vr("position", "velocity"))
+        c_out, fu = vrs(cm.vr("force", "u")), (fmi2Real * 2)()  # force first: the plant takes fu[:1]
+        f_in = vrs(pm.vr("force"))
+        pc, cc = p.component, c.component
+        p_get, p_set, p_step = p.fmi2GetReal, p.fmi2SetReal, p.fmi2DoStep
+        c_get, c_set, c_step = c.fmi2GetReal, c.fmi2SetReal, c.fmi2DoStep
         entered, arrived = None, False
         excursion = -math.inf
         last_sign, changes = 0.0, 0
         t = 0.0
         for k in range(n_steps + 1):
             t = k * step  # computed, never accumulated
-            x1, x2 = p.getReal(x_vr)
-            c.setReal(c_in, [x1, x2])
-            u, force = c.getReal(c_out)
-            excursion = max(excursion, direction * (x1 - target))
-            inside = abs(x1 - target) <= ptol and abs(x2) <= vtol
-            if inside:
+            p_get(pc, x_vr, 2, x)
+            c_set(cc, c_in, 2, x)
+            c_get(cc, c_out, 2, fu)
+            e1, x2, u = x[0] - target, x[1], fu[1]
+            if direction * e1 > excursion:
+                excursion = direction * e1
+            if -ptol <= e1 <= ptol and -vtol <= x2 <= vtol:
                 arrived = True
                 if entered is None:
                     entered = t
+                if hold > 0.0 and t - entered >= hold - 1e-12:
+                    break
             else:
                 entered = None
-            if not arrived and u != 0.0:
-                sign = math.copysign(1.0, u)
-                if last_sign and sign != last_sign:
-                    changes += 1
-                last_sign = sign
-            if k == n_steps or (inside and hold > 0.0 and t - entered >= hold - 1e-12):
+                if not arrived and u != 0.0:
+                    sign = 1.0 if u > 0.0 else -1.0
+                    if sign != last_sign:
+                        changes += last_sign != 0.0
+                        last_sign = sign
+            if k == n_steps:
                 break
-            p.setReal(f_in, [force])
-            c.doStep(t, step)
-            p.doStep(t, step)
+            p_set(pc, f_in, 1, fu)
+            c_step(cc, t, step, fmi2True)
+            p_step(pc, t, step, fmi2True)
         settled = entered is not None
         T = entered if settled else math.nan
         mass = pm.start_value("mass", plant_p)

@@ -1,0 +1,144 @@
+"""Throughput of a campaign against the same closed loops in a plain fmpy script.
+
+    python -m rtoc_campaign.bench [RUNS]      (cargo xtask campaign --bench [RUNS])
+
+RUNS rest-to-rest moves of 1 m (boundary layer, minimax without overshoot,
+friction level uniform on [0.2, 0.4], one plant seed per run, 1 ms steps,
+ending 0.5 s after settling) three ways:
+1. a plain fmpy script, one loop after the other in this process: each FMU
+   extracted and loaded once, fresh instances per run (the fair baseline;
+   loading the library per run costs more);
+2. the campaign engine on a LocalCluster of 1 worker, 3. of all cores.
+Prints closed loops per second per core for each and the engine's overhead
+per run: the extra core-seconds per run of 2 against 1 (tasks, pickling,
+Parquet parts, the report), with the cluster's start-up reported apart.
+The plain script's T must equal the engine's, run for run.
+"""
+
+import math
+import os
+import sys
+import tempfile
+import time
+
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+from .config import default_fmu_dir, load_config
+from .engine import cluster, run_campaign
+
+CONFIG = """
+[campaign]
+name = "bench"
+samples = {runs}
+batch = 8
+[run]
+step = 1e-3
+stop_time = 10.0
+hold = 0.5
+[shared]
+nu_min = 0.2
+nu_max = 0.4
+[controller]
+structure = "closed_loop_boundary_layer"
+rule = "minimax_no_overshoot"
+target_position = 1.0
+"""
+
+
+def plain_fmpy(fmu_dir, seeds, h=1e-3, stop=10.0, hold=0.5):
+    """The loops of the campaign, written as a user would in a plain script."""
+    slaves = {}
+    for name in ("TimeOptimalController", "RandomFrictionPlant"):
+        path = os.path.join(fmu_dir, f"{name}.fmu")
+        md = read_model_description(path)
+        s = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
+                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+        slaves[name] = (s, {v.name: v.valueReference for v in md.modelVariables}, md)
+    c, cv, cmd = slaves["TimeOptimalController"]
+    p, pv, _ = slaves["RandomFrictionPlant"]
+    structure = next(v for v in cmd.modelVariables if v.name == "structure")
+    layer = int(next(i.value for i in structure.declaredType.items if i.name == "closed_loop_boundary_layer"))
+    rule = next(v for v in cmd.modelVariables if v.name == "rule")
+    minimax = int(next(i.value for i in rule.declaredType.items if i.name == "minimax_no_overshoot"))
+    times = []
+    for seed in seeds:
+        for s in (c, p):
+            s.instantiate()
+            s.setupExperiment(startTime=0.0, stopTime=stop)
+            s.enterInitializationMode()
+        c.setInteger([cv["structure"], cv["rule"]], [layer, minimax])
+        c.setReal([cv["nu_min"], cv["nu_max"], cv["target_position"]], [0.2, 0.4, 1.0])
+        p.setReal([pv["nu_min"], pv["nu_max"]], [0.2, 0.4])
+        p.setInteger([pv["seed"]], [seed])
+        for s in (c, p):
+            s.exitInitializationMode()
+        x_vr, c_in, c_out, f_in = [pv["position"], pv["velocity"]], [cv["position"], cv["velocity"]], \
+            [cv["force"]], [pv["force"]]
+        entered = None
+        n = int(math.floor(stop / h + 1e-9))
+        for k in range(n + 1):
+            t = k * h
+            x1, x2 = p.getReal(x_vr)
+            c.setReal(c_in, [x1, x2])
+            (force,) = c.getReal(c_out)
+            if abs(x1 - 1.0) <= 1e-3 and abs(x2) <= 1e-3:
+                entered = t if entered is None else entered
+                if t - entered >= hold - 1e-12:
+                    break
+            else:
+                entered = None
+            p.setReal(f_in, [force])
+            c.doStep(t, h)
+            p.doStep(t, h)
+        times.append(entered)
+        for s in (c, p):
+            s.terminate()
+            s.fmi2FreeInstance(s.component)
+    return times
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    runs = int(argv[0]) if argv else 64
+    cores = os.cpu_count() or 1
+    fmu_dir = str(default_fmu_dir())
+    campaign = load_config(CONFIG.format(runs=runs), fmu_dir=fmu_dir)
+    seeds = campaign.plan["seed"].tolist()
+
+    t0 = time.perf_counter()
+    plain_T = plain_fmpy(fmu_dir, seeds)
+    plain = time.perf_counter() - t0
+
+    results = {}
+    for workers in sorted({1, cores}):
+        t0 = time.perf_counter()
+        client, lc = cluster(None, workers)
+        startup = time.perf_counter() - t0
+        try:
+            with tempfile.TemporaryDirectory() as out:
+                t0 = time.perf_counter()
+                r = run_campaign(campaign, out, client=client, progress=False)
+                results[workers] = (time.perf_counter() - t0, startup, r.rows)
+        finally:
+            client.close()
+            lc.close()
+
+    rows = results[1][2]
+    assert rows["T"].tolist() == plain_T, "the plain script and the engine disagree"
+    print(f"{runs} closed loops of 1 m, 1 ms steps, mean {rows['end_time'].mean():.2f} s simulated "
+          f"({rows['end_time'].mean() / 1e-3:.0f} steps) each, {cores} cores")
+    print("| how | workers | wall (s) | closed loops/s | per core |")
+    print("| --- | --: | --: | --: | --: |")
+    print(f"| plain fmpy script, one after the other | 1 | {plain:.2f} | {runs / plain:.2f} | {runs / plain:.2f} |")
+    for w, (wall, startup, _) in results.items():
+        print(f"| campaign engine, LocalCluster | {w} | {wall:.2f} | {runs / wall:.2f} | {runs / wall / w:.2f} |")
+    one = results[1][0]
+    print(f"engine overhead per run (1 worker against the plain script): "
+          f"{1e3 * (one - plain) / runs:.2f} ms ({100 * (one - plain) / plain:.1f} %)")
+    for w, (_, startup, _) in results.items():
+        print(f"LocalCluster start-up with {w} worker(s): {startup:.2f} s (not in the wall times)")
+
+
+if __name__ == "__main__":
+    main()
