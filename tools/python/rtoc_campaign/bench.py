@@ -8,10 +8,13 @@ ending 0.5 s after settling) three ways:
 1. a plain fmpy script, one loop after the other in this process: each FMU
    extracted and loaded once, fresh instances per run (the fair baseline;
    loading the library per run costs more);
-2. the campaign engine on a LocalCluster of 1 worker, 3. of all cores.
+2. the campaign's own loop (rtoc_campaign.loop) one after the other in this
+   process, no engine;
+3. the campaign engine on a LocalCluster of 1 worker, 4. of all cores.
 Prints closed loops per second per core for each and the engine's overhead
-per run: the extra core-seconds per run of 2 against 1 (tasks, pickling,
-Parquet parts, the report), with the cluster's start-up reported apart.
+per run: the extra core-seconds per run of 3 against 2 (the check of the
+start values, tasks, pickling, Parquet parts), with the cluster's start-up and
+the report timed apart.
 The plain script's T must equal the engine's, run for run.
 """
 
@@ -25,7 +28,8 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 
 from .config import default_fmu_dir, load_config
-from .engine import cluster, run_campaign
+from .engine import cluster, fmu_blobs, run_campaign, run_task, spec
+from .report import write_report
 
 CONFIG = """
 [campaign]
@@ -110,6 +114,10 @@ def main(argv=None):
     plain_T = plain_fmpy(fmu_dir, seeds)
     plain = time.perf_counter() - t0
 
+    t0 = time.perf_counter()
+    _, own_rows = run_task(0, campaign.plan.to_dict("records"), spec(campaign), fmu_blobs(campaign))
+    own = time.perf_counter() - t0
+
     results = {}
     for workers in sorted({1, cores}):
         t0 = time.perf_counter()
@@ -118,26 +126,33 @@ def main(argv=None):
         try:
             with tempfile.TemporaryDirectory() as out:
                 t0 = time.perf_counter()
-                r = run_campaign(campaign, out, client=client, progress=False)
+                r = run_campaign(campaign, out, client=client, progress=False, report=False)
                 results[workers] = (time.perf_counter() - t0, startup, r.rows)
+                t0 = time.perf_counter()
+                write_report(r.rows, out, campaign.group_keys, campaign.name)
+                report = time.perf_counter() - t0
         finally:
             client.close()
             lc.close()
 
     rows = results[1][2]
     assert rows["T"].tolist() == plain_T, "the plain script and the engine disagree"
+    assert [r["T"] for r in own_rows] == plain_T
     print(f"{runs} closed loops of 1 m, 1 ms steps, mean {rows['end_time'].mean():.2f} s simulated "
           f"({rows['end_time'].mean() / 1e-3:.0f} steps) each, {cores} cores")
     print("| how | workers | wall (s) | closed loops/s | per core |")
     print("| --- | --: | --: | --: | --: |")
     print(f"| plain fmpy script, one after the other | 1 | {plain:.2f} | {runs / plain:.2f} | {runs / plain:.2f} |")
+    print(f"| the campaign's loop, one after the other, no engine | 1 | {own:.2f} | {runs / own:.2f} | "
+          f"{runs / own:.2f} |")
     for w, (wall, startup, _) in results.items():
         print(f"| campaign engine, LocalCluster | {w} | {wall:.2f} | {runs / wall:.2f} | {runs / wall / w:.2f} |")
     one = results[1][0]
-    print(f"engine overhead per run (1 worker against the plain script): "
-          f"{1e3 * (one - plain) / runs:.2f} ms ({100 * (one - plain) / plain:.1f} %)")
+    print(f"engine overhead per run (1 worker against the same loop without it): "
+          f"{1e3 * (one - own) / runs:.2f} ms ({100 * (one - own) / own:.1f} % of a run)")
     for w, (_, startup, _) in results.items():
         print(f"LocalCluster start-up with {w} worker(s): {startup:.2f} s (not in the wall times)")
+    print(f"the report (Markdown + PNG) of {runs} rows: {report:.2f} s (not in the wall times)")
 
 
 if __name__ == "__main__":
