@@ -10,7 +10,7 @@ use std::process::Command;
 use crate::util::{Result, root, run, target_dir};
 
 /// `cargo xtask campaign CONFIG [--out DIR] [--scheduler tcp://host:8786] [--workers N] [--fresh] [--check]`
-/// or `cargo xtask campaign --bench [RUNS]`.
+/// or `cargo xtask campaign --bench [RUNS [REPEAT]]`.
 pub fn run_cli(args: &[String]) -> Result<()> {
     if args.is_empty() {
         return Err(

@@ -34,7 +34,7 @@ const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | val
   campaign CONFIG [--out DIR] [--scheduler tcp://host:8786] [--workers N] [--fresh] [--check]
          build, then a Monte Carlo campaign of the closed loop on dask.distributed
          (a LocalCluster on all cores by default): rows in OUT/runs.parquet, report
-         in OUT/report.md; `campaign --bench [RUNS]` its throughput (docs/campaigns.md)";
+         in OUT/report.md; `campaign --bench [RUNS [REPEAT]]` its throughput (docs/campaigns.md)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -1,7 +1,8 @@
 """`python -m rtoc_campaign CONFIG [options]`: run a campaign file.
 
 Exit status 0 when every run is written, 2 for a refused file (the message
-names the key), 1 for anything else.
+names the key), 130 when interrupted (the same command resumes), 1 for
+anything else.
 """
 
 import argparse
@@ -25,6 +26,7 @@ def main(argv=None):
     ap.add_argument("--check", action="store_true", help="check the file and print the plan; run nothing")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
     a = ap.parse_args(argv)
+    out = None
     try:
         campaign = load_config(a.config, fmu_dir=a.fmu_dir)
         if a.check:
@@ -41,6 +43,13 @@ def main(argv=None):
     except CampaignError as e:
         print(f"campaign: error: {e}", file=sys.stderr)
         return 1
+    except KeyboardInterrupt:
+        if out is None:
+            return 130
+        parts = len(list((out / "parts").glob("task-*.parquet")))
+        print(f"campaign: interrupted with {parts} of {campaign.n_tasks} tasks written to {out}; "
+              "the same command resumes", file=sys.stderr)
+        return 130
     r = result.rows
     print(f"{len(r)} runs ({result.resumed_tasks} tasks found done, {result.computed_tasks} run now, "
           f"{result.elapsed:.1f} s): mean T/T* {r['T_ratio'].mean():.4f}, "

@@ -1,6 +1,6 @@
 """Throughput of a campaign against the same closed loops in a plain fmpy script.
 
-    python -m rtoc_campaign.bench [RUNS]      (cargo xtask campaign --bench [RUNS])
+    python -m rtoc_campaign.bench [RUNS [REPEAT]]   (cargo xtask campaign --bench [RUNS [REPEAT]])
 
 RUNS rest-to-rest moves of 1 m (boundary layer, minimax without overshoot,
 friction level uniform on [0.2, 0.4], one plant seed per run, 1 ms steps,
@@ -15,7 +15,8 @@ Prints closed loops per second per core for each and the engine's overhead
 per run: the extra core-seconds per run of 3 against 2 (the check of the
 start values, tasks, pickling, Parquet parts), with the cluster's start-up and
 the report timed apart.
-The plain script's T must equal the engine's, run for run.
+The plain script's T must equal the engine's, run for run. Each wall time is
+the best of REPEAT (default 3): the machine may be shared.
 """
 
 import math
@@ -102,21 +103,30 @@ def plain_fmpy(fmu_dir, seeds, h=1e-3, stop=10.0, hold=0.5):
     return times
 
 
+def best(f, repeat):
+    """The fastest of `repeat` calls (the machine may be shared): (seconds, result)."""
+    out = None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        r = f()
+        wall = time.perf_counter() - t0
+        if out is None or wall < out[0]:
+            out = (wall, r)
+    return out
+
+
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else argv
     runs = int(argv[0]) if argv else 64
+    repeat = int(argv[1]) if len(argv) > 1 else 3
     cores = os.cpu_count() or 1
     fmu_dir = str(default_fmu_dir())
     campaign = load_config(CONFIG.format(runs=runs), fmu_dir=fmu_dir)
     seeds = campaign.plan["seed"].tolist()
+    records, sp, blobs = campaign.plan.to_dict("records"), spec(campaign), fmu_blobs(campaign)
 
-    t0 = time.perf_counter()
-    plain_T = plain_fmpy(fmu_dir, seeds)
-    plain = time.perf_counter() - t0
-
-    t0 = time.perf_counter()
-    _, own_rows = run_task(0, campaign.plan.to_dict("records"), spec(campaign), fmu_blobs(campaign))
-    own = time.perf_counter() - t0
+    plain, plain_T = best(lambda: plain_fmpy(fmu_dir, seeds), repeat)
+    own, (_, own_rows) = best(lambda: run_task(0, records, sp, blobs), repeat)
 
     results = {}
     for workers in sorted({1, cores}):
@@ -125,9 +135,9 @@ def main(argv=None):
         startup = time.perf_counter() - t0
         try:
             with tempfile.TemporaryDirectory() as out:
-                t0 = time.perf_counter()
-                r = run_campaign(campaign, out, client=client, progress=False, report=False)
-                results[workers] = (time.perf_counter() - t0, startup, r.rows)
+                wall, r = best(lambda: run_campaign(campaign, out, client=client, progress=False,
+                                                    report=False, fresh=True), repeat)
+                results[workers] = (wall, startup, r.rows)
                 t0 = time.perf_counter()
                 write_report(r.rows, out, campaign.group_keys, campaign.name)
                 report = time.perf_counter() - t0
@@ -139,7 +149,7 @@ def main(argv=None):
     assert rows["T"].tolist() == plain_T, "the plain script and the engine disagree"
     assert [r["T"] for r in own_rows] == plain_T
     print(f"{runs} closed loops of 1 m, 1 ms steps, mean {rows['end_time'].mean():.2f} s simulated "
-          f"({rows['end_time'].mean() / 1e-3:.0f} steps) each, {cores} cores")
+          f"({rows['end_time'].mean() / 1e-3:.0f} steps) each, {cores} cores, best of {repeat}")
     print("| how | workers | wall (s) | closed loops/s | per core |")
     print("| --- | --: | --: | --: | --: |")
     print(f"| plain fmpy script, one after the other | 1 | {plain:.2f} | {runs / plain:.2f} | {runs / plain:.2f} |")
@@ -150,6 +160,11 @@ def main(argv=None):
     one = results[1][0]
     print(f"engine overhead per run (1 worker against the same loop without it): "
           f"{1e3 * (one - own) / runs:.2f} ms ({100 * (one - own) / own:.1f} % of a run)")
+    for w, (wall, _, rows_w) in results.items():
+        inside = rows_w["wall_time"].sum()
+        print(f"{w} worker(s): {inside:.2f} core-s inside the runs on the workers "
+              f"({1e3 * inside / runs:.1f} ms per run), {1e3 * (wall * w - inside) / runs:.2f} core-ms "
+              "per run outside them")
     for w, (_, startup, _) in results.items():
         print(f"LocalCluster start-up with {w} worker(s): {startup:.2f} s (not in the wall times)")
     print(f"the report (Markdown + PNG) of {runs} rows: {report:.2f} s (not in the wall times)")
