@@ -47,21 +47,33 @@ def vrs(refs):
 
 class Log:
     """The FMUs' log messages. fmpy's logger proxy (it formats the variadic
-    arguments) keeps one Python logger per process, so both FMUs share this one."""
+    arguments) forwards to one Python logger per process, the last one
+    registered: both FMUs share this one, and `claim` registers it again
+    (on a new callbacks struct) where other code in the process registers
+    its own, before the messages that must be read."""
 
     messages = []
     callbacks = None
+    _kept = []  # every struct handed to an instance stays valid until the process ends
+
+    @classmethod
+    def _log(cls, _env, _instance, _status, _category, message):
+        cls.messages.append(message.decode(errors="replace"))
+
+    @classmethod
+    def claim(cls):
+        if not cls._kept:
+            cls._function = fmi2CallbackLoggerTYPE(cls._log)
+        callbacks = fmi2CallbackFunctions()
+        callbacks.logger = cls._function
+        addLoggerProxy(byref(callbacks))
+        cls._kept.append(callbacks)
+        cls.callbacks = callbacks
+        return cls
 
     @classmethod
     def get(cls):
-        if cls.callbacks is None:
-            def log(_env, _instance, _status, _category, message):
-                cls.messages.append(message.decode(errors="replace"))
-
-            cls.callbacks = fmi2CallbackFunctions()
-            cls.callbacks.logger = fmi2CallbackLoggerTYPE(log)
-            addLoggerProxy(byref(cls.callbacks))
-        return cls
+        return cls if cls.callbacks is not None else cls.claim()
 
 
 class Model:
@@ -80,6 +92,8 @@ class Model:
 
     def start(self, values, stop, logging=False):
         """A fresh instance, start values set (enumerations by item name), initialised."""
+        if logging:
+            self.log.claim()
         self.log.messages.clear()
         s = self.slave
         s.instantiate(callbacks=self.log.callbacks, loggingOn=logging)
