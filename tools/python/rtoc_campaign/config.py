@@ -442,10 +442,9 @@ def distribution_axis(key, spec, var_list, hit, where):
             what = "unbounded normal draws" if name == "normal" and "low" not in d else f"[{lo:g}, {hi:g}]"
             raise ConfigError(f"{where}: invalid range: {what} leave the range {var.describe_range()} "
                               f"of {s}.{var.name}" + ("; give low and high to truncate" if name == "normal" else ""))
-    if name == "normal" and lo > -math.inf and hi < math.inf:
+    if name == "normal":
         # rejection must terminate: the window has to hold some mass of the normal
-        z = max(abs(lo - d["mean"]), abs(hi - d["mean"])) / d["std"]
-        if (lo - d["mean"]) / d["std"] > 6 or (hi - d["mean"]) / d["std"] < -6 or z > 1e6:
+        if (lo - d["mean"]) / d["std"] > 6 or (hi - d["mean"]) / d["std"] < -6:
             raise ConfigError(f"{where}: [low, high] is too far from the mean to draw from")
     return Axis(key, "distribution", dist=d)
 
@@ -506,7 +505,6 @@ def check_closed_form(c):
         ("controller", "target_velocity", lambda v: v == 0.0, "0 (a rest target)"),
         ("plant", "actuator_time_constant", lambda v: v == 0.0, "0 (no actuator lag)"),
     ]
-    sample = c.plan.head(0)
     for scope, name, ok, wanted in conditions:
         key = axis_key(c, scope, name)
         values = c.plan[key].unique() if key else [c.fixed[scope].get(name, start_value(c, scope, name))]
@@ -517,7 +515,6 @@ def check_closed_form(c):
                     f"oracle.kind = \"closed_form\": {where} = {v!r}, but the closed-form T* needs "
                     f"{name} = {wanted}; no other oracle is built in, so set oracle.kind = \"none\" "
                     "(T and the other measurements are still recorded)")
-    del sample
     # breakaway at |u| = 1 needs stiction nu_max < 1, and a move needs a distance
     for _, row in c.plan.iterrows() if len(c.plan) <= 2000 else c.plan.sample(2000, random_state=0).iterrows():
         p = c.params(row)

@@ -3,7 +3,9 @@
 Per group (a point of the grid: the `list` and `range` axes) and over all
 runs: the number of runs, the share that settled, mean, 99th percentile and
 largest T/T*, the probability of an overshoot, the mean number of sign
-changes; the figure is the histogram and the empirical CDF of T/T*.
+changes; the figure is the histogram and the empirical CDF of T/T*, one curve
+per group (per value of the first axis with at most 8 values when there are
+more than 8 groups).
 """
 
 import math
@@ -57,9 +59,12 @@ def figure(rows, group_keys, path):
     import matplotlib.pyplot as plt
 
     fig, (ax_h, ax_c) = plt.subplots(1, 2, figsize=(11, 4.2))
-    groups = list(rows.groupby(group_keys, sort=False)) if group_keys else []
-    if not groups or len(groups) > 8:
-        groups = [("all runs", rows)]
+    # one curve per group; with more than 8, per value of the first axis that has at most 8
+    keys = list(group_keys)
+    if keys and rows.groupby(keys, sort=False).ngroups > 8:
+        keys = next(([k] for k in keys if rows[k].nunique() <= 8), [])
+    groups = list(rows.groupby(keys, sort=False)) if keys else [("all runs", rows)]
+    group_keys = keys
     finite = rows["T_ratio"][np.isfinite(rows["T_ratio"])]
     bins = np.linspace(finite.min(), finite.max(), 40) if len(finite) and finite.max() > finite.min() else 20
     for label, df in groups:
