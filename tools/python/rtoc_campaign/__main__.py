@@ -51,9 +51,13 @@ def main(argv=None):
               "the same command resumes", file=sys.stderr)
         return 130
     r = result.rows
-    print(f"{len(r)} runs ({result.resumed_tasks} tasks found done, {result.computed_tasks} run now, "
-          f"{result.elapsed:.1f} s): mean T/T* {r['T_ratio'].mean():.4f}, "
-          f"p99 {r['T_ratio'].quantile(0.99):.4f}, P(overshoot) {(r['overshoot'] > 0).mean():.3f}")
+    head = f"{len(r)} runs ({result.resumed_tasks} tasks found done, {result.computed_tasks} run now, " \
+           f"{result.elapsed:.1f} s): "
+    if r["T_ratio"].notna().any():
+        head += f"mean T/T* {r['T_ratio'].mean():.4f}, p99 {r['T_ratio'].quantile(0.99):.4f}"
+    else:
+        head += f"mean T {r['T'].mean():.4f} s, p99 {r['T'].quantile(0.99):.4f} s (no oracle)"
+    print(f"{head}, P(overshoot) {(r['overshoot'] > 0).mean():.3f}, settled {r['settled'].mean():.1%}")
     print(f"rows: {result.parquet}\nreport: {result.report}")
     return 0
 

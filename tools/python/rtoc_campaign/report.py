@@ -65,10 +65,12 @@ def figure(rows, group_keys, path):
         keys = next(([k] for k in keys if rows[k].nunique() <= 8), [])
     groups = list(rows.groupby(keys, sort=False)) if keys else [("all runs", rows)]
     group_keys = keys
-    finite = rows["T_ratio"][np.isfinite(rows["T_ratio"])]
+    # T/T*, or T itself where no oracle applies (oracle.kind = "none")
+    col, label_x = ("T_ratio", "T / T*") if np.isfinite(rows["T_ratio"]).any() else ("T", "T (s)")
+    finite = rows[col][np.isfinite(rows[col])]
     bins = np.linspace(finite.min(), finite.max(), 40) if len(finite) and finite.max() > finite.min() else 20
     for label, df in groups:
-        r = np.sort(df["T_ratio"].to_numpy(dtype=float))
+        r = np.sort(df[col].to_numpy(dtype=float))
         r = r[np.isfinite(r)]
         if not r.size:
             continue
@@ -78,12 +80,12 @@ def figure(rows, group_keys, path):
         ax_h.hist(r, bins=bins, histtype="step", label=name)
         ax_c.step(r, np.arange(1, r.size + 1) / r.size, where="post", label=name)
     for ax in (ax_h, ax_c):
-        ax.set_xlabel("T / T*")
+        ax.set_xlabel(label_x)
         ax.grid(alpha=0.3)
     ax_h.set_ylabel("runs")
-    ax_h.set_title("histogram of T/T*")
-    ax_c.set_ylabel("P(T/T* <= x)")
-    ax_c.set_title("empirical CDF of T/T*")
+    ax_h.set_title(f"histogram of {label_x}")
+    ax_c.set_ylabel(f"P({label_x.split(' (')[0]} <= x)")
+    ax_c.set_title(f"empirical CDF of {label_x}")
     ax_c.legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -106,7 +108,7 @@ The rows are in `runs.parquet`.
 
 {markdown_table(table)}
 
-![histogram and CDF of T/T*](report.png)
+![histogram and CDF of T/T* (of T without an oracle)](report.png)
 """
     path = out / "report.md"
     path.write_text(text)
