@@ -70,26 +70,6 @@ unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>
     Some(unsafe { &mut (*c.cast::<Handle<M>>()).instance })
 }
 
-/// [`instance`] for the fast paths of the hot functions: the same check,
-/// but a call before this library has computed its GUID hash (which its
-/// first `fmi2Instantiate` does) gives `None` instead of computing it, so
-/// that the check makes no call. The caller then takes its full path, which
-/// checks `c` with [`instance`]: the answer is the same, only later.
-#[inline(always)]
-unsafe fn known_instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
-    if c.is_null() {
-        return None;
-    }
-    let hash = M::info().computed_guid_hash()?;
-    // SAFETY: as in `instance`.
-    let magic = unsafe { c.cast::<u64>().read() };
-    if magic != INSTANCE_MAGIC ^ hash {
-        return None;
-    }
-    // SAFETY: the tag says it is a `Handle<M>` of this model.
-    Some(unsafe { &mut (*c.cast::<Handle<M>>()).instance })
-}
-
 /// The state behind `s`, if it is one of ours.
 unsafe fn fmu_state<'a, M: Model>(s: fmi2FMUstate) -> Option<&'a mut FmuState<M>> {
     if s.is_null() {
@@ -130,34 +110,33 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
     }
 }
 
-/// Runs `f` on the instance behind `c` with panics contained. A null or
-/// foreign `c` gives `fmi2Error` (there is nobody to log to).
-#[inline(always)]
+/// The frame of every FMI function that takes an instance, in the order of
+/// the Reference FMUs: a panic guard around the instance pointer check, the
+/// state-machine check of `call` (its mask, FMI 2.0 section 4.2.4), then `f`
+/// (the argument checks and the dispatch to the [`Instance`] method). A null
+/// or foreign `c` gives `fmi2Error` (there is nobody to log to); a contained
+/// panic `fmi2Fatal` and a logged message.
 unsafe fn guard<M: Model>(
     c: fmi2Component,
     call: Call,
     f: impl FnOnce(&mut Instance<M>) -> Status,
 ) -> Status {
-    // SAFETY: forwarded caller contract.
-    let Some(inst) = (unsafe { instance::<M>(c) }) else {
-        return Status::Error;
+    let run = || {
+        // SAFETY: forwarded caller contract.
+        let inst = unsafe { instance::<M>(c) }?;
+        Some(match inst.allow(call) {
+            Status::OK => f(inst),
+            refused => refused,
+        })
     };
-    match contain(inst, call, f) {
-        Ok(status) | Err(status) => status,
-    }
-}
-
-/// Runs `f` on `inst` with panics contained: its result, or the
-/// `fmi2Fatal` of a contained panic of `call`.
-#[inline(always)]
-fn contain<M: Model, T>(
-    inst: &mut Instance<M>,
-    call: Call,
-    f: impl FnOnce(&mut Instance<M>) -> T,
-) -> Result<T, Status> {
-    match catch_unwind(AssertUnwindSafe(|| f(&mut *inst))) {
-        Ok(value) => Ok(value),
-        Err(payload) => Err(contained(inst, call, payload)),
+    match catch_unwind(AssertUnwindSafe(run)) {
+        Ok(Some(status)) => status,
+        Ok(None) => Status::Error,
+        // SAFETY: as above; `c` was one of ours when the call began.
+        Err(payload) => match unsafe { instance::<M>(c) } {
+            Some(inst) => contained(inst, call, payload),
+            None => Status::Fatal,
+        },
     }
 }
 
@@ -417,7 +396,6 @@ unsafe fn get_values<M: Model, T: Copy + Default, C>(
 /// The shared body of `fmi2GetReal`/`fmi2GetInteger`, whose C and Rust
 /// types coincide: no buffer. The instance writes `out` only after every
 /// check has passed, so an error leaves the caller's array untouched.
-#[inline(always)]
 unsafe fn get_direct<M: Model, T>(
     c: fmi2Component,
     call: Call,
@@ -442,7 +420,6 @@ unsafe fn get_direct<M: Model, T>(
 
 /// The shared body of `fmi2SetReal`/`fmi2SetInteger`: no copy (the instance
 /// checks every value before it sets any).
-#[inline(always)]
 unsafe fn set_direct<M: Model, T>(
     c: fmi2Component,
     call: Call,
@@ -466,34 +443,7 @@ unsafe fn set_direct<M: Model, T>(
 }
 
 /// `fmi2GetReal`.
-///
-/// As [`set_real`]: the common case (a running instance) is tried first by
-/// [`Instance::try_get_real`], anything else goes to [`get_real_checked`].
 pub unsafe extern "C" fn get_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> Status {
-    // SAFETY: caller contract.
-    if let Some(inst) = unsafe { known_instance::<M>(c) }
-        // SAFETY: caller contract.
-        && let (Some(vrs), Some(out)) = unsafe { (slice(vr, nvr), slice_mut(value, nvr)) }
-    {
-        match contain(inst, Call::GetReal, |i| i.try_get_real(vrs, out)) {
-            Ok(Some(status)) | Err(status) => return status,
-            Ok(None) => {}
-        }
-    }
-    // SAFETY: caller contract.
-    unsafe { get_real_checked::<M>(c, vr, nvr, value) }
-}
-
-/// `fmi2GetReal` with every check and its message: what [`get_real`] does
-/// when its fast path declines (nothing has been changed then).
-#[cold]
-#[inline(never)]
-unsafe fn get_real_checked<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -596,40 +546,8 @@ unsafe fn set_values<M: Model, T, C: Copy>(
     }
 }
 
-/// `fmi2SetReal`. A master calls it for every step, so the common case (a
-/// running instance, valid values) is tried first by
-/// [`Instance::try_set_real`], which calls nothing: this function then needs
-/// no stack frame. Anything else goes to [`set_real_checked`], which does
-/// all the checks again and names the problem.
+/// `fmi2SetReal`.
 pub unsafe extern "C" fn set_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> Status {
-    // SAFETY: caller contract.
-    if let Some(inst) = unsafe { known_instance::<M>(c) }
-        // SAFETY: caller contract.
-        && let (Some(vrs), Some(values)) = unsafe { (slice(vr, nvr), slice(value, nvr)) }
-    {
-        // `try_set_real` cannot panic (it calls nothing), so this
-        // `catch_unwind` costs nothing; it stays for the rule that no entry
-        // point can unwind.
-        match contain(inst, Call::SetReal, |i| i.try_set_real(vrs, values)) {
-            Ok(true) => return Status::OK,
-            Ok(false) => {}
-            Err(status) => return status,
-        }
-    }
-    // SAFETY: caller contract.
-    unsafe { set_real_checked::<M>(c, vr, nvr, value) }
-}
-
-/// `fmi2SetReal` with every check and its message: what [`set_real`] does
-/// when its fast path declines (nothing has been changed then).
-#[cold]
-#[inline(never)]
-unsafe fn set_real_checked<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -765,10 +683,6 @@ pub unsafe extern "C" fn free_fmu_state<M: Model>(
     // SAFETY: caller contract.
     unsafe {
         guard::<M>(c, call, |inst| {
-            let status = inst.allow(call);
-            if status != Status::OK {
-                return status;
-            }
             let Some(slot) = state.as_mut() else {
                 return inst.reject(call, "FMUstate is NULL");
             };
@@ -793,10 +707,6 @@ unsafe fn state_bytes<M: Model>(
     call: Call,
     state: fmi2FMUstate,
 ) -> Result<Vec<u8>, Status> {
-    let status = inst.allow(call);
-    if status != Status::OK {
-        return Err(status);
-    }
     // SAFETY: caller contract.
     match unsafe { fmu_state::<M>(state) } {
         Some(s) => Ok(s.to_bytes()),
@@ -956,43 +866,16 @@ pub unsafe extern "C" fn get_real_output_derivatives<M: Model>(
     }
 }
 
-/// `fmi2DoStep`. As [`set_real`]: the common case (a running instance, a
-/// valid step from the instance's time) is tried first by
-/// [`Instance::try_do_step`], anything else goes to [`do_step_checked`].
+/// `fmi2DoStep`.
 pub unsafe extern "C" fn do_step<M: Model>(
-    c: fmi2Component,
-    current_communication_point: fmi2Real,
-    communication_step_size: fmi2Real,
-    no_set_fmu_state_prior_to_current_point: fmi2Boolean,
-) -> Status {
-    let (t, h) = (current_communication_point, communication_step_size);
-    // SAFETY: caller contract.
-    if let Some(inst) = unsafe { known_instance::<M>(c) } {
-        match contain(inst, Call::DoStep, |i| i.try_do_step(t, h)) {
-            Ok(Some(status)) | Err(status) => return status,
-            Ok(None) => {}
-        }
-    }
-    // SAFETY: caller contract.
-    unsafe { do_step_checked::<M>(c, t, h, no_set_fmu_state_prior_to_current_point) }
-}
-
-/// `fmi2DoStep` with every check and its message: what [`do_step`] does
-/// when its fast path declines (nothing has been changed then).
-#[cold]
-#[inline(never)]
-unsafe fn do_step_checked<M: Model>(
     c: fmi2Component,
     current_communication_point: fmi2Real,
     communication_step_size: fmi2Real,
     _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
 ) -> Status {
+    let (t, h) = (current_communication_point, communication_step_size);
     // SAFETY: caller contract.
-    unsafe {
-        guard::<M>(c, Call::DoStep, |inst| {
-            inst.do_step(current_communication_point, communication_step_size)
-        })
-    }
+    unsafe { guard::<M>(c, Call::DoStep, |inst| inst.do_step(t, h)) }
 }
 
 /// `fmi2CancelStep`: there is never a step to cancel.
@@ -1021,10 +904,6 @@ unsafe fn get_status_of<M: Model, T>(
     // SAFETY: caller contract.
     unsafe {
         guard::<M>(c, call, |inst| {
-            let status = inst.allow(call);
-            if status != Status::OK {
-                return status;
-            }
             let Some(out) = value.as_mut() else {
                 return inst.reject(call, "value is NULL");
             };

@@ -200,9 +200,6 @@ pub(crate) struct VarMeta {
     access: Access,
     /// The [`MachineState::bit`]s of the states in which [`settable`] holds.
     settable: u8,
-    /// `settable` for a Real, 0 for the other types: one test for both
-    /// checks of `fmi2SetReal`.
-    real_settable: u8,
     /// [`Variable::is_calculated`].
     calculated: bool,
     /// `causality="parameter"`.
@@ -229,27 +226,23 @@ impl VarMeta {
             max: v.max.unwrap_or(f64::INFINITY).min(f64::MAX),
             access,
             settable,
-            real_settable: if access == Access::Real { settable } else { 0 },
             calculated: v.is_calculated(),
             parameter: v.causality == Causality::Parameter,
         }
     }
 
     /// Within the declared range: neither below a declared minimum nor above
-    /// a declared maximum. With the bounds clipped to the finite numbers it
-    /// also says that `x` is finite (NaN fails both comparisons), so that the
-    /// fast path of `fmi2SetReal` needs no separate test; the checks that
-    /// name the problem test finiteness first.
+    /// a declared maximum (NaN fails both comparisons).
     #[inline]
     fn in_range(&self, x: f64) -> bool {
         x >= self.min && x <= self.max
     }
 }
 
-/// `x.is_finite()` as one comparison, `|x| <= f64::MAX`: the hot paths check
-/// every value set and every step, and `is_finite` (and `|x| < inf`, which
-/// the compiler turns into it) becomes a test of the exponent bits of about
-/// ten instructions.
+/// `x.is_finite()` as one comparison, `|x| <= f64::MAX`: every value set
+/// and every step is checked, and `is_finite` (and `|x| < inf`, which the
+/// compiler turns into it) becomes a test of the exponent bits of about ten
+/// instructions.
 #[inline(always)]
 fn finite(x: f64) -> bool {
     x.abs() <= f64::MAX
@@ -757,52 +750,13 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2GetReal`.
-    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Some(status) = self.try_get_real(vrs, out) {
-            return status;
-        }
         if let Err(s) = self.prepare_get(Call::GetReal, Access::Real, vrs) {
             return s;
         }
         self.core.values.get_reals(vrs, out);
         Status::OK
-    }
-
-    /// The common case of [`get_real`](Self::get_real), the hot path of
-    /// `fmi2GetReal`: an instance between steps with its model built, and
-    /// known Reals. Then it answers as `get_real` would; otherwise it changes
-    /// nothing and returns `None`, and the caller takes the general path.
-    #[inline(always)]
-    pub(crate) fn try_get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Option<Status> {
-        if self.core.state != MachineState::StepComplete {
-            return None;
-        }
-        // Equal lengths (as the C layer passes them) spare the copy below
-        // from keeping both across the model's call.
-        let n = vrs.len();
-        let out = out.get_mut(..n)?;
-        let meta = self.meta;
-        let mut calculated = false;
-        for &vr in vrs {
-            match meta.get(vr as usize) {
-                Some(m) if m.access == Access::Real => calculated |= m.calculated,
-                _ => return None,
-            }
-        }
-        // `refresh` between steps, when the model is built (else `None`:
-        // the general path builds it).
-        if calculated && self.core.outputs_stale {
-            let core = &mut self.core;
-            let model = core.model.as_mut()?;
-            if let Err(e) = model.calculate_outputs(&mut core.values, core.time, &self.log) {
-                return Some(self.model_failed(Call::GetReal, e));
-            }
-            core.outputs_stale = false;
-        }
-        self.core.values.get_reals(vrs, out);
-        Some(Status::OK)
     }
 
     /// `fmi2GetInteger` (Integers and Enumerations).
@@ -848,80 +802,23 @@ impl<M: Model> Instance<M> {
     }
 
     /// `fmi2SetReal`: all values are checked (finite, in range) before any is set.
-    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        if self.try_set_real(vrs, values) {
-            return Status::OK;
-        }
-        // One pass over the value references checks everything; only a
-        // call that fails it goes through the checks one by one, which find
-        // the first problem in the standard's order and name it.
-        let state = self.core.state.bit();
-        let valid = Call::SetReal.mask() & state != 0
-            && vrs.iter().zip(values).all(|(&vr, &x)| {
-                self.meta.get(vr as usize).is_some_and(|m| {
-                    m.access == Access::Real
-                        && m.settable & state != 0
-                        && finite(x)
-                        && m.in_range(x)
-                })
-            });
-        if !valid {
-            return self.set_real_checked(vrs, values);
-        }
-        self.write_reals(vrs, values);
-        Status::OK
-    }
-
-    /// The common case of [`set_real`](Self::set_real), the hot path of
-    /// `fmi2SetReal`: an instance between steps and values that pass every
-    /// check. Sets them and returns true; otherwise changes nothing and
-    /// returns false, and the caller takes the path that names the problem.
-    /// It calls nothing, so that `fmi2SetReal` needs no stack frame.
-    #[inline(always)]
-    pub(crate) fn try_set_real(&mut self, vrs: &[u32], values: &[f64]) -> bool {
-        if self.core.state != MachineState::StepComplete {
-            return false;
-        }
-        let valid = vrs.iter().zip(values).all(|(&vr, &x)| {
-            self.meta
-                .get(vr as usize)
-                .is_some_and(|m| m.real_settable & STEP != 0 && m.in_range(x))
-        });
-        if !valid {
-            return false;
-        }
-        self.core.values.put_reals(vrs, values);
-        // `after_set` between steps: no parameter invalidates the model then.
-        self.core.outputs_stale = true;
-        true
-    }
-
-    /// [`set_real`](Self::set_real) with each check in turn.
-    #[cold]
-    #[inline(never)]
-    fn set_real_checked(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         let call = Call::SetReal;
         if let Err(s) = self.prepare_set(call, Access::Real, vrs) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
-            if !x.is_finite() {
+            if !finite(x) {
                 return self.not_finite(call, vr, x);
             }
             if let Err(s) = self.check_range(call, vr, x, &x) {
                 return s;
             }
         }
-        self.write_reals(vrs, values);
-        Status::OK
-    }
-
-    #[inline]
-    fn write_reals(&mut self, vrs: &[u32], values: &[f64]) {
         self.core.values.put_reals(vrs, values);
         self.after_set(vrs);
+        Status::OK
     }
 
     /// `fmi2SetInteger` (Integers and Enumerations: the value must be an item).
@@ -983,61 +880,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2DoStep` (FMI 2.0 section 4.2.2): advances from
     /// `current_communication_point` by `step`. The new time is
     /// `current_communication_point + step`, never an accumulated sum.
-    #[inline]
     pub fn do_step(&mut self, current_communication_point: f64, step: f64) -> Status {
-        if let Some(status) = self.try_do_step(current_communication_point, step) {
-            return status;
-        }
-        self.do_step_checked(current_communication_point, step)
-    }
-
-    /// The common case of [`do_step`](Self::do_step), the hot path of
-    /// `fmi2DoStep`: an instance between steps with its model built, a
-    /// valid step from the instance's time. Then it steps as `do_step` would;
-    /// otherwise it changes nothing and returns `None`, and the caller takes
-    /// the path that checks and names everything.
-    #[inline(always)]
-    pub(crate) fn try_do_step(&mut self, t: f64, h: f64) -> Option<Status> {
-        let core = &mut self.core;
-        if core.state != MachineState::StepComplete {
-            return None;
-        }
-        // The checks of `do_step_checked`, in one expression.
-        let now = core.time;
-        let valid = h > 0.0
-            && h <= f64::MAX
-            && finite(t)
-            && core
-                .experiment
-                .stop_time
-                .is_none_or(|stop| t + h <= stop + 1e-9 * stop.abs().max(1.0))
-            // A master stepping from the instance's time, mostly exactly.
-            && (t == now || (t - now).abs() <= 1e-9 * now.abs().max(1.0));
-        if !valid {
-            return None;
-        }
-        let model = core.model.as_mut()?;
-        // `refresh`, with the model built.
-        if core.outputs_stale {
-            if let Err(e) = model.calculate_outputs(&mut core.values, now, &self.log) {
-                return Some(self.model_failed(Call::DoStep, e));
-            }
-            core.outputs_stale = false;
-        }
-        let end = t + h;
-        if let Err(e) = model.do_step(&mut core.values, t, h, &self.log) {
-            return Some(self.model_failed(Call::DoStep, e));
-        }
-        // As in `do_step_checked`.
-        core.time = end;
-        core.outputs_stale = true;
-        Some(Status::OK)
-    }
-
-    /// [`do_step`](Self::do_step) with each check in turn.
-    #[cold]
-    #[inline(never)]
-    fn do_step_checked(&mut self, current_communication_point: f64, step: f64) -> Status {
         let call = Call::DoStep;
         if let Err(s) = self.enter(call) {
             return s;

@@ -474,13 +474,6 @@ impl ModelInfo {
             .get_or_init(|| super::state::fnv1a64(self.guid().as_bytes()))
     }
 
-    /// [`guid_hash`](Self::guid_hash) if it has been computed, without
-    /// computing it (for checks that must make no call).
-    #[inline]
-    pub(crate) fn computed_guid_hash(&self) -> Option<u64> {
-        self.guid_hash.get().copied()
-    }
-
     /// The FMI layer's compact view of the variables, indexed by value
     /// reference, derived from the table once: the checks of every
     /// get and set read it instead of matching on the rows' enums and
