@@ -35,6 +35,8 @@
 //! extra delay); the memory (latch, switch counter) changes only in
 //! [`ClosedLoop::commit`], once per communication step.
 
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
 use super::geometry::Part;
@@ -151,10 +153,11 @@ struct Latch {
 }
 
 /// The sampled-data closed-loop controller (Examples 11-12, the boundary
-/// layer, with velocity limit and general target).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// layer, with velocity limit and general target). Cheap to clone: the
+/// law's curves are shared.
+#[derive(Debug, Clone, PartialEq)]
 pub struct ClosedLoop {
-    law: Law,
+    law: Arc<Law>,
     actuator: Actuator,
     position_tolerance: f64,
     velocity_tolerance: f64,
@@ -164,6 +167,14 @@ pub struct ClosedLoop {
     /// The configuration [`rest_step`](Self::rest_step) answers for: the
     /// proportional actuator and the bang-bang law without velocity limit.
     shortcut: bool,
+}
+
+/// The memory of a [`ClosedLoop`] ([`ClosedLoop::memory`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Memory {
+    latch: Option<Latch>,
+    last_sign: f64,
+    switch_count: u64,
 }
 
 /// The state in the target frame, mirrored so that `w >= 0`.
@@ -193,7 +204,7 @@ impl ClosedLoop {
             && params.law.velocity_limit.is_none();
         Ok(Self {
             shortcut,
-            law: Law::new(params.law)?,
+            law: Arc::new(Law::new(params.law)?),
             actuator: params.actuator,
             position_tolerance: params.position_tolerance,
             velocity_tolerance: params.velocity_tolerance,
@@ -221,6 +232,25 @@ impl ClosedLoop {
     /// `true` while a reached target is latched.
     pub fn has_reached(&self) -> bool {
         self.latch.is_some()
+    }
+
+    /// The memory: what the loop remembers from its committed steps (the
+    /// latch, the last sign, the counter), all of its state that the
+    /// parameters do not determine.
+    pub fn memory(&self) -> Memory {
+        Memory {
+            latch: self.latch,
+            last_sign: self.last_sign,
+            switch_count: self.switch_count,
+        }
+    }
+
+    /// Puts back a [`memory`](Self::memory) taken from a loop built with the
+    /// same parameters: this one then continues as that one would.
+    pub fn restore(&mut self, memory: Memory) {
+        self.latch = memory.latch;
+        self.last_sign = memory.last_sign;
+        self.switch_count = memory.switch_count;
     }
 
     /// Forgets the latch and the counter (a new manoeuvre).

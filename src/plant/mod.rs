@@ -244,6 +244,20 @@ pub struct Plant {
     stops: u64,
 }
 
+/// The memory of a [`Plant`] ([`Plant::memory`]): its state, everything
+/// the parameters do not determine (the friction realisation is a pure
+/// function of the seed, time and position).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Memory {
+    t: f64,
+    x1: f64,
+    x2: f64,
+    applied: f64,
+    nu: f64,
+    h_hint: f64,
+    stops: u64,
+}
+
 impl Plant {
     /// Validates `p` and builds the plant at `p.start_time`, at rest
     /// applied force `0`.
@@ -266,6 +280,38 @@ impl Plant {
             h_hint: 0.0,
             stops: 0,
         })
+    }
+
+    /// The memory: the state of the motion, the actuator and the
+    /// integrator, and the stop count.
+    pub fn memory(&self) -> Memory {
+        Memory {
+            t: self.t,
+            x1: self.x1,
+            x2: self.x2,
+            applied: self.applied,
+            nu: self.nu,
+            h_hint: self.h_hint,
+            stops: self.stops,
+        }
+    }
+
+    /// Puts back a [`memory`](Self::memory) taken from a plant built with
+    /// the same parameters: this one then continues bit for bit as that one
+    /// would (the friction process's caches are filled again on demand, to
+    /// the same values).
+    pub fn restore(&mut self, memory: Memory) {
+        let Memory {
+            t,
+            x1,
+            x2,
+            applied,
+            nu,
+            h_hint,
+            stops,
+        } = memory;
+        (self.t, self.x1, self.x2) = (t, x1, x2);
+        (self.applied, self.nu, self.h_hint, self.stops) = (applied, nu, h_hint, stops);
     }
 
     /// The current time (s).

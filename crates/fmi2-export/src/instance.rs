@@ -284,12 +284,13 @@ impl<M: Model> Core<M> {
     }
 }
 
-/// The serialized form of [`Core`] (borrowed for writing).
+/// The serialized form of [`Core`] (borrowed for writing): the model's
+/// memory instead of the model.
 #[derive(Serialize)]
-struct CoreRef<'a, M> {
+struct CoreRef<'a, T> {
     state: MachineState,
     values: &'a [Value],
-    model: &'a Option<M>,
+    memory: Option<T>,
     time: f64,
     experiment: Experiment,
     outputs_stale: bool,
@@ -297,17 +298,17 @@ struct CoreRef<'a, M> {
 
 /// The serialized form of [`Core`] (owned for reading).
 #[derive(Deserialize)]
-struct CoreOwned<M> {
+struct CoreOwned<T> {
     state: MachineState,
     values: Vec<Value>,
-    model: Option<M>,
+    memory: Option<T>,
     time: f64,
     experiment: Experiment,
     outputs_stale: bool,
 }
 
 /// A saved FMU state (`fmi2GetFMUstate`): a copy of the whole instance but
-/// its logger.
+/// its logger (the model's derived tables shared, when the model shares them).
 #[derive(Clone)]
 pub struct FmuState<M: Model> {
     core: Core<M>,
@@ -324,14 +325,16 @@ impl<M: Model> FmuState<M> {
         self.core.time
     }
 
-    /// The serialized bytes (FMI 2.0 section 2.1.8), see [`super::state`].
+    /// The serialized bytes (FMI 2.0 section 2.1.8), see [`super::state`]:
+    /// the values, the model's [`Model::Memory`], the machine state, the
+    /// time and the experiment.
     pub fn to_bytes(&self) -> Vec<u8> {
         let c = &self.core;
         let values = c.values.to_slots();
         let repr = CoreRef {
             state: c.state,
             values: &values,
-            model: &c.model,
+            memory: c.model.as_ref().map(M::memory),
             time: c.time,
             experiment: c.experiment,
             outputs_stale: c.outputs_stale,
@@ -342,17 +345,25 @@ impl<M: Model> FmuState<M> {
     }
 
     /// Reads bytes written by [`to_bytes`](Self::to_bytes), rejecting foreign
-    /// or corrupt ones with a message.
-    pub fn from_bytes(bytes: &[u8]) -> Result<Self, String> {
+    /// or corrupt ones with a message, and rebuilds the model from the
+    /// values and its memory ([`Model::restore`], logging to `log`).
+    pub fn from_bytes(bytes: &[u8], log: &Logger) -> Result<Self, String> {
         let payload = super::state::decode(M::info().guid(), bytes)?;
-        let repr: CoreOwned<M> =
+        let repr: CoreOwned<M::Memory> =
             postcard::from_bytes(payload).map_err(|e| format!("corrupt FMU state: {e}"))?;
         let values = Values::from_slots(M::info(), repr.values)
             .map_err(|e| format!("corrupt FMU state: {e}"))?;
+        let model = match repr.memory {
+            None => None,
+            Some(memory) => Some(
+                M::restore(&values, &repr.experiment, memory, log)
+                    .map_err(|e| format!("cannot rebuild the model of the FMU state: {e}"))?,
+            ),
+        };
         let core = Core {
             state: repr.state,
             values,
-            model: repr.model,
+            model,
             time: repr.time,
             experiment: repr.experiment,
             outputs_stale: repr.outputs_stale,
@@ -994,7 +1005,7 @@ impl<M: Model> Instance<M> {
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState<M>, Status> {
         let call = Call::DeSerializeFMUstate;
         self.enter(call)?;
-        FmuState::from_bytes(bytes).map_err(|e| self.fail(call, &e))
+        FmuState::from_bytes(bytes, &self.log).map_err(|e| self.fail(call, &e))
     }
 
     /// Fails `call` with `message` (for argument errors found by the C layer).

@@ -13,10 +13,22 @@ use super::values::Values;
 /// A co-simulation model behind the FMI layer.
 ///
 /// The layer owns the values of all variables ([`Values`]) and the state
-/// machine; the model owns what it computed from the parameters and its
-/// internal state. A saved FMU state is a clone of both, so the model type
-/// must be `Clone` and serde-serializable (bit-identical round trips).
-pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
+/// machine; the model owns what it derived from the parameters (tables,
+/// curves, plans) and its *memory*: what it remembers from one step to the
+/// next and cannot derive again (a state, a latch, a counter).
+///
+/// An FMU state saved in memory (`fmi2GetFMUstate`) is a clone of the
+/// values and the model, so the model must be `Clone`; derived tables that
+/// never change are best shared (`Arc`) so that the clone is cheap. A
+/// *serialized* FMU state holds the values and [`Model::Memory`] only:
+/// [`Model::restore`] rebuilds the model from them, and must give a model
+/// that continues bit for bit as the one that was saved.
+pub trait Model: Clone + Send + 'static {
+    /// The model's memory: everything [`initialize`](Model::initialize)
+    /// cannot derive from the values and the experiment (serialized with
+    /// postcard into the FMU state, see [`crate::state`]).
+    type Memory: Serialize + DeserializeOwned;
+
     /// The variable table, enumerations, units and default experiment.
     fn info() -> &'static ModelInfo;
 
@@ -29,6 +41,22 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     fn initialize(
         values: &Values,
         experiment: &Experiment,
+        log: &Logger,
+    ) -> Result<Self, ModelError>;
+
+    /// The memory now (`fmi2SerializeFMUstate`).
+    fn memory(&self) -> Self::Memory;
+
+    /// The model of a serialized FMU state (`fmi2DeSerializeFMUstate`):
+    /// `values` and `experiment` are the state's, `memory` what
+    /// [`memory`](Model::memory) returned when it was saved. Usually
+    /// [`initialize`](Model::initialize) followed by putting the memory
+    /// back; a model whose initialisation read values that may have changed
+    /// since (inputs) keeps those in its memory and builds from them.
+    fn restore(
+        values: &Values,
+        experiment: &Experiment,
+        memory: Self::Memory,
         log: &Logger,
     ) -> Result<Self, ModelError>;
 

@@ -4,13 +4,21 @@
 //! ```text
 //! offset  size  content
 //! 0       8     magic "RTOCFMU2"
-//! 8       2     format version, little endian (currently 2)
+//! 8       2     format version, little endian (currently 3)
 //! 10      2     GUID length n, little endian
 //! 12      n     GUID of the model description (UTF-8)
 //! 12+n    8     payload length m, little endian
 //! 20+n    8     FNV-1a 64 checksum of the payload, little endian
-//! 28+n    m     payload: the instance (values, model, machine state, time) in postcard
+//! 28+n    m     payload: the instance in postcard (below)
 //! ```
+//!
+//! The payload is, in this order: the machine state; the values of all
+//! variables, by value reference; the model's memory ([`crate::Model::Memory`],
+//! absent before the model is built); the time; the experiment
+//! (`fmi2SetupExperiment`); whether the outputs are stale. It holds no table
+//! derived from the parameters: deserializing rebuilds the model from the
+//! values ([`crate::Model::restore`]), so a state's size does not grow with
+//! the model's tables.
 //!
 //! Bytes of another FMU, another build of the interface (GUID), another format
 //! version, truncated or altered bytes are all rejected with a message.
@@ -18,8 +26,9 @@
 /// The first eight bytes of every serialized state.
 pub const MAGIC: &[u8; 8] = b"RTOCFMU2";
 /// The format version written: raised whenever the payload's layout changes
-/// (2: the controller keeps its decision without the inputs).
-pub const FORMAT_VERSION: u16 = 2;
+/// (2: the controller keeps its decision without the inputs; 3: the model's
+/// memory instead of the whole model).
+pub const FORMAT_VERSION: u16 = 3;
 
 /// FNV-1a, 64 bit.
 pub(crate) fn fnv1a64(bytes: &[u8]) -> u64 {

@@ -58,16 +58,46 @@ static INFO: ModelInfo = ModelInfo::new(
     },
 );
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// `gain` is derived from the parameters, `area` and `steps` are memory.
+#[derive(Clone, Debug, PartialEq)]
 struct TestModel {
     gain: f64,
     area: f64,
     steps: i32,
 }
 
+/// The memory of a [`TestModel`].
+#[derive(Serialize, Deserialize)]
+struct TestMemory {
+    area: f64,
+    steps: i32,
+}
+
 impl Model for TestModel {
+    type Memory = TestMemory;
+
     fn info() -> &'static ModelInfo {
         &INFO
+    }
+
+    fn memory(&self) -> TestMemory {
+        TestMemory {
+            area: self.area,
+            steps: self.steps,
+        }
+    }
+
+    fn restore(
+        v: &Values,
+        e: &Experiment,
+        memory: TestMemory,
+        log: &Logger,
+    ) -> Result<Self, ModelError> {
+        Ok(Self {
+            area: memory.area,
+            steps: memory.steps,
+            ..Self::initialize(v, e, log)?
+        })
     }
 
     fn initialize(v: &Values, _e: &Experiment, log: &Logger) -> Result<Self, ModelError> {
@@ -121,7 +151,7 @@ mod exported {
 
 /// A second model of the layer (the test model under another name), to check
 /// that the handles of one are refused by the other.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 struct OtherModel(TestModel);
 
 static OTHER_INFO: ModelInfo = ModelInfo::new(
@@ -143,12 +173,27 @@ static OTHER_INFO: ModelInfo = ModelInfo::new(
 );
 
 impl Model for OtherModel {
+    type Memory = TestMemory;
+
     fn info() -> &'static ModelInfo {
         &OTHER_INFO
     }
 
     fn initialize(v: &Values, e: &Experiment, log: &Logger) -> Result<Self, ModelError> {
         TestModel::initialize(v, e, log).map(Self)
+    }
+
+    fn memory(&self) -> TestMemory {
+        self.0.memory()
+    }
+
+    fn restore(
+        v: &Values,
+        e: &Experiment,
+        memory: TestMemory,
+        log: &Logger,
+    ) -> Result<Self, ModelError> {
+        TestModel::restore(v, e, memory, log).map(Self)
     }
 
     fn calculate_outputs(
@@ -868,7 +913,7 @@ fn serialized_states_keep_everything() {
     assert_eq!(inst.do_step(0.0, 0.5), Status::OK);
     let state = inst.get_fmu_state().unwrap();
     let bytes = state.to_bytes();
-    let back = FmuState::<M>::from_bytes(&bytes).unwrap();
+    let back = FmuState::<M>::from_bytes(&bytes, &Logger::silent()).unwrap();
     assert_eq!(back.to_bytes(), bytes);
     assert_eq!(back.machine_state(), MachineState::StepComplete);
     assert_eq!(back.time(), 0.5);

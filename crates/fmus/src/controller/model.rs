@@ -13,6 +13,8 @@
 //! when it is positive, else the size of the last communication step; before
 //! the first step without `sample_period` the continuous-time law is output.
 
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
 use crate::params;
@@ -20,7 +22,7 @@ use fmi2_export::{
     BooleanVar, Experiment, IntegerVar, Logger, Model, ModelError, ModelInfo, RealVar, Values,
 };
 use rtoc::control::controller::{
-    Actuator, ClosedLoop, ControllerParams, Decision, InputError, Inputs,
+    Actuator, ClosedLoop, ControllerParams, Decision, InputError, Inputs, Memory as LoopMemory,
 };
 use rtoc::control::decision::Rule;
 use rtoc::control::law::{LawParams, Structure, VelocityLimit};
@@ -103,15 +105,18 @@ fn too_few_variables(n: usize) -> ! {
     panic!("{n} values for the controller's {HOT} step variables")
 }
 
-/// An open-loop profile and the time it starts at.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// An open-loop profile (shared: it never changes once planned), the time
+/// it starts at and the target it was planned for.
+#[derive(Clone, Debug, PartialEq)]
 struct Plan {
-    profile: OpenLoop,
+    profile: Arc<OpenLoop>,
     start_time: f64,
+    /// The target inputs' values at initialisation.
+    target: (f64, f64),
 }
 
 /// The `TimeOptimalController` model.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Controller {
     force_max: f64,
     /// The closed loop; for the open-loop structures it only classifies the
@@ -131,7 +136,7 @@ pub struct Controller {
 /// ones: the layer computes the outputs again after every set; the period is
 /// the current one: it only changes in `fmi2DoStep`, which drops the kept
 /// decision).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 struct Kept {
     time: f64,
     decision: Decision,
@@ -299,15 +304,53 @@ impl Controller {
             profile.mean_arrival()
         ));
         Ok(Plan {
-            profile,
+            profile: Arc::new(profile),
             start_time: experiment.start_time,
+            target,
         })
     }
 }
 
+/// The memory of the controller: the closed loop's, the last step size
+/// and, for an open loop, the target it was planned for (the profile is
+/// planned again from it, the parameters and the seed).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControllerMemory {
+    closed: LoopMemory,
+    last_step: Option<f64>,
+    planned_target: Option<(f64, f64)>,
+}
+
 impl Model for Controller {
+    type Memory = ControllerMemory;
+
     fn info() -> &'static ModelInfo {
         &super::variables::INFO
+    }
+
+    fn memory(&self) -> ControllerMemory {
+        ControllerMemory {
+            closed: self.closed.memory(),
+            last_step: self.last_step,
+            planned_target: self.plan.as_ref().map(|p| p.target),
+        }
+    }
+
+    fn restore(
+        v: &Values,
+        experiment: &Experiment,
+        memory: ControllerMemory,
+        log: &Logger,
+    ) -> Result<Self, ModelError> {
+        let mut planned = v.clone();
+        if let Some((position, velocity)) = memory.planned_target {
+            planned.set_real_of(REFS.target_position, position);
+            planned.set_real_of(REFS.target_velocity, velocity);
+        }
+        let mut controller = Self::initialize(&planned, experiment, log)?;
+        controller.closed.restore(memory.closed);
+        controller.last_step = memory.last_step;
+        Ok(controller)
     }
 
     fn initialize(v: &Values, experiment: &Experiment, log: &Logger) -> Result<Self, ModelError> {

@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::params;
 use fmi2_export::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
 use rtoc::error::{finite, non_negative, positive};
-use rtoc::plant::{Plant as Core, PlantParams};
+use rtoc::plant::{Memory as CoreMemory, Plant as Core, PlantParams};
 
 /// The integrator tolerance when neither `tolerance` nor the master sets one.
 const DEFAULT_TOLERANCE: f64 = 1e-9;
@@ -48,16 +48,44 @@ impl Refs {
 }
 
 /// The `RandomFrictionPlant` model.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Plant {
     core: Core,
     refs: Refs,
     stops: u64,
 }
 
+/// The memory of the plant: the core's (its state) and the stops logged.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantMemory {
+    core: CoreMemory,
+    stops: u64,
+}
+
 impl Model for Plant {
+    type Memory = PlantMemory;
+
     fn info() -> &'static ModelInfo {
         &super::variables::INFO
+    }
+
+    fn memory(&self) -> PlantMemory {
+        PlantMemory {
+            core: self.core.memory(),
+            stops: self.stops,
+        }
+    }
+
+    fn restore(
+        v: &Values,
+        experiment: &Experiment,
+        memory: PlantMemory,
+        log: &Logger,
+    ) -> Result<Self, ModelError> {
+        let mut plant = Self::initialize(v, experiment, log)?;
+        plant.core.restore(memory.core);
+        plant.stops = memory.stops;
+        Ok(plant)
     }
 
     fn initialize(v: &Values, experiment: &Experiment, log: &Logger) -> Result<Self, ModelError> {

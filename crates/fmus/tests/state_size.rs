@@ -1,0 +1,153 @@
+//! Serialized FMU states hold the values and the models' memory, never the
+//! tables derived from the parameters: at most 16 kB for every controller
+//! structure and plant process, with Coulomb and Stribeck friction, and a
+//! deserialized state continues bit for bit as the saved instance.
+
+use fmi2_export::{FmuState, Instance, Logger, Model, Status, VarType};
+use rtoc_fmus::controller::Controller;
+use rtoc_fmus::plant::Plant;
+
+/// The bound on a serialized state (bytes).
+const MAX_STATE: usize = 16 * 1024;
+/// The communication step (s).
+const H: f64 = 1e-3;
+
+fn vr<M: Model>(name: &str) -> u32 {
+    M::info()
+        .vr(name)
+        .unwrap_or_else(|| panic!("`{name}` in the table"))
+}
+
+fn set_item<M: Model>(inst: &mut Instance<M>, name: &str, item: &str) {
+    let info = M::info();
+    let vr = vr::<M>(name);
+    let VarType::Enumeration { type_name, .. } = info.variable(vr).unwrap().ty else {
+        panic!("`{name}` is an enumeration");
+    };
+    let value = info.enumeration(type_name).unwrap().value_of(item).unwrap();
+    assert_eq!(
+        inst.set_integer(&[vr], &[value]),
+        Status::OK,
+        "{name} = {item}"
+    );
+}
+
+fn set_real<M: Model>(inst: &mut Instance<M>, name: &str, x: f64) {
+    assert_eq!(inst.set_real(&[vr::<M>(name)], &[x]), Status::OK, "{name}");
+}
+
+/// An instance after `fmi2ExitInitializationMode` with `configure` applied
+/// before it.
+fn initialised<M: Model>(configure: impl FnOnce(&mut Instance<M>)) -> Instance<M> {
+    let mut inst = Instance::<M>::new(M::info().guid(), Logger::silent()).unwrap();
+    assert_eq!(inst.setup_experiment(None, 0.0, Some(5.0)), Status::OK);
+    configure(&mut inst);
+    assert_eq!(inst.enter_initialization_mode(), Status::OK);
+    assert_eq!(inst.exit_initialization_mode(), Status::OK);
+    inst
+}
+
+/// Steps `n` from step `from` on, feeding `input(step)` before each step.
+fn run<M: Model>(
+    inst: &mut Instance<M>,
+    from: u32,
+    n: u32,
+    input: &impl Fn(&mut Instance<M>, u32),
+) {
+    for k in from..from + n {
+        input(inst, k);
+        assert_eq!(inst.do_step(f64::from(k) * H, H), Status::OK, "step {k}");
+    }
+}
+
+/// Saves the state after `before` steps, checks its size, deserializes it
+/// into a fresh instance and runs both for `after` more steps: the two must
+/// agree bit for bit (the serialized states compared).
+fn check<M: Model>(
+    label: &str,
+    mut inst: Instance<M>,
+    before: u32,
+    after: u32,
+    input: impl Fn(&mut Instance<M>, u32),
+) -> usize {
+    run(&mut inst, 0, before, &input);
+    let bytes = inst.get_fmu_state().unwrap().to_bytes();
+    assert!(
+        bytes.len() <= MAX_STATE,
+        "{label}: a serialized state of {} bytes (at most {MAX_STATE})",
+        bytes.len()
+    );
+    let state = FmuState::<M>::from_bytes(&bytes, &Logger::silent()).unwrap();
+    let mut restored = Instance::<M>::new(M::info().guid(), Logger::silent()).unwrap();
+    assert_eq!(restored.set_fmu_state(&state), Status::OK);
+    assert_eq!(
+        restored.get_fmu_state().unwrap().to_bytes(),
+        bytes,
+        "{label}: restored as saved"
+    );
+    run(&mut inst, before, after, &input);
+    run(&mut restored, before, after, &input);
+    assert_eq!(
+        restored.get_fmu_state().unwrap().to_bytes(),
+        inst.get_fmu_state().unwrap().to_bytes(),
+        "{label}: the restored instance continues bit for bit"
+    );
+    bytes.len()
+}
+
+const STRUCTURES: [&str; 5] = [
+    "open_loop_expected_control",
+    "open_loop_expected_switching",
+    "closed_loop_bang_bang",
+    "closed_loop_continuous",
+    "closed_loop_boundary_layer",
+];
+
+#[test]
+fn controller_states_hold_memory_only() {
+    for structure in STRUCTURES {
+        for friction in ["coulomb", "stribeck"] {
+            let label = format!("controller {structure}, {friction}");
+            let inst = initialised::<Controller>(|i| {
+                set_item(i, "structure", structure);
+                set_item(i, "friction_model", friction);
+                assert_eq!(
+                    i.set_integer(&[vr::<Controller>("mc_samples")], &[16]),
+                    Status::OK
+                );
+            });
+            // A body moving towards the target, which moves after the
+            // start (the open loops keep the target they planned for).
+            let size = check(&label, inst, 300, 300, |i, k| {
+                let t = f64::from(k) * H;
+                set_real(i, "position", 0.5 * t * t);
+                set_real(i, "velocity", t);
+                if k == 100 {
+                    set_real(i, "target_position", 1.5);
+                }
+            });
+            println!("{label}: {size} bytes");
+        }
+    }
+}
+
+#[test]
+fn plant_states_hold_memory_only() {
+    for process in ["constant", "ou", "position"] {
+        for friction in ["coulomb", "stribeck"] {
+            let label = format!("plant {process}, {friction}");
+            let inst = initialised::<Plant>(|i| {
+                set_item(i, "process", process);
+                set_item(i, "friction_model", friction);
+                set_real(i, "tau", 0.01);
+                set_real(i, "ell", 0.05);
+            });
+            let size = check(&label, inst, 300, 300, |i, k| {
+                // Pushes that move the body, stop it and move it back.
+                let u = if (k / 150) % 2 == 0 { 1.0 } else { -1.0 };
+                set_real(i, "force", u);
+            });
+            println!("{label}: {size} bytes");
+        }
+    }
+}
