@@ -19,7 +19,9 @@
 //! # Ok::<(), cosim::Error>(())
 //! ```
 
-pub mod description;
+/// The model-description reader (the FMI layer's: one reader for the
+/// master and the tests).
+pub use fmi2_export::description;
 mod error;
 pub mod master;
 pub mod scenario;

@@ -5,7 +5,8 @@
 //!
 //! * [`table`]: the variable table of an FMU ([`ModelInfo`]), the single source
 //!   of truth from which [`xml`] writes `modelDescription.xml` and [`docs`] the
-//!   parameter reference;
+//!   parameter reference; [`description`] reads a model description back
+//!   (for masters and for the tests that compare it with the table);
 //! * [`values`]: the values of all variables, read and written by the model by name;
 //! * [`model`]: the [`Model`] trait, model errors and the [`Logger`];
 //! * [`instance`]: one instance with the state machine of FMI 2.0 section
@@ -25,6 +26,7 @@
 //! Instances share nothing: there is no global mutable state, so any number
 //! of instances can live in one process and run on different threads.
 
+pub mod description;
 pub mod docs;
 pub mod ffi;
 pub mod instance;

@@ -1143,24 +1143,8 @@ fn many_instances_on_many_threads_agree_bit_for_bit() {
 #[test]
 fn the_model_description_is_well_formed() {
     let xml = model_description(&INFO);
-    let mut reader = quick_xml::Reader::from_str(&xml);
-    let mut names = Vec::new();
-    loop {
-        match reader.read_event().expect("well-formed XML") {
-            quick_xml::events::Event::Eof => break,
-            quick_xml::events::Event::Start(e) | quick_xml::events::Event::Empty(e)
-                if e.name().0 == "ScalarVariable" =>
-            {
-                let name = e.try_get_attribute("name").unwrap().unwrap();
-                names.push(
-                    name.normalized_value(quick_xml::XmlVersion::Implicit1_0)
-                        .unwrap()
-                        .into_owned(),
-                );
-            }
-            _ => {}
-        }
-    }
+    let read = description::Variables::parse(&xml).expect("a readable model description");
+    let names: Vec<&str> = read.iter().map(|v| v.name.as_str()).collect();
     assert_eq!(names, VARIABLES.iter().map(|v| v.name).collect::<Vec<_>>());
     assert!(
         xml.contains("<Unknown index=\"7\" dependencies=\"6\" dependenciesKind=\"dependent\"/>"),

@@ -330,10 +330,8 @@ pub mod shared {
 mod tests {
     use std::collections::BTreeMap;
 
-    use quick_xml::XmlVersion;
-    use quick_xml::events::Event;
-
     use super::*;
+    use fmi2_export::description::Variables;
     use fmi2_export::{Instance, Logger, Model, Status, VarType, model_description};
 
     #[test]
@@ -369,43 +367,23 @@ mod tests {
     type Parsed = BTreeMap<String, (String, String, Option<String>, String)>;
 
     fn parse(xml: &str) -> (Parsed, BTreeMap<String, Vec<String>>) {
-        let mut reader = quick_xml::Reader::from_str(xml);
-        let (mut vars, mut enums) = (Parsed::new(), BTreeMap::<String, Vec<String>>::new());
-        let (mut current, mut simple_type): (Option<(String, String, String)>, Option<String>) =
-            (None, None);
-        let attr = |e: &quick_xml::events::BytesStart, name: &str| {
-            e.try_get_attribute(name).unwrap().map(|a| {
-                a.normalized_value(XmlVersion::Implicit1_0)
-                    .unwrap()
-                    .into_owned()
+        let read = Variables::parse(xml).expect("a readable model description");
+        let vars = read
+            .iter()
+            .map(|v| {
+                let ty = v.kind.type_name().to_string();
+                let description = v.description.clone().unwrap_or_default();
+                (
+                    v.name.clone(),
+                    (v.causality.clone(), ty, v.unit.clone(), description),
+                )
             })
-        };
-        loop {
-            match reader.read_event().expect("well-formed XML") {
-                Event::Eof => break,
-                Event::Start(e) | Event::Empty(e) => match e.name().0 {
-                    "ScalarVariable" => {
-                        let (name, causality) =
-                            (attr(&e, "name").unwrap(), attr(&e, "causality").unwrap());
-                        current =
-                            Some((name, causality, attr(&e, "description").unwrap_or_default()));
-                    }
-                    "Real" | "Integer" | "Boolean" | "String" | "Enumeration" => {
-                        if let Some((name, causality, description)) = current.take() {
-                            let ty = e.name().0.to_string();
-                            vars.insert(name, (causality, ty, attr(&e, "unit"), description));
-                        }
-                    }
-                    "SimpleType" => simple_type = attr(&e, "name"),
-                    "Item" => {
-                        let t = simple_type.clone().expect("Item inside SimpleType");
-                        enums.entry(t).or_default().push(attr(&e, "name").unwrap());
-                    }
-                    _ => {}
-                },
-                _ => {}
-            }
-        }
+            .collect();
+        let enums = read
+            .enumerations()
+            .iter()
+            .map(|(t, items)| (t.clone(), items.iter().map(|(n, _)| n.clone()).collect()))
+            .collect();
         (vars, enums)
     }
 

@@ -1,7 +1,13 @@
-//! The variables of an FMU as its `modelDescription.xml` declares them:
-//! name, value reference, type and, for enumerations, the items of the
-//! declared type. The `fmi` crate's schema does not keep enumeration items
-//! or `declaredType`, so they are read here, once per FMU.
+//! The `modelDescription.xml` reader: the variables of an FMU as its model
+//! description declares them (name, value reference, causality, type, unit,
+//! description and, for enumerations, the items of the declared type), in
+//! document order.
+//!
+//! The one reader of the project, beside the one writer ([`crate::xml`]):
+//! the co-simulation master reads the FMUs it loads with it, and the tests
+//! read the generated descriptions back with it to compare them with the
+//! tables. (The `fmi` crate's FMI 2.0 schema keeps neither enumeration items
+//! nor `declaredType`.)
 
 use std::collections::HashMap;
 
@@ -43,26 +49,33 @@ pub struct Variable {
     pub name: String,
     /// `valueReference`.
     pub vr: u32,
-    /// `causality` (`parameter`, `input`, `output`, ...).
+    /// `causality` (`parameter`, `input`, `output`, ...; `local` when absent).
     pub causality: String,
+    /// `description`, when present.
+    pub description: Option<String>,
     /// The type.
     pub kind: Kind,
+    /// The `unit` of the type element, when present.
+    pub unit: Option<String>,
 }
 
-/// All variables of one FMU, by name.
+/// All variables of one FMU, in document order, and the enumeration types.
 #[derive(Debug, Clone, Default)]
 pub struct Variables {
-    by_name: HashMap<String, Variable>,
+    variables: Vec<Variable>,
+    by_name: HashMap<String, usize>,
+    /// The enumeration `SimpleType`s, in document order, with their items.
+    enumerations: Vec<(String, Vec<(String, i32)>)>,
 }
 
 impl Variables {
     /// Parses a model description.
     pub fn parse(xml: &str) -> Result<Self, String> {
         let mut reader = Reader::from_str(xml);
-        let mut types: HashMap<String, Vec<(String, i32)>> = HashMap::new();
+        let mut types: Vec<(String, Vec<(String, i32)>)> = Vec::new();
         let mut pending: Vec<(Variable, Option<String>)> = Vec::new();
         let mut simple_type: Option<String> = None;
-        let mut variable: Option<(String, u32, String)> = None;
+        let mut variable: Option<(String, u32, String, Option<String>)> = None;
         loop {
             let event = reader.read_event().map_err(|e| e.to_string())?;
             let (e, empty) = match &event {
@@ -87,10 +100,11 @@ impl Variables {
                     let value = value
                         .parse()
                         .map_err(|_| format!("Item value {value:?} is not an integer"))?;
-                    types
-                        .entry(ty.clone())
-                        .or_default()
-                        .push((attr(e, "name")?, value));
+                    let item = (attr(e, "name")?, value);
+                    match types.iter_mut().find(|(name, _)| name == ty) {
+                        Some((_, items)) => items.push(item),
+                        None => types.push((ty.clone(), vec![item])),
+                    }
                 }
                 "ScalarVariable" => {
                     let vr = attr(e, "valueReference")?;
@@ -98,11 +112,12 @@ impl Variables {
                         .parse()
                         .map_err(|_| format!("valueReference {vr:?} is not an integer"))?;
                     let causality = opt_attr(e, "causality")?.unwrap_or_else(|| "local".into());
-                    variable = Some((attr(e, "name")?, vr, causality));
+                    let description = opt_attr(e, "description")?;
+                    variable = Some((attr(e, "name")?, vr, causality, description));
                 }
                 tag @ ("Real" | "Integer" | "Boolean" | "String" | "Enumeration") => {
                     // the type element of a variable (not of a SimpleType)
-                    let Some((name, vr, causality)) = variable.take() else {
+                    let Some((name, vr, causality, description)) = variable.take() else {
                         continue;
                     };
                     let kind = match tag {
@@ -117,36 +132,53 @@ impl Variables {
                         name,
                         vr,
                         causality,
+                        description,
                         kind,
+                        unit: opt_attr(e, "unit")?,
                     };
                     pending.push((v, declared));
                 }
                 _ => {}
             }
         }
+        let mut variables = Vec::with_capacity(pending.len());
         let mut by_name = HashMap::new();
         for (mut v, declared) in pending {
             if let Kind::Enumeration(items) = &mut v.kind {
                 let ty = declared
                     .ok_or_else(|| format!("Enumeration `{}` has no declaredType", v.name))?;
                 *items = types
-                    .get(&ty)
-                    .cloned()
+                    .iter()
+                    .find(|(name, _)| *name == ty)
+                    .map(|(_, items)| items.clone())
                     .ok_or_else(|| format!("`{}`: no SimpleType `{ty}`", v.name))?;
             }
-            by_name.insert(v.name.clone(), v);
+            if by_name.insert(v.name.clone(), variables.len()).is_some() {
+                return Err(format!("two variables are called `{}`", v.name));
+            }
+            variables.push(v);
         }
-        Ok(Self { by_name })
+        Ok(Self {
+            variables,
+            by_name,
+            enumerations: types,
+        })
     }
 
     /// The variable called `name`.
     pub fn get(&self, name: &str) -> Option<&Variable> {
-        self.by_name.get(name)
+        self.by_name.get(name).map(|&i| &self.variables[i])
     }
 
-    /// Every variable, in no particular order.
+    /// Every variable, in document order.
     pub fn iter(&self) -> impl Iterator<Item = &Variable> {
-        self.by_name.values()
+        self.variables.iter()
+    }
+
+    /// The enumeration types, in document order, with their items
+    /// `(name, value)` in order.
+    pub fn enumerations(&self) -> &[(String, Vec<(String, i32)>)] {
+        &self.enumerations
     }
 }
 
@@ -195,6 +227,8 @@ mod tests {
             (x.vr, x.kind.clone(), x.causality.as_str()),
             (3, Kind::Real, "output")
         );
+        assert_eq!(x.unit.as_deref(), Some("m"));
+        assert_eq!(x.description, None);
         let rule = v.get("rule").unwrap();
         assert_eq!(rule.vr, 7);
         assert_eq!(
@@ -203,6 +237,15 @@ mod tests {
         );
         assert_eq!(v.get("on").unwrap().causality, "local");
         assert!(v.get("y").is_none());
+        let names: Vec<&str> = v.iter().map(|x| x.name.as_str()).collect();
+        assert_eq!(names, ["x", "rule", "on"], "document order");
+        assert_eq!(
+            v.enumerations(),
+            [(
+                "rule".to_string(),
+                vec![("bayes".into(), 1), ("fixed".into(), 5)]
+            )]
+        );
     }
 
     #[test]
