@@ -2,9 +2,12 @@
 //! containment, conversion to the safe [`Instance`] methods.
 //!
 //! The [`export_fmi2!`](crate::export_fmi2) macro instantiates each of these
-//! for one model type under its exact C name. Every function is wrapped in
-//! [`catch_unwind`]: a panic in a model becomes `fmi2Fatal` and a logged
-//! message, never an unwind across the C boundary.
+//! for one model type under its exact C name. Each function that takes an
+//! instance has one path, the same for all of them (`guard`): a panic guard
+//! ([`catch_unwind`]: a panic in a model becomes `fmi2Fatal` and a logged
+//! message, never an unwind across the C boundary), the instance pointer
+//! check, the state-machine check of the call (its mask), the checks of its
+//! arguments, then the dispatch to the [`Instance`] method.
 //!
 //! # Safety
 //!

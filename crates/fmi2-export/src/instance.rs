@@ -3,9 +3,9 @@
 //! This is the safe half of the layer: every FMI 2.0 function is a method
 //! here taking Rust types, starting with the state-machine check of the
 //! standard (FMI 2.0 section 4.2.4, "state machine of calling sequence from
-//! master to slave"). The `extern "C"` functions in [`super::ffi`] only
-//! convert pointers and contain panics. Rust masters and tests can use an
-//! [`Instance`] directly.
+//! master to slave"). The `extern "C"` functions in [`super::ffi`] check
+//! the handle, the state machine and the pointers, contain panics and call
+//! these. Rust masters and tests can use an [`Instance`] directly.
 
 use std::ffi::CString;
 
