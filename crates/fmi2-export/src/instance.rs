@@ -993,7 +993,10 @@ impl<M: Model> Instance<M> {
         Status::OK
     }
 
-    /// Checks that `call` is allowed now (for the calls that need no instance data).
+    /// The state-machine check of `call` (its mask, FMI 2.0 section 4.2.4):
+    /// `fmi2OK` when it is allowed now, else the error, logged. The C layer
+    /// makes it first in every call; the methods here make it too, for Rust
+    /// masters.
     pub fn allow(&mut self, call: Call) -> Status {
         match self.enter(call) {
             Ok(()) => Status::OK,
