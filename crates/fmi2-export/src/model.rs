@@ -22,7 +22,9 @@ use super::values::Values;
 /// never change are best shared (`Arc`) so that the clone is cheap. A
 /// *serialized* FMU state holds the values and [`Model::Memory`] only:
 /// [`Model::restore`] rebuilds the model from them, and must give a model
-/// that continues bit for bit as the one that was saved.
+/// that continues bit for bit as the one that was saved. Reading a
+/// serialized state back therefore costs about an initialisation; the
+/// states a master keeps in memory for a rollback cost a clone.
 pub trait Model: Clone + Send + 'static {
     /// The model's memory: everything [`initialize`](Model::initialize)
     /// cannot derive from the values and the experiment (serialized with
