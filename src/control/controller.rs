@@ -161,9 +161,6 @@ pub struct ClosedLoop {
     latch: Option<Latch>,
     last_sign: f64,
     switch_count: u64,
-    /// The configuration [`rest_step`](Self::rest_step) answers for: the
-    /// proportional actuator and the bang-bang law without velocity limit.
-    shortcut: bool,
 }
 
 /// The state in the target frame, mirrored so that `w >= 0`.
@@ -188,11 +185,7 @@ impl ClosedLoop {
                  (their control takes every value in [-1, 1])",
             ));
         }
-        let shortcut = params.actuator == Actuator::Proportional
-            && params.law.structure == Structure::BangBang
-            && params.law.velocity_limit.is_none();
         Ok(Self {
-            shortcut,
             law: Law::new(params.law)?,
             actuator: params.actuator,
             position_tolerance: params.position_tolerance,
@@ -288,14 +281,8 @@ impl ClosedLoop {
 
     /// `true` when the latch belongs to this target: the same target
     /// velocity, and the same target position or one that moved with it.
-    #[inline(always)]
     fn latched(&self, time: f64, inp: &Inputs) -> bool {
-        self.latch.is_some() && self.latched_to(time, inp.target_position, inp.target_velocity)
-    }
-
-    /// [`latched`](Self::latched) for the target `(p, w)`.
-    #[inline(always)]
-    fn latched_to(&self, time: f64, p: f64, w: f64) -> bool {
+        let (p, w) = (inp.target_position, inp.target_velocity);
         self.latch.is_some_and(|l| {
             l.velocity == w
                 && (l.position == p
@@ -320,106 +307,7 @@ impl ClosedLoop {
     /// The control at time `time` for `inputs`, with sampling period `h`
     /// (`None` before the first step when no `sample_period` is given: the
     /// continuous-time law is output). Pure: call it as often as needed.
-    #[inline]
     pub fn evaluate(
-        &self,
-        time: f64,
-        inputs: &Inputs,
-        h: Option<f64>,
-    ) -> Result<Decision, InputError> {
-        let shortcut = if self.latch.is_some() {
-            self.hold_step(inputs, h)
-        } else {
-            self.rest_step(inputs, h)
-        };
-        match shortcut {
-            Some(d) => Ok(d),
-            None => self.evaluate_in_general(time, inputs, h),
-        }
-    }
-
-    /// The other common step, decided as directly: holding a reached rest
-    /// target with the proportional actuator, at rest within twice the
-    /// position tolerance (the hysteresis of [`evaluate`](Self::evaluate)),
-    /// where the control is 0 and stiction holds the body. The general
-    /// route's computation for exactly those states; `None` elsewhere.
-    /// Property-tested to agree with it.
-    #[inline(always)]
-    fn hold_step(&self, inputs: &Inputs, h: Option<f64>) -> Option<Decision> {
-        let latch = self.latch?;
-        let h = h?;
-        let x1 = inputs.position - inputs.target_position;
-        if self.actuator != Actuator::Proportional
-            || inputs.velocity != 0.0
-            || inputs.target_velocity != 0.0
-            || latch.velocity != 0.0
-            || latch.position != inputs.target_position
-            || !(h > 0.0 && finite(h))
-            || !finite(inputs.position)
-            || !finite(inputs.target_position)
-            || x1.abs() > 2.0 * self.position_tolerance
-        {
-            return None;
-        }
-        Some(self.decision(0.0, Region::Target, true, Mode::Hold))
-    }
-
-    /// The most common step, decided with the configuration's and the
-    /// state's conditions tested once: the sampled proportional bang-bang
-    /// law of a rest target (no velocity limit, nothing latched), away from
-    /// the target and from the arrival step, where the law holds over the
-    /// whole step ([`along_curve`](Self::along_curve) or
-    /// [`no_switch_within`](Self::no_switch_within)). It is the general
-    /// route's computation for exactly those states (the frame is the
-    /// identity there), made of the same functions; `None` wherever any
-    /// condition fails, and [`evaluate`](Self::evaluate) takes the general
-    /// route. Property-tested to agree with it.
-    #[inline(always)]
-    fn rest_step(&self, inputs: &Inputs, h: Option<f64>) -> Option<Decision> {
-        let p = self.law.params();
-        let h = h?;
-        if !self.shortcut
-            || self.latch.is_some()
-            || inputs.target_velocity != 0.0
-            || !(h > 0.0 && finite(h))
-        {
-            return None;
-        }
-        let (position, x2, target) = (inputs.position, inputs.velocity, inputs.target_position);
-        if !(finite(position) && finite(x2) && finite(target)) {
-            return None;
-        }
-        let x1 = position - target;
-        // not inside the target's tolerances; too fast to arrive within the
-        // step (`arrival` needs |x2| <= 2·a_max·h) follows from the step
-        // tests below, which need |x2| > 3·a_max·h
-        let a_max = p.a_max;
-        if x1.abs() <= self.position_tolerance && x2.abs() <= self.velocity_tolerance {
-            return None;
-        }
-        let inner = self.law.inner_at(x2, 0.0);
-        let v0 = self.law.bang_given(x1, x2, 0.0, inner);
-        let f = Frame {
-            m: 1.0,
-            x1,
-            x2,
-            w: 0.0,
-        };
-        // the levels of a rest target's model are all ν̂ (see `model`)
-        let nu_max = 0.0f64.max(p.nu_hat.abs());
-        if v0.u == 0.0
-            || !(Self::along_curve(&f, &v0, a_max, h)
-                || Self::no_switch_within(&f, &v0, a_max, nu_max, h))
-        {
-            return None;
-        }
-        let region = self.law.region_given(x1, x2, 0.0, inner);
-        Some(self.decision(v0.u, region, false, Mode::Law))
-    }
-
-    /// [`evaluate`](Self::evaluate) for any state and configuration.
-    #[inline(never)]
-    fn evaluate_in_general(
         &self,
         time: f64,
         inputs: &Inputs,
@@ -449,12 +337,8 @@ impl ClosedLoop {
                     (u, Mode::Law, self.region_of(&f))
                 }
                 (Actuator::Proportional, Some(h)) => {
-                    // the inner curve's position at the state, which the
-                    // step and the region both need
-                    let inner = self.law.inner_at(f.x2, f.w);
-                    let (u, mode) = self.proportional(&f, h, inner);
-                    let region = self.law.region_given(f.x1, f.x2, f.w, inner);
-                    (u, mode, Self::mirrored(&f, region))
+                    let (u, mode) = self.proportional(&f, h);
+                    (u, mode, self.region_of(&f))
                 }
             }
         };
@@ -505,34 +389,16 @@ impl ClosedLoop {
     /// Makes `decision` (evaluated at `time` for `inputs`) the memory of
     /// this communication point: the latch and the sign-change counter.
     pub fn commit(&mut self, time: f64, inputs: &Inputs, decision: &Decision) {
-        self.commit_target(
-            time,
-            inputs.target_position,
-            inputs.target_velocity,
-            decision,
-        );
-    }
-
-    /// [`commit`](Self::commit) with only the target of the inputs, which
-    /// only a reached target needs (to latch it).
-    #[inline]
-    pub fn commit_target(
-        &mut self,
-        time: f64,
-        target_position: f64,
-        target_velocity: f64,
-        decision: &Decision,
-    ) {
         self.switch_count = decision.switch_count;
         let sign = sign_of(decision.u);
         if sign != 0.0 {
             self.last_sign = sign;
         }
         if decision.reached {
-            if !self.latched_to(time, target_position, target_velocity) {
+            if !self.latched(time, inputs) {
                 self.latch = Some(Latch {
-                    position: target_position,
-                    velocity: target_velocity,
+                    position: inputs.target_position,
+                    velocity: inputs.target_velocity,
                     time,
                 });
             }
@@ -584,23 +450,21 @@ impl ClosedLoop {
     }
 
     /// The proportional actuator's step (not yet at the target).
-    /// `inner`: [`Law::inner_at`] the state.
-    fn proportional(&self, f: &Frame, h: f64, inner: f64) -> (f64, Mode) {
+    fn proportional(&self, f: &Frame, h: f64) -> (f64, Mode) {
         let model = self.model(f.w);
         if let Some(u) = self.arrival(f, &model, h) {
             return (u, Mode::Arrive);
         }
         let (u, mode) = match self.law.params().structure {
-            Structure::BangBang => self.bang_bang_step(f, &model, h, inner),
+            Structure::BangBang => self.bang_bang_step(f, &model, h),
             Structure::Continuous | Structure::BoundaryLayer => {
                 // Where the band is thinner than one step's travel (near the
                 // target) the sampling cannot resolve it: the banded law then
                 // acts as the bang-bang law on its inner curve.
-                let band = self.law.band_given(f.x2, f.w, inner);
-                let outer = band.1;
+                let (inner, outer) = self.law.band(f.x2, f.w);
                 let travel = f.x2.abs() * h + self.law.params().a_max * h * h;
                 if (outer - inner).abs() < 2.0 * travel {
-                    let (u, mode) = self.bang_bang_step(f, &model, h, inner);
+                    let (u, mode) = self.bang_bang_step(f, &model, h);
                     // the soft velocity limit still applies (docs/design.md section 5)
                     let u = match self.law.params().velocity_limit {
                         Some(lim) => self.law.limit(&lim, u, f.x2),
@@ -609,7 +473,7 @@ impl ClosedLoop {
                     (u, mode)
                 } else {
                     // the law with its velocity ramp, averaged over the step
-                    let u0 = self.law.control_in(f.x1, f.x2, f.w, band).u;
+                    let u0 = self.law.control(f.x1, f.x2, f.w).u;
                     let mid = model.midpoint((f.x1, f.x2), u0, 0.5 * h);
                     (self.law.control(mid.0, mid.1, f.w).u, Mode::Law)
                 }
@@ -637,8 +501,8 @@ impl ClosedLoop {
 
     /// Bang-bang with the duty cycle that lands on the switching curve.
     #[inline(always)]
-    fn bang_bang_step(&self, f: &Frame, model: &Model, h: f64, inner: f64) -> (f64, Mode) {
-        let v0 = self.law.bang_given(f.x1, f.x2, f.w, inner);
+    fn bang_bang_step(&self, f: &Frame, model: &Model, h: f64) -> (f64, Mode) {
+        let v0 = self.law.bang(f.x1, f.x2, f.w);
         let u0 = v0.u;
         if u0 == 0.0 {
             return (0.0, Mode::Law);
@@ -828,79 +692,6 @@ mod tests {
             }
             v
         })
-    }
-
-    proptest! {
-        /// The shortcuts of the common steps decide exactly as the general
-        /// route wherever they answer.
-        #[test]
-        fn rest_step_is_the_general_decision(
-            x1 in -0.5f64..0.5, x2 in -1.0f64..1.0, target in -1.0f64..1.0,
-            tv in prop_oneof![Just(0.0), Just(-0.0), -0.5f64..0.5],
-            h in prop_oneof![Just(1e-3), Just(1e-2), 1e-4f64..0.05], i in 0usize..18,
-            last_sign in prop_oneof![Just(-1.0), Just(0.0), Just(1.0)],
-            latched in proptest::bool::weighted(0.3),
-            at_rest in proptest::bool::weighted(0.3),
-            latch_shift in prop_oneof![Just(0.0), -3e-3f64..3e-3],
-        ) {
-            let mut cl = closed_loops()[i].clone();
-            cl.last_sign = last_sign;
-            cl.switch_count = 3;
-            if latched {
-                // the latched target itself, or one moved by up to 3 mm
-                let position = target + latch_shift;
-                cl.latch = Some(Latch { position, velocity: tv, time: 0.0 });
-            }
-            // at rest and within 5 mm of the target in a part of the cases
-            let (x1, x2) = if at_rest { (x1 * 1e-2, 0.0) } else { (x1, x2) };
-            let inputs = Inputs {
-                position: target + x1,
-                velocity: x2,
-                target_position: target,
-                target_velocity: tv,
-            };
-            if let Some(d) = cl.rest_step(&inputs, Some(h)) {
-                prop_assert_eq!(Ok(d), cl.evaluate_in_general(0.0, &inputs, Some(h)));
-            }
-            if let Some(d) = cl.hold_step(&inputs, Some(h)) {
-                prop_assert_eq!(Ok(d), cl.evaluate_in_general(0.0, &inputs, Some(h)));
-            }
-            prop_assert_eq!(
-                cl.evaluate(0.0, &inputs, Some(h)),
-                cl.evaluate_in_general(0.0, &inputs, Some(h))
-            );
-        }
-    }
-
-    /// The shortcut does answer the common step (far from the target and
-    /// from the curve, and moving along the curve), and leaves the rest to
-    /// the general route.
-    #[test]
-    fn rest_step_answers_the_common_step() {
-        let cl = &closed_loops()[0];
-        let inputs = |position: f64, velocity: f64| Inputs {
-            position,
-            velocity,
-            target_position: 0.0,
-            target_velocity: 0.0,
-        };
-        // far left of K−, accelerating
-        assert!(cl.rest_step(&inputs(-1.0, 0.2), Some(1e-3)).is_some());
-        // right of K−, braking along it
-        let x2: f64 = 0.5;
-        let on = -x2 * x2 / (2.0 * cl.law.params().a_max * (1.0 + cl.nu_hat()));
-        assert!(cl.rest_step(&inputs(on + 1e-6, x2), Some(1e-3)).is_some());
-        // near the curve on the +1 side: the prediction is needed
-        assert!(cl.rest_step(&inputs(on - 1e-6, x2), Some(1e-3)).is_none());
-        // at rest, arriving, a moving target, no period: the general route
-        assert!(cl.rest_step(&inputs(-1.0, 0.0), Some(1e-3)).is_none());
-        assert!(cl.rest_step(&inputs(1e-4, 1e-4), Some(1e-3)).is_none());
-        let moving = Inputs {
-            target_velocity: 0.1,
-            ..inputs(-1.0, 0.2)
-        };
-        assert!(cl.rest_step(&moving, Some(1e-3)).is_none());
-        assert!(cl.rest_step(&inputs(-1.0, 0.2), None).is_none());
     }
 
     proptest! {

@@ -24,7 +24,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::geometry::{CurveLevels, Level, Part};
-use super::region::{Region, classify, classify_positions};
+use super::region::{Region, classify};
 use crate::density::Support;
 use crate::error::{ParamError, ParamResult};
 use crate::friction::FrictionShape;
@@ -246,15 +246,8 @@ impl Law {
     /// it is `0` for a rest target and the curve's `σ` otherwise.
     #[inline]
     pub fn unlimited(&self, x1: f64, x2: f64, w: f64) -> LawValue {
-        self.unlimited_in(x1, x2, w, self.band(x2, w))
-    }
-
-    /// [`unlimited`](Self::unlimited) with the band's curve positions at
-    /// `x2` given, as [`band`](Self::band) returns them: a caller that has
-    /// them need not evaluate the curves again.
-    #[inline]
-    pub fn unlimited_in(&self, x1: f64, x2: f64, w: f64, band: (f64, f64)) -> LawValue {
         let part = Part::of(x2, w);
+        let band = self.band(x2, w);
         let LawValue {
             u: bang,
             part,
@@ -290,21 +283,10 @@ impl Law {
     /// for bang-bang).
     #[inline]
     pub fn band(&self, x2: f64, w: f64) -> (f64, f64) {
-        self.band_given(x2, w, self.inner_at(x2, w))
-    }
-
-    /// The inner curve's position at velocity `x2`, on the part `x2` is on.
-    #[inline(always)]
-    pub fn inner_at(&self, x2: f64, w: f64) -> f64 {
-        self.inner(w).at(Part::of(x2, w), x2, w)
-    }
-
-    /// [`band`](Self::band) with the inner curve's position at `x2`
-    /// ([`inner_at`](Self::inner_at)) given.
-    #[inline]
-    pub fn band_given(&self, x2: f64, w: f64, inner: f64) -> (f64, f64) {
+        let part = Part::of(x2, w);
+        let inner = self.inner(w).at(part, x2, w);
         if self.params.structure.is_banded() {
-            (inner, self.outer(w).at(Part::of(x2, w), x2, w))
+            (inner, self.outer(w).at(part, x2, w))
         } else {
             (inner, inner)
         }
@@ -316,13 +298,6 @@ impl Law {
     pub fn bang(&self, x1: f64, x2: f64, w: f64) -> LawValue {
         let part = Part::of(x2, w);
         self.bang_on(x1, x2, w, part, self.inner(w).at(part, x2, w))
-    }
-
-    /// [`bang`](Self::bang) with the inner curve's position at `x2`
-    /// ([`inner_at`](Self::inner_at)) given.
-    #[inline(always)]
-    pub fn bang_given(&self, x1: f64, x2: f64, w: f64, inner: f64) -> LawValue {
-        self.bang_on(x1, x2, w, Part::of(x2, w), inner)
     }
 
     /// [`bang`](Self::bang) with the inner curve's position `curve` at `x2`
@@ -349,14 +324,7 @@ impl Law {
     /// ramp `r` for the banded laws).
     #[inline]
     pub fn control(&self, x1: f64, x2: f64, w: f64) -> LawValue {
-        self.control_in(x1, x2, w, self.band(x2, w))
-    }
-
-    /// [`control`](Self::control) with the band's curve positions at `x2`
-    /// given (see [`unlimited_in`](Self::unlimited_in)).
-    #[inline]
-    pub fn control_in(&self, x1: f64, x2: f64, w: f64, band: (f64, f64)) -> LawValue {
-        let mut v = self.unlimited_in(x1, x2, w, band);
+        let mut v = self.unlimited(x1, x2, w);
         if let Some(lim) = self.params.velocity_limit {
             v.u = self.limit(&lim, v.u, x2);
         }
@@ -393,45 +361,6 @@ impl Law {
         let lo = CurveLevels::uniform(&self.lowest);
         let hi = CurveLevels::uniform(&self.highest);
         classify(&lo, &hi, x1, x2, w)
-    }
-
-    /// [`region`](Self::region) with the inner curve's position at `x2`
-    /// ([`inner_at`](Self::inner_at)) given: where the inner curve has the
-    /// level of a support curve (`ν̂ = ν−` or `ν+`, or the parts of a moving
-    /// target's curve with `ν±`) it is that curve, and its position need
-    /// not be evaluated again.
-    #[inline(always)]
-    pub fn region_given(&self, x1: f64, x2: f64, w: f64, inner: f64) -> Region {
-        let part = Part::of(x2, w);
-        let lo = self.support_curve_at(&self.lowest, part, x2, w, inner);
-        let hi = self.support_curve_at(&self.highest, part, x2, w, inner);
-        classify_positions(part, lo, hi, x1)
-    }
-
-    /// The position of the curve of `level` at `x2` on `part`: `inner` when
-    /// the inner curve is made of that level there.
-    #[inline(always)]
-    fn support_curve_at(&self, level: &Level, part: Part, x2: f64, w: f64, inner: f64) -> f64 {
-        if self.inner_has_level(part, w, level) {
-            inner
-        } else {
-            CurveLevels::uniform(level).at(part, x2, w)
-        }
-    }
-
-    /// Whether every level the inner curve's `part` is made of (for target
-    /// velocity `w`) is `level`: the same `ν` bit for bit, so the same
-    /// distance functions (they are built from `ν`, the shape and `a_max`).
-    #[inline(always)]
-    fn inner_has_level(&self, part: Part, w: f64, level: &Level) -> bool {
-        let c = self.inner(w);
-        let is = |l: &Level| l.nu().to_bits() == level.nu().to_bits();
-        match part {
-            Part::Above => is(c.above),
-            Part::Below => is(c.below),
-            // the crossing c = −D_drive(w) is on the level of `below`
-            Part::Reverse => is(c.reverse) && (w == 0.0 || is(c.below)),
-        }
     }
 }
 
@@ -550,43 +479,7 @@ mod tests {
         })
     }
 
-    /// Laws whose estimate is each end of the support and its middle, for
-    /// Coulomb and Stribeck friction, built once.
-    fn estimate_laws() -> &'static Vec<Law> {
-        static LAWS: std::sync::OnceLock<Vec<Law>> = std::sync::OnceLock::new();
-        LAWS.get_or_init(|| {
-            let mut v = Vec::new();
-            for shape in [
-                FrictionShape::Coulomb,
-                FrictionShape::stribeck(0.6, 0.2, 2.0).unwrap(),
-            ] {
-                for nu_hat in [0.2, 0.3, 0.4] {
-                    let mut p = params(Structure::BoundaryLayer);
-                    p.shape = shape;
-                    p.nu_hat = nu_hat;
-                    v.push(Law::new(p).unwrap());
-                }
-            }
-            v
-        })
-    }
-
     proptest! {
-        /// The region from the inner curve's position is the region.
-        #[test]
-        fn region_given_the_inner_curve_is_the_region(
-            x1 in -2.0f64..2.0, x2 in -2.0f64..2.0, w in prop_oneof![Just(0.0), 0.0f64..1.0],
-            i in 0usize..6,
-        ) {
-            let law = &estimate_laws()[i];
-            let inner = law.inner_at(x2, w);
-            prop_assert_eq!(law.region_given(x1, x2, w, inner), law.region(x1, x2, w));
-            // on the curves themselves too
-            for x1 in [inner, law.outer(w).at(Part::of(x2, w), x2, w)] {
-                prop_assert_eq!(law.region_given(x1, x2, w, inner), law.region(x1, x2, w));
-            }
-        }
-
         /// |u| <= 1 everywhere; the banded laws are continuous inside the band.
         #[test]
         fn bounded_and_continuous_in_band(

@@ -56,13 +56,7 @@ impl Region {
 #[inline(always)]
 pub fn classify(lo: &CurveLevels<'_>, hi: &CurveLevels<'_>, x1: f64, x2: f64, w: f64) -> Region {
     let part = Part::of(x2, w);
-    classify_positions(part, lo.at(part, x2, w), hi.at(part, x2, w), x1)
-}
-
-/// [`classify`] from the positions `a`, `b` of the two curves at the
-/// state's velocity, on its `part`.
-#[inline(always)]
-pub fn classify_positions(part: Part, a: f64, b: f64, x1: f64) -> Region {
+    let (a, b) = (lo.at(part, x2, w), hi.at(part, x2, w));
     let (left, right) = if a <= b { (a, b) } else { (b, a) };
     if x1 < left {
         Region::RPlus

@@ -121,20 +121,38 @@ pub struct Controller {
     actuator: Actuator,
     sample_period: Option<f64>,
     last_step: Option<f64>,
-    /// The last decision and what it was computed for: `fmi2DoStep`
-    /// commits the decision the master read, without evaluating the law
-    /// again.
-    kept: Option<Kept>,
+    /// The last decision and what it was made from, so that `fmi2DoStep`
+    /// commits the decision the master read without evaluating the law a
+    /// second time: measured, the second evaluation costs 480 of 1076
+    /// instructions per step (bang-bang, Coulomb) and 1300 of 2615
+    /// (boundary layer, Stribeck). Used only for the same inputs, period and
+    /// time; derived, so not part of the FMU state.
+    #[serde(skip)]
+    memo: Option<Memo>,
 }
 
-/// A decision and the time it was made for (the inputs are the current
-/// ones: the layer computes the outputs again after every set; the period is
-/// the current one: it only changes in `fmi2DoStep`, which drops the kept
-/// decision).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Kept {
+/// A decision and what it was made from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Memo {
     time: f64,
+    inputs: Inputs,
+    period: Option<f64>,
     decision: Decision,
+}
+
+impl Memo {
+    /// Whether this decision is the one for `inputs` (the same bits),
+    /// `period` and `time` (the master's communication point and the
+    /// instance's clock may differ in the last bits: t + h against the next
+    /// point).
+    fn answers(&self, time: f64, inputs: &Inputs, period: Option<f64>) -> bool {
+        let bits = |i: &Inputs| {
+            [i.position, i.velocity, i.target_position, i.target_velocity].map(f64::to_bits)
+        };
+        bits(&self.inputs) == bits(inputs)
+            && self.period.map(f64::to_bits) == period.map(f64::to_bits)
+            && (self.time - time).abs() <= 1e-12 * time.abs().max(1.0)
+    }
 }
 
 /// A model error from an input the controller cannot act on (out of line:
@@ -201,17 +219,28 @@ impl Controller {
         self.sample_period.or(self.last_step)
     }
 
-    /// The decision at `time` for the current inputs, kept for the step.
+    /// The decision at `time` for the current inputs: what the outputs
+    /// show and what `fmi2DoStep` commits.
     #[inline(always)]
     fn decide(&mut self, v: &Values, time: f64) -> Result<Decision, ModelError> {
         let inputs = self.inputs(v);
         let period = self.period();
+        if let Some(m) = &self.memo
+            && m.answers(time, &inputs, period)
+        {
+            return Ok(m.decision);
+        }
         let d = match &self.plan {
             None => self.closed.evaluate(time, &inputs, period),
             Some(plan) => self.planned(plan, time, &inputs, period),
         };
         let decision = d.map_err(input_failed)?;
-        self.kept = Some(Kept { time, decision });
+        self.memo = Some(Memo {
+            time,
+            inputs,
+            period,
+            decision,
+        });
         Ok(decision)
     }
 
@@ -373,7 +402,7 @@ impl Model for Controller {
             actuator,
             sample_period: (sample_period > 0.0).then_some(sample_period),
             last_step: None,
-            kept: None,
+            memo: None,
         })
     }
 
@@ -405,71 +434,29 @@ impl Model for Controller {
         step: f64,
         log: &Logger,
     ) -> Result<(), ModelError> {
-        if !self.holds_decision(time) {
-            self.decide_again(v, time)?;
-        }
-        debug_assert_eq!(
-            self.kept.map(|k| k.decision),
-            self.decide(v, time).ok(),
-            "outputs computed for the current inputs before the step"
-        );
-        self.commit(v, time, step, log);
+        let d = self.decide(v, time)?;
+        self.commit(v, time, step, &d, log);
         Ok(())
     }
 }
 
 impl Controller {
-    /// Whether the kept decision is the one `fmi2DoStep` at `time` commits:
-    /// the one the master read. The layer computes the outputs for the
-    /// current inputs before every step (see [`Model::calculate_outputs`]),
-    /// so a decision kept for this time was made for these inputs and this
-    /// period; a step from another time is decided afresh.
-    #[inline(always)]
-    fn holds_decision(&self, time: f64) -> bool {
-        // The master's communication point and the instance's clock may
-        // differ in the last bit (t + h against the next point).
-        self.kept
-            .is_some_and(|k| k.time == time || (k.time - time).abs() <= 1e-12 * time.abs().max(1.0))
-    }
-
-    /// [`decide`](Self::decide), out of line for the rare step that needs it.
-    #[inline(never)]
-    fn decide_again(&mut self, v: &Values, time: f64) -> Result<(), ModelError> {
-        self.decide(v, time).map(|_| ())
-    }
-
-    /// Makes the kept decision the closed loop's memory of this step (the
-    /// latch and the sign-change count), in place.
-    #[inline(always)]
-    fn commit(&mut self, v: &Values, time: f64, step: f64, log: &Logger) {
-        let Self {
-            kept,
-            closed,
-            last_step,
-            ..
-        } = self;
-        if let Some(k) = kept {
-            let d = &k.decision;
-            if d.switch_count > closed.switch_count() {
-                Self::log_switch(log, time, d);
-            }
-            let was_reached = closed.has_reached();
-            // the target is only needed to latch a reached one
-            let (target_position, target_velocity) = if d.reached {
-                (
-                    v.real_of(REFS.target_position),
-                    v.real_of(REFS.target_velocity),
-                )
-            } else {
-                (0.0, 0.0)
-            };
-            closed.commit_target(time, target_position, target_velocity, d);
-            if closed.has_reached() && !was_reached {
-                Self::log_reached(log, time, target_position, target_velocity);
-            }
+    /// Makes `d`, the decision for the step from `time`, the closed loop's
+    /// memory (the latch and the sign-change count).
+    fn commit(&mut self, v: &Values, time: f64, step: f64, d: &Decision, log: &Logger) {
+        let inputs = self.inputs(v);
+        let closed = &mut self.closed;
+        if d.switch_count > closed.switch_count() {
+            Self::log_switch(log, time, d);
         }
-        *kept = None;
-        *last_step = Some(step);
+        let was_reached = closed.has_reached();
+        closed.commit(time, &inputs, d);
+        if closed.has_reached() && !was_reached {
+            Self::log_reached(log, time, inputs.target_position, inputs.target_velocity);
+        }
+        self.last_step = Some(step);
+        // the closed loop's memory changed
+        self.memo = None;
     }
 
     #[cold]
