@@ -412,9 +412,8 @@ impl ClosedLoop {
         // Holding and cruising use the one estimate ν̂ (docs/design.md section 5:
         // `ν̂·f(w_f)`): the part levels ν̂1 < ν̂2 on either side of w_f would
         // make the velocity correction alternate every step.
-        let nu_hat = self.nu_hat();
-        let model = Model {
-            levels: [nu_hat; 3],
+        let model = || Model {
+            levels: [self.nu_hat(); 3],
             ..self.model(f.w)
         };
         let mode = if f.w == 0.0 { Mode::Hold } else { Mode::Cruise };
@@ -432,17 +431,17 @@ impl ClosedLoop {
                 if f.w == 0.0 {
                     0.0
                 } else {
-                    model.velocity_control(f.w, f.w, 1.0)
+                    model().velocity_control(f.w, f.w, 1.0)
                 }
             }
             (Actuator::Proportional, Some(h)) => {
                 // A rest target: once friction alone stops the body within
                 // the step, u = 0 and stiction holds it; else null the
                 // velocity in one step.
-                if f.w == 0.0 && (f.x2 == 0.0 || model.stops_within((f.x1, f.x2), h)) {
+                if f.w == 0.0 && (f.x2 == 0.0 || model().advance((f.x1, f.x2), 0.0, h).1 == 0.0) {
                     0.0
                 } else {
-                    model.velocity_control(f.x2, f.w, h)
+                    model().velocity_control(f.x2, f.w, h)
                 }
             }
         };
@@ -692,6 +691,52 @@ mod tests {
             }
             v
         })
+    }
+
+    /// Holding a reached rest target (Coulomb friction, `ν̂ = 0.3`,
+    /// `a_max = 4`, 1 ms): at rest, or where friction alone stops the body
+    /// within the step (deceleration `a_max·ν̂ = 1.2 m/s²`), the control is 0;
+    /// else it nulls the velocity in one step, `u = ν̂·sign(x2) − x2/(a_max·h)`
+    /// (the Coulomb model's closed form); pushed beyond twice the tolerances
+    /// the target is no longer held.
+    #[test]
+    fn a_reached_rest_target_is_held() {
+        let mut cl = closed_loops()[3].clone();
+        assert_eq!((cl.nu_hat(), cl.law.params().a_max), (0.3, 4.0));
+        cl.latch = Some(Latch {
+            position: 0.2,
+            velocity: 0.0,
+            time: 0.0,
+        });
+        let h = 1e-3;
+        let at = |position: f64, velocity: f64| {
+            let inputs = Inputs {
+                position: 0.2 + position,
+                velocity,
+                target_position: 0.2,
+                target_velocity: 0.0,
+            };
+            cl.evaluate(1.0, &inputs, Some(h)).unwrap()
+        };
+        for (x1, x2, u) in [
+            (5e-4, 0.0, 0.0),
+            (-1.5e-3, 0.0, 0.0),
+            (5e-4, 0.9e-3, 0.0),
+            (5e-4, -1.1e-3, 0.0),
+            (5e-4, 1.5e-3, 0.3 - 1.5e-3 / (4.0 * h)),
+            (-5e-4, -1.9e-3, -0.3 + 1.9e-3 / (4.0 * h)),
+        ] {
+            let d = at(x1, x2);
+            assert!((d.u - u).abs() < 1e-12, "({x1}, {x2}): {} vs {u}", d.u);
+            assert_eq!(
+                (d.mode, d.region, d.reached),
+                (Mode::Hold, Region::Target, true)
+            );
+        }
+        for (x1, x2) in [(2.5e-3, 0.0), (5e-4, 2.5e-3)] {
+            let d = at(x1, x2);
+            assert!(!d.reached && d.mode != Mode::Hold, "({x1}, {x2}): {d:?}");
+        }
     }
 
     proptest! {

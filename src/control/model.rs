@@ -106,7 +106,7 @@ impl Model {
         if self.shape.is_coulomb() {
             self.advance_coulomb(x, u, dt)
         } else {
-            self.advance_rk4(x, u, dt, true)
+            self.advance_rk4(x, u, dt)
         }
     }
 
@@ -132,18 +132,6 @@ impl Model {
             }
         }
         self.advance(x, u, dt)
-    }
-
-    /// Whether friction alone (`u = 0`) brings the model to rest within
-    /// `dt`: exactly `advance(x, 0.0, dt).1 == 0.0`, without locating the
-    /// stop (for the shapes other than Coulomb a bisection of 60
-    /// Runge–Kutta steps) where only the fact matters.
-    pub fn stops_within(&self, x: State, dt: f64) -> bool {
-        if self.shape.is_coulomb() {
-            self.advance_coulomb(x, 0.0, dt).1 == 0.0
-        } else {
-            self.advance_rk4(x, 0.0, dt, false).1 == 0.0
-        }
     }
 
     fn advance_coulomb(&self, (mut x1, mut x2): State, u: f64, dt: f64) -> State {
@@ -225,11 +213,7 @@ impl Model {
         )
     }
 
-    /// With `locate_stops = false` it returns at the first stop, with the
-    /// position where that substep began: only for
-    /// [`stops_within`](Self::stops_within), where `u = 0` keeps the body at
-    /// rest after a stop, so the velocity is the same as when located.
-    fn advance_rk4(&self, (mut x1, mut x2): State, u: f64, dt: f64, locate_stops: bool) -> State {
+    fn advance_rk4(&self, (mut x1, mut x2): State, u: f64, dt: f64) -> State {
         let mut left = dt;
         let scale = self.velocity_scale();
         for _ in 0..4 {
@@ -253,9 +237,6 @@ impl Model {
                 let dir = x2.signum();
                 let next = self.rk4((x1, x2), u, h, dir);
                 if next.1.signum() != dir {
-                    if !locate_stops {
-                        return (x1, 0.0);
-                    }
                     // locate the stop inside this substep
                     let (mut lo, mut hi) = (0.0, h);
                     for _ in 0..60 {
@@ -426,38 +407,6 @@ mod tests {
             let y = f64::from(i) * 0.003_7;
             assert_eq!(substeps(y), (y.ceil() as usize).clamp(1, 64), "{y}");
         }
-    }
-
-    #[test]
-    fn stops_within_is_advance_to_rest() {
-        let shapes = [
-            FrictionShape::Coulomb,
-            FrictionShape::stribeck(0.5, 0.05, 2.0).unwrap(),
-            FrictionShape::stribeck(0.3, 0.01, 1.3).unwrap(),
-            FrictionShape::coulomb_viscous(0.4, 3.0).unwrap(),
-        ];
-        let mut n_stop = 0;
-        for shape in shapes {
-            for levels in [[0.3; 3], [0.25, 0.4, 0.2], [-0.2, 0.1, 0.05]] {
-                for w in [0.0, 0.02] {
-                    let m = Model {
-                        a_max: 2.0,
-                        shape,
-                        levels,
-                        w,
-                    };
-                    for i in -40..=40 {
-                        let x2 = f64::from(i) * 1.7e-4;
-                        for dt in [1e-4, 1e-3, 1e-2] {
-                            let stops = m.advance((0.1, x2), 0.0, dt).1 == 0.0;
-                            assert_eq!(m.stops_within((0.1, x2), dt), stops, "{m:?} {x2} {dt}");
-                            n_stop += usize::from(stops);
-                        }
-                    }
-                }
-            }
-        }
-        assert!(n_stop > 100, "{n_stop}");
     }
 
     #[test]

@@ -222,8 +222,8 @@ impl Controller {
     /// The decision at `time` for the current inputs: what the outputs
     /// show and what `fmi2DoStep` commits.
     #[inline(always)]
-    fn decide(&mut self, v: &Values, time: f64) -> Result<Decision, ModelError> {
-        let inputs = self.inputs(v);
+    fn decide(&mut self, inputs: &Inputs, time: f64) -> Result<Decision, ModelError> {
+        let inputs = *inputs;
         let period = self.period();
         if let Some(m) = &self.memo
             && m.answers(time, &inputs, period)
@@ -413,7 +413,7 @@ impl Model for Controller {
         _log: &Logger,
     ) -> Result<(), ModelError> {
         holds_refs(v);
-        let d = self.decide(v, time)?;
+        let d = self.decide(&self.inputs(v), time)?;
         let r = REFS;
         v.set_real_of(r.u, d.u);
         v.set_real_of(r.force, d.u * self.force_max);
@@ -434,8 +434,9 @@ impl Model for Controller {
         step: f64,
         log: &Logger,
     ) -> Result<(), ModelError> {
-        let d = self.decide(v, time)?;
-        self.commit(v, time, step, &d, log);
+        let inputs = self.inputs(v);
+        let d = self.decide(&inputs, time)?;
+        self.commit(&inputs, time, step, &d, log);
         Ok(())
     }
 }
@@ -443,14 +444,13 @@ impl Model for Controller {
 impl Controller {
     /// Makes `d`, the decision for the step from `time`, the closed loop's
     /// memory (the latch and the sign-change count).
-    fn commit(&mut self, v: &Values, time: f64, step: f64, d: &Decision, log: &Logger) {
-        let inputs = self.inputs(v);
+    fn commit(&mut self, inputs: &Inputs, time: f64, step: f64, d: &Decision, log: &Logger) {
         let closed = &mut self.closed;
         if d.switch_count > closed.switch_count() {
             Self::log_switch(log, time, d);
         }
         let was_reached = closed.has_reached();
-        closed.commit(time, &inputs, d);
+        closed.commit(time, inputs, d);
         if closed.has_reached() && !was_reached {
             Self::log_reached(log, time, inputs.target_position, inputs.target_velocity);
         }
