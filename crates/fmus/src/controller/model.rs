@@ -487,4 +487,26 @@ mod tests {
         assert_eq!(Refs::resolve(Controller::info()), REFS);
         assert!(Controller::info().variables.len() >= HOT);
     }
+
+    /// `fmi2DoStep` commits the decision for the inputs it steps with, even
+    /// when the outputs were last computed for others: the controls −1 (from
+    /// rest beyond the target) then +1 (from rest before it) are one sign
+    /// change, whatever +1 was computed before the first step.
+    #[test]
+    fn a_step_commits_the_decision_for_its_inputs() {
+        let log = Logger::silent();
+        let mut v = Values::start(Controller::info());
+        v.set_real("sample_period", 1e-3);
+        v.set_real("target_position", 1.0);
+        let mut c = Controller::initialize(&v, &Experiment::default(), &log).unwrap();
+        let outputs_at = |c: &mut Controller, v: &mut Values, position: f64, time: f64| {
+            v.set_real("position", position);
+            c.calculate_outputs(v, time, &log).unwrap();
+            (v.real("u"), v.integer("switch_count"))
+        };
+        assert_eq!(outputs_at(&mut c, &mut v, 0.0, 0.0), (1.0, 0));
+        v.set_real("position", 2.0);
+        c.do_step(&mut v, 0.0, 1e-3, &log).unwrap();
+        assert_eq!(outputs_at(&mut c, &mut v, 0.0, 1e-3), (1.0, 1));
+    }
 }
