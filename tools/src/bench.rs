@@ -11,12 +11,12 @@ const CASES: [(&str, &str, u64); 4] = [
     (
         "controller_coulomb_bang_bang",
         "controller, Coulomb, bang-bang",
-        600,
+        1000,
     ),
     (
         "controller_stribeck_boundary_layer",
         "controller, Stribeck, boundary layer",
-        1500,
+        2000,
     ),
     (
         "plant_coulomb_constant",

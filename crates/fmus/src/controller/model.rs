@@ -123,10 +123,11 @@ pub struct Controller {
     last_step: Option<f64>,
     /// The last decision and what it was made from, so that `fmi2DoStep`
     /// commits the decision the master read without evaluating the law a
-    /// second time: measured, the second evaluation costs 480 of 1076
-    /// instructions per step (bang-bang, Coulomb) and 1300 of 2615
-    /// (boundary layer, Stribeck). Used only for the same inputs, period and
-    /// time; derived, so not part of the FMU state.
+    /// second time. Measured (`cargo xtask bench`, instructions per step):
+    /// bang-bang with Coulomb friction 1076 without it, 831 with it; the
+    /// boundary layer with Stribeck friction 2615 and 1599. Used only for
+    /// the same inputs (bit for bit), period and time; derived, so not part
+    /// of the FMU state.
     #[serde(skip)]
     memo: Option<Memo>,
 }
