@@ -32,6 +32,13 @@ const CASES: [(&str, &str, u64); 4] = [
 /// The two step counts whose difference is measured.
 const STEPS: (usize, usize) = (2_000, 22_000);
 
+/// Only the instructions per co-simulation step (`cargo xtask bench steps`).
+pub fn run_steps() -> Result<()> {
+    crate::fmu::build()?;
+    run(cargo().args(["build", "--release", "-p", "bench", "--bin", "step_cost"]))?;
+    step_costs()
+}
+
 /// Builds the FMUs, runs the quality benchmark, then the instruction counts.
 pub fn run_all() -> Result<()> {
     crate::fmu::build()?;

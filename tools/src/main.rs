@@ -28,7 +28,8 @@ const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | val
   demo   build, then the paper's closed loops through the native co-simulation master:
          a table against the time-optimal oracle, CSVs and phase-plane figures in target/demo
   bench  build, the control-quality benchmark (target/bench/quality.md) and the
-         instructions per co-simulation step of the FMUs (callgrind)
+         instructions per co-simulation step of the FMUs (callgrind);
+         `bench steps` the instructions per step only
   valgrind  the C-API reliability tests (crates/reliability), small, under valgrind
          memcheck against debug builds of the FMUs (part of test)
   campaign CONFIG [--out DIR] [--scheduler tcp://host:8786] [--workers N] [--fresh] [--check]
@@ -43,6 +44,7 @@ fn main() -> ExitCode {
         Some("build") => fmu::build().map(|_| ()),
         Some("test") => tests::all(),
         Some("demo") => demo::run(),
+        Some("bench") if args.get(1).is_some_and(|a| a == "steps") => bench::run_steps(),
         Some("bench") => bench::run_all(),
         Some("valgrind") => valgrind::run_all(),
         Some("campaign") => campaign::run_cli(&args[1..]),
