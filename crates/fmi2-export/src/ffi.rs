@@ -26,7 +26,7 @@ use super::model::{LogTarget, Logger, Model, c_string};
 use super::types::*;
 
 /// Tag of a live instance allocation.
-const INSTANCE_MAGIC: u64 = 0x5254_4f43_494e_5354; // "RTOCINST"
+pub(crate) const INSTANCE_MAGIC: u64 = 0x5254_4f43_494e_5354; // "RTOCINST"
 /// Tag of a live FMU state allocation.
 const STATE_MAGIC: u64 = 0x5254_4f43_5354_4154; // "RTOCSTAT"
 
@@ -34,7 +34,7 @@ const STATE_MAGIC: u64 = 0x5254_4f43_5354_4154; // "RTOCSTAT"
 /// the model's GUID, so that a handle of another FMU built from this layer
 /// (an importer mixing up two FMUs' pointers) is refused instead of being
 /// read as one of ours.
-fn tag<M: Model>(base: u64) -> u64 {
+pub(crate) fn tag<M: Model>(base: u64) -> u64 {
     base ^ M::info().guid_hash()
 }
 
@@ -43,9 +43,9 @@ fn tag<M: Model>(base: u64) -> u64 {
 /// its first 8 bytes (Rust's default layout may put it anywhere, and did
 /// put it at different offsets for the two FMUs).
 #[repr(C)]
-struct Handle<M: Model> {
-    magic: u64,
-    instance: Instance<M>,
+pub(crate) struct Handle<M: Model> {
+    pub(crate) magic: u64,
+    pub(crate) instance: Instance<M>,
 }
 
 /// What an `fmi2FMUstate` points to (tag first, as [`Handle`]).
@@ -56,7 +56,7 @@ struct StateHandle<M: Model> {
 }
 
 /// The instance behind `c`, if `c` is one of ours.
-unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
+pub(crate) unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
     if c.is_null() {
         return None;
     }
@@ -116,7 +116,7 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
 /// (the argument checks and the dispatch to the [`Instance`] method). A null
 /// or foreign `c` gives `fmi2Error` (there is nobody to log to); a contained
 /// panic `fmi2Fatal` and a logged message.
-unsafe fn guard<M: Model>(
+pub(crate) unsafe fn guard<M: Model>(
     c: fmi2Component,
     call: Call,
     f: impl FnOnce(&mut Instance<M>) -> Status,
@@ -155,7 +155,7 @@ fn contained<M: Model>(inst: &mut Instance<M>, call: Call, payload: Box<dyn Any 
 }
 
 /// A slice from a C array; `None` if the pointer is null with `n > 0`.
-unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
     if n == 0 {
         Some(&[])
     } else if p.is_null() {
@@ -167,7 +167,7 @@ unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
 }
 
 /// A mutable slice from a C array; `None` if the pointer is null with `n > 0`.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
     if n == 0 {
         Some(&mut [])
     } else if p.is_null() {
@@ -179,7 +179,7 @@ unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
 }
 
 /// A `&str` from a C string; `None` if null, `Err` if not UTF-8.
-unsafe fn text<'a>(s: fmi2String) -> Option<Result<&'a str, std::str::Utf8Error>> {
+pub(crate) unsafe fn text<'a>(s: fmi2String) -> Option<Result<&'a str, std::str::Utf8Error>> {
     if s.is_null() {
         return None;
     }
@@ -191,7 +191,12 @@ unsafe fn text<'a>(s: fmi2String) -> Option<Result<&'a str, std::str::Utf8Error>
 /// and set functions keep nothing for its message).
 #[cold]
 #[inline(never)]
-fn null_array(inst: &mut Instance<impl Model>, call: Call, what: &str, n: usize) -> Status {
+pub(crate) fn null_array(
+    inst: &mut Instance<impl Model>,
+    call: Call,
+    what: &str,
+    n: usize,
+) -> Status {
     inst.reject(call, &format!("{what} is NULL but its length is {n}"))
 }
 

@@ -87,6 +87,13 @@ pub enum Call {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    /// `fmi3GetInt64` (FMI 3.0 only: the Enumerations).
+    GetInt64,
+    /// `fmi3SetInt64` (FMI 3.0 only: the Enumerations).
+    SetInt64,
+    /// A function of the FMI 3.0 header for a feature these FMUs do not
+    /// have (other types, clocks, event mode, Model Exchange, ...), by its C name.
+    Unsupported(&'static str),
 }
 
 impl Call {
@@ -125,6 +132,37 @@ impl Call {
             GetIntegerStatus => "fmi2GetIntegerStatus",
             GetBooleanStatus => "fmi2GetBooleanStatus",
             GetStringStatus => "fmi2GetStringStatus",
+            GetInt64 => "fmi3GetInt64",
+            SetInt64 => "fmi3SetInt64",
+            Unsupported(name) => name,
+        }
+    }
+
+    /// The C name in the standard of `front` (`fmi3GetFloat64` for [`Call::GetReal`]).
+    pub fn name_in(self, front: Front) -> &'static str {
+        match front {
+            Front::Fmi2 => self.name(),
+            Front::Fmi3 => super::fmi3::call_name(self),
+        }
+    }
+
+    /// The [`Access`] kinds whose variables this call reads or writes under `front`.
+    fn accepts(self, front: Front) -> u8 {
+        use Call::*;
+        let integers = match front {
+            // FMI 2.0 section 2.2.7: enumerations are accessed as Integers.
+            Front::Fmi2 => Access::Integer.bit() | Access::Enumeration.bit(),
+            // FMI 3.0 section 2.2.6.3: Int32 variables by fmi3Get/SetInt32,
+            // enumerations by fmi3Get/SetInt64.
+            Front::Fmi3 => Access::Integer.bit(),
+        };
+        match self {
+            GetReal | SetReal => Access::Real.bit(),
+            GetInteger | SetInteger => integers,
+            GetInt64 | SetInt64 => Access::Enumeration.bit(),
+            GetBoolean | SetBoolean => Access::Boolean.bit(),
+            GetString | SetString => Access::String.bit(),
+            _ => 0,
         }
     }
 
@@ -138,8 +176,12 @@ impl Call {
             SetupExperiment | EnterInitializationMode => INSTANTIATED,
             ExitInitializationMode => INIT,
             Terminate | DoStep => STEP,
-            GetReal | GetInteger | GetBoolean | GetString => INIT | STEP | TERMINATED | ERROR,
-            SetReal | SetInteger | SetBoolean | SetString => INSTANTIATED | INIT | STEP,
+            GetReal | GetInteger | GetBoolean | GetString | GetInt64 => {
+                INIT | STEP | TERMINATED | ERROR
+            }
+            SetReal | SetInteger | SetBoolean | SetString | SetInt64 => INSTANTIATED | INIT | STEP,
+            // Refused with a reason in every state but fatal.
+            Unsupported(_) => ALL_BUT_FATAL,
             GetDirectionalDerivative => INIT | STEP | TERMINATED | ERROR,
             SetRealInputDerivatives => INSTANTIATED | INIT | STEP,
             GetRealOutputDerivatives => STEP | TERMINATED | ERROR,
@@ -152,20 +194,39 @@ impl Call {
     }
 }
 
-/// The base types of the `fmi2Get/Set` function families.
+/// The front whose C API an [`Instance`] serves: the names in its messages
+/// and which get/set function reaches which variable type. Everything else
+/// (the state machine, the checks, the values, the FMU state format) is shared;
+/// the differences are listed in [`crate::fmi3`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Front {
+    /// FMI 2.0 Co-Simulation.
+    Fmi2,
+    /// FMI 3.0 Co-Simulation.
+    Fmi3,
+}
+
+/// The variable types, as the get/set families reach them ([`Call::accepts`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Access {
     Real,
     Integer,
+    Enumeration,
     Boolean,
     String,
+}
+
+impl Access {
+    const fn bit(self) -> u8 {
+        1 << self as u8
+    }
 }
 
 fn access_of(ty: &VarType) -> Access {
     match ty {
         VarType::Real { .. } => Access::Real,
-        // FMI 2.0 section 2.2.7: enumerations are accessed as Integers.
-        VarType::Integer { .. } | VarType::Enumeration { .. } => Access::Integer,
+        VarType::Integer { .. } => Access::Integer,
+        VarType::Enumeration { .. } => Access::Enumeration,
         VarType::Boolean { .. } => Access::Boolean,
         VarType::String { .. } => Access::String,
     }
@@ -374,6 +435,7 @@ impl<M: Model> FmuState<M> {
 
 /// One FMU instance.
 pub struct Instance<M: Model> {
+    front: Front,
     log: Logger,
     core: Core<M>,
     /// `M::info().layer_view()`, looked up once.
@@ -387,21 +449,38 @@ impl<M: Model> Instance<M> {
     /// the GUID against the model description. On failure the reason is
     /// logged and returned.
     pub fn new(guid: &str, log: Logger) -> Result<Self, String> {
+        Self::with_front(Front::Fmi2, guid, log)
+    }
+
+    /// An instance serving the C API of `front`: `fmi2Instantiate` with the
+    /// GUID or `fmi3InstantiateCoSimulation` with the instantiation token
+    /// (the same string, [`ModelInfo::guid`](super::table::ModelInfo::guid)).
+    pub fn with_front(front: Front, guid: &str, log: Logger) -> Result<Self, String> {
         let expected = M::info().guid();
         if guid != expected {
+            let (call, what) = match front {
+                Front::Fmi2 => ("fmi2Instantiate", "GUID"),
+                Front::Fmi3 => ("fmi3InstantiateCoSimulation", "instantiationToken"),
+            };
             let msg = format!(
-                "fmi2Instantiate: GUID {guid} does not match the GUID {expected} of {} in this binary: the model description and the shared library come from different builds",
+                "{call}: {what} {guid} does not match the {what} {expected} of {} in this binary: the model description and the shared library come from different builds",
                 M::info().model_identifier
             );
             log.error(&msg);
             return Err(msg);
         }
         Ok(Self {
+            front,
             log,
             core: Core::start(),
             meta: M::info().layer_view(),
             strings: Vec::new(),
         })
+    }
+
+    /// The front whose C API this instance serves.
+    pub fn front(&self) -> Front {
+        self.front
     }
 
     /// The current state of the state machine.
@@ -441,14 +520,18 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn not_allowed(&mut self, call: Call) -> Status {
-        let state = self.core.state;
-        self.fail(call, &format!("not allowed in state {state:?}"))
+        let state = match self.front {
+            Front::Fmi2 => format!("{:?}", self.core.state),
+            Front::Fmi3 => super::fmi3::state_name(self.core.state).to_string(),
+        };
+        self.fail(call, &format!("not allowed in state {state}"))
     }
 
     /// Logs `"<call>: <message>"` as an error and moves to the Error state
     /// (FMI 2.0 section 2.1.3: after `fmi2Error` the instance cannot go on).
     fn fail(&mut self, call: Call, message: &str) -> Status {
-        self.log.error(&format!("{}: {message}", call.name()));
+        self.log
+            .error(&format!("{}: {message}", call.name_in(self.front)));
         if self.core.state != MachineState::Fatal {
             self.core.state = MachineState::Error;
         }
@@ -468,7 +551,8 @@ impl<M: Model> Instance<M> {
 
     /// Marks the instance fatally broken (a contained panic).
     pub(crate) fn fatal(&mut self, call: Call, message: &str) -> Status {
-        self.log.fatal(&format!("{}: {message}", call.name()));
+        self.log
+            .fatal(&format!("{}: {message}", call.name_in(self.front)));
         self.core.state = MachineState::Fatal;
         Status::Fatal
     }
@@ -536,7 +620,8 @@ impl<M: Model> Instance<M> {
             .map(|c| c.name)
             .collect();
         self.log.warning(&format!(
-            "fmi2SetDebugLogging: unknown log categor{} {} ignored; declared: {}",
+            "{}: unknown log categor{} {} ignored; declared: {}",
+            Call::SetDebugLogging.name_in(self.front),
             if unknown.len() == 1 { "y" } else { "ies" },
             unknown.join(", "),
             declared.join(", ")
@@ -627,13 +712,14 @@ impl<M: Model> Instance<M> {
     /// Common checks of the `fmi2Get<Type>` functions; refreshes the outputs
     /// when a calculated variable is read.
     #[inline]
-    fn prepare_get(&mut self, call: Call, access: Access, vrs: &[u32]) -> Result<(), Status> {
+    fn prepare_get(&mut self, call: Call, vrs: &[u32]) -> Result<(), Status> {
         self.enter(call)?;
+        let accepts = call.accepts(self.front);
         let mut calculated = false;
         for &vr in vrs {
             match self.meta.get(vr as usize) {
-                Some(m) if m.access == access => calculated |= m.calculated,
-                _ => return Err(self.not_gettable(call, access, vr)),
+                Some(m) if m.access.bit() & accepts != 0 => calculated |= m.calculated,
+                _ => return Err(self.not_gettable(call, vr)),
             }
         }
         if calculated {
@@ -645,24 +731,30 @@ impl<M: Model> Instance<M> {
     /// The error of [`prepare_get`](Self::prepare_get) for `vr`.
     #[cold]
     #[inline(never)]
-    fn not_gettable(&mut self, call: Call, access: Access, vr: u32) -> Status {
-        match self.lookup(call, access, vr) {
+    fn not_gettable(&mut self, call: Call, vr: u32) -> Status {
+        match self.lookup(call, vr) {
             Err(status) => status,
             Ok(_) => unreachable!("vr {vr} passed the checks of {}", call.name()),
         }
     }
 
     #[cold]
-    fn lookup(&mut self, call: Call, access: Access, vr: u32) -> Result<&'static Variable, Status> {
+    fn lookup(&mut self, call: Call, vr: u32) -> Result<&'static Variable, Status> {
         let Some(v) = M::info().variable(vr) else {
             return Err(self.fail(call, &format!("unknown value reference {vr}")));
         };
-        if access_of(&v.ty) != access {
-            let msg = format!(
-                "variable `{}` (value reference {vr}) is {}, not {access:?}",
-                v.name,
-                v.ty.name()
-            );
+        if access_of(&v.ty).bit() & call.accepts(self.front) == 0 {
+            let msg = match self.front {
+                Front::Fmi2 => format!(
+                    "variable `{}` (value reference {vr}) is {}, not {}",
+                    v.name,
+                    v.ty.name(),
+                    call.name()
+                        .trim_start_matches("fmi2Get")
+                        .trim_start_matches("fmi2Set")
+                ),
+                Front::Fmi3 => super::fmi3::wrong_type(call, v, vr),
+            };
             return Err(self.fail(call, &msg));
         }
         Ok(v)
@@ -671,13 +763,14 @@ impl<M: Model> Instance<M> {
     /// Common checks of the `fmi2Set<Type>` functions: known, right type,
     /// settable now.
     #[inline]
-    fn prepare_set(&mut self, call: Call, access: Access, vrs: &[u32]) -> Result<(), Status> {
+    fn prepare_set(&mut self, call: Call, vrs: &[u32]) -> Result<(), Status> {
         self.enter(call)?;
+        let accepts = call.accepts(self.front);
         let state = self.core.state.bit();
         for &vr in vrs {
             match self.meta.get(vr as usize) {
-                Some(m) if m.access == access && m.settable & state != 0 => {}
-                _ => return Err(self.not_settable(call, access, vr)),
+                Some(m) if m.access.bit() & accepts != 0 && m.settable & state != 0 => {}
+                _ => return Err(self.not_settable(call, vr)),
             }
         }
         Ok(())
@@ -686,17 +779,20 @@ impl<M: Model> Instance<M> {
     /// The error of [`prepare_set`](Self::prepare_set) for `vr`.
     #[cold]
     #[inline(never)]
-    fn not_settable(&mut self, call: Call, access: Access, vr: u32) -> Status {
-        match self.lookup(call, access, vr) {
+    fn not_settable(&mut self, call: Call, vr: u32) -> Status {
+        match self.lookup(call, vr) {
             Err(status) => status,
             Ok(v) => {
                 debug_assert!(!settable(v, self.core.state));
                 let msg = format!(
-                    "variable `{}` (causality {}, variability {}) cannot be set in state {:?}",
+                    "variable `{}` (causality {}, variability {}) cannot be set in state {}",
                     v.name,
                     v.causality.as_str(),
                     v.variability.as_str(),
-                    self.core.state
+                    match self.front {
+                        Front::Fmi2 => format!("{:?}", self.core.state),
+                        Front::Fmi3 => super::fmi3::state_name(self.core.state).to_string(),
+                    }
                 );
                 self.fail(call, &msg)
             }
@@ -763,17 +859,26 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetReal`.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(Call::GetReal, Access::Real, vrs) {
+        if let Err(s) = self.prepare_get(Call::GetReal, vrs) {
             return s;
         }
         self.core.values.get_reals(vrs, out);
         Status::OK
     }
 
-    /// `fmi2GetInteger` (Integers and Enumerations).
+    /// `fmi2GetInteger` (Integers and Enumerations); `fmi3GetInt32` (Integers).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        self.get_integers(Call::GetInteger, vrs, out)
+    }
+
+    /// `fmi3GetInt64` (Enumerations, whose items are numbered as `i32`s).
+    pub fn get_enumeration(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        self.get_integers(Call::GetInt64, vrs, out)
+    }
+
+    fn get_integers(&mut self, call: Call, vrs: &[u32], out: &mut [i32]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(Call::GetInteger, Access::Integer, vrs) {
+        if let Err(s) = self.prepare_get(call, vrs) {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
@@ -787,7 +892,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(Call::GetBoolean, Access::Boolean, vrs) {
+        if let Err(s) = self.prepare_get(Call::GetBoolean, vrs) {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
@@ -801,7 +906,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetString`.
     pub fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(Call::GetString, Access::String, vrs) {
+        if let Err(s) = self.prepare_get(Call::GetString, vrs) {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
@@ -816,7 +921,7 @@ impl<M: Model> Instance<M> {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         assert_eq!(vrs.len(), values.len());
         let call = Call::SetReal;
-        if let Err(s) = self.prepare_set(call, Access::Real, vrs) {
+        if let Err(s) = self.prepare_set(call, vrs) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -832,11 +937,20 @@ impl<M: Model> Instance<M> {
         Status::OK
     }
 
-    /// `fmi2SetInteger` (Integers and Enumerations: the value must be an item).
+    /// `fmi2SetInteger` (Integers and Enumerations: the value must be an
+    /// item); `fmi3SetInt32` (Integers).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        self.set_integers(Call::SetInteger, vrs, values)
+    }
+
+    /// `fmi3SetInt64` (Enumerations: the value must be an item).
+    pub fn set_enumeration(&mut self, vrs: &[u32], values: &[i32]) -> Status {
+        self.set_integers(Call::SetInt64, vrs, values)
+    }
+
+    fn set_integers(&mut self, call: Call, vrs: &[u32], values: &[i32]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        let call = Call::SetInteger;
-        if let Err(s) = self.prepare_set(call, Access::Integer, vrs) {
+        if let Err(s) = self.prepare_set(call, vrs) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -865,7 +979,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        if let Err(s) = self.prepare_set(Call::SetBoolean, Access::Boolean, vrs) {
+        if let Err(s) = self.prepare_set(Call::SetBoolean, vrs) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -878,7 +992,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetString` (the strings are copied).
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        if let Err(s) = self.prepare_set(Call::SetString, Access::String, vrs) {
+        if let Err(s) = self.prepare_set(Call::SetString, vrs) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -963,7 +1077,8 @@ impl<M: Model> Instance<M> {
     #[inline(never)]
     fn time_differs(&self, t: f64, now: f64) {
         self.log.warning(&format!(
-            "fmi2DoStep: currentCommunicationPoint = {t} differs from the instance's time {now}; stepping from {t}"
+            "{}: currentCommunicationPoint = {t} differs from the instance's time {now}; stepping from {t}",
+            Call::DoStep.name_in(self.front)
         ));
     }
 

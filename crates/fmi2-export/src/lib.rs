@@ -14,7 +14,10 @@
 //! * [`state`]: the versioned byte format of serialized FMU states;
 //! * [`ffi`] and [`export_fmi2!`](crate::export_fmi2): the 34 `extern "C"`
 //!   functions, pointer checks and panic containment;
-//! * [`types`]: the C types.
+//! * [`types`]: the C types;
+//! * [`fmi3`]: the FMI 3.0 Co-Simulation front over the same instance,
+//!   with [`export_fmi3!`](crate::export_fmi3) and its model description
+//!   (the differences between the two standards are listed there, once).
 //!
 //! An FMU is a type implementing [`Model`] plus one line in a `cdylib` crate:
 //!
@@ -27,6 +30,7 @@
 
 pub mod docs;
 pub mod ffi;
+pub mod fmi3;
 pub mod instance;
 pub mod model;
 pub mod state;
@@ -38,7 +42,7 @@ pub mod xml;
 #[cfg(test)]
 mod tests;
 
-pub use instance::{Call, FmuState, Instance, MachineState};
+pub use instance::{Call, FmuState, Front, Instance, MachineState};
 pub use model::{Category, Experiment, LOG_CATEGORIES, LogTarget, Logger, Model, ModelError};
 pub use table::{
     Causality, DefaultExperiment, Dependencies, EnumItem, EnumerationType, Initial, ModelInfo,

@@ -239,6 +239,14 @@ pub enum LogTarget {
         /// `componentEnvironment`, passed back unchanged.
         environment: fmi2ComponentEnvironment,
     },
+    /// The importer's FMI 3.0 `fmi3LogMessageCallback` and its environment
+    /// pointer (the message as data; no instance name, no format).
+    Fmi3 {
+        /// The callback (non-null).
+        logger: unsafe extern "C" fn(fmi2ComponentEnvironment, Status, fmi2String, fmi2String),
+        /// `instanceEnvironment`, passed back unchanged.
+        environment: fmi2ComponentEnvironment,
+    },
     /// A Rust closure (for Rust masters and tests).
     Rust(RustLogger),
 }
@@ -347,6 +355,22 @@ impl Logger {
                         status,
                         category.c_name().as_ptr(),
                         c"%s".as_ptr(),
+                        message.as_ptr(),
+                    );
+                }
+            }
+            LogTarget::Fmi3 {
+                logger,
+                environment,
+            } => {
+                let message = c_string(message);
+                // SAFETY: the importer gave this callback for this instance
+                // (FMI 3.0 section 2.3.1); both strings live across the call.
+                unsafe {
+                    logger(
+                        *environment,
+                        status,
+                        category.c_name().as_ptr(),
                         message.as_ptr(),
                     );
                 }

@@ -50,11 +50,11 @@ fn write_description(info: &ModelInfo, guid: &str) -> String {
 }
 
 /// A number as the XML wants it: the shortest text that reads back to the same `f64`.
-fn real(x: f64) -> String {
+pub(crate) fn real(x: f64) -> String {
     format!("{x:?}")
 }
 
-type W = Writer<Vec<u8>>;
+pub(crate) type W = Writer<Vec<u8>>;
 
 fn write_document(w: &mut W, info: &ModelInfo, guid: &str) -> io::Result<()> {
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
@@ -104,7 +104,7 @@ fn write_co_simulation(w: &mut W, id: &str) -> io::Result<()> {
     Ok(())
 }
 
-fn write_units(w: &mut W, info: &ModelInfo) -> io::Result<()> {
+pub(crate) fn write_units(w: &mut W, info: &ModelInfo) -> io::Result<()> {
     w.create_element("UnitDefinitions")
         .write_inner_content(|w| {
             for u in info.units {

@@ -1,0 +1,137 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="3.0" modelName="TimeOptimalController" instantiationToken="{4c2166df-6139-8130-a171-ec72a9940f1c}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat">
+  <CoSimulation modelIdentifier="TimeOptimalController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="s/m">
+      <BaseUnit m="-1" s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <EnumerationType name="structure" description="Control structure (paper section 4)">
+      <Item name="open_loop_expected_control" value="1" description="Example 9: open loop, the expected value of the time-optimal controls of mc_samples realisations (needs actuator = proportional)"/>
+      <Item name="open_loop_expected_switching" value="2" description="Example 10: open loop bang-bang, switching at the expected switching time and stopping at the expected arrival time"/>
+      <Item name="closed_loop_bang_bang" value="3" description="Example 11: closed-loop bang-bang on the switching curve of the estimate nu_hat"/>
+      <Item name="closed_loop_continuous" value="4" description="Example 12: closed loop, continuous control in the band between the nu_hat and nu_tilde curves (needs actuator = proportional)"/>
+      <Item name="closed_loop_boundary_layer" value="5" description="Extension (not in the paper): control going linearly from -1 to +1 across the band, continuous, no overshoot, no chattering (needs actuator = proportional)"/>
+    </EnumerationType>
+    <EnumerationType name="friction_model" description="Friction shape f(velocity), |f| &lt;= 1, scaled by the friction level V">
+      <Item name="coulomb" value="1" description="Coulomb: f = sign(velocity) [4]"/>
+      <Item name="stribeck" value="2" description="Stribeck: f = sign(z)(c + (1 - c) exp(-(|z|/z_s)^delta)), peak 1 at rest, c at high speed"/>
+      <Item name="coulomb_viscous" value="3" description="Coulomb + bounded viscous: f = sign(z) min(1, c + k|z|)"/>
+    </EnumerationType>
+    <EnumerationType name="density" description="Density h of the friction level on [nu_min, nu_max]">
+      <Item name="uniform" value="1" description="Uniform on [nu_min, nu_max]"/>
+      <Item name="truncated_normal" value="2" description="Normal (density_mean, density_std) truncated to [nu_min, nu_max]"/>
+      <Item name="beta" value="3" description="Beta (beta_a, beta_b) stretched onto [nu_min, nu_max]"/>
+      <Item name="triangular" value="4" description="Triangular on [nu_min, nu_max] with mode triangular_mode"/>
+      <Item name="empirical" value="5" description="Kernel density estimate from density_samples"/>
+    </EnumerationType>
+    <EnumerationType name="rule" description="Decision rule for the friction-level estimate nu_hat (paper Example 11)">
+      <Item name="bayes" value="1" description="Bayes: the quantile of order loss_p/(loss_p + loss_q) of the density [44]"/>
+      <Item name="minimax_no_overshoot" value="2" description="Minimax, over-regulation forbidden: nu_hat = nu_min (sliding, never overshoot) [39]"/>
+      <Item name="minimax_no_sliding" value="3" description="Minimax, under-estimation forbidden: nu_hat = nu_max (overshoot, never slide) [40]"/>
+      <Item name="minimax" value="4" description="Minimax with both losses finite: nu_hat = (loss_p nu_max + loss_q nu_min)/(loss_p + loss_q) [37]"/>
+      <Item name="fixed" value="5" description="nu_hat = nu_hat_fixed, given by the user"/>
+    </EnumerationType>
+    <EnumerationType name="process" description="Friction-level process V(t), values in [nu_min, nu_max]">
+      <Item name="constant" value="1" description="V = nu, one draw from the density at initialisation"/>
+      <Item name="ou" value="2" description="Stationary, continuous, marginal density exactly h: V = H^-1(Phi(Y)), Y Ornstein-Uhlenbeck with correlation time tau"/>
+      <Item name="position" value="3" description="Varies along the guideway: V = H^-1(Phi(G(position))), G Gaussian with correlation length ell"/>
+    </EnumerationType>
+    <EnumerationType name="actuator" description="Actuator type: what values of u it can apply">
+      <Item name="proportional" value="1" description="Any u in [-1, 1]: a switch inside a step is applied as the step-average (duty cycle), so it lands on time"/>
+      <Item name="on_off" value="2" description="Only u = -1, 0, +1: the paper&apos;s +-1 actuator, with its chattering"/>
+    </EnumerationType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Events of the model: switches, arrivals, initialisation summaries."/>
+    <Category name="logStatusWarning" description="Calls that returned fmi3Warning, with the reason."/>
+    <Category name="logStatusError" description="Calls that returned fmi3Error, with the reason (always logged while any logging is on)."/>
+    <Category name="logStatusFatal" description="Calls that returned fmi3Fatal (a contained panic), with the reason."/>
+    <Category name="logAll" description="Everything above."/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.001"/>
+  <ModelVariables>
+    <Float64 name="time" valueReference="46" description="Simulation time." causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="position" valueReference="0" description="Measured position x1 of the body (m); connect the plant&apos;s position." causality="input" variability="continuous" unit="m" start="0.0"/>
+    <Float64 name="velocity" valueReference="1" description="Measured velocity x2 of the body (m/s); connect the plant&apos;s velocity." causality="input" variability="continuous" unit="m/s" start="0.0"/>
+    <Float64 name="target_position" valueReference="2" description="Target position p_f (m). Changing it starts a new manoeuvre." causality="input" variability="continuous" unit="m" start="1.0"/>
+    <Float64 name="target_velocity" valueReference="3" description="Target velocity w_f (m/s) when passing target_position; 0 = come to rest there [60]." causality="input" variability="continuous" unit="m/s" start="0.0"/>
+    <Float64 name="u" valueReference="4" description="Normalised control u = force/force_max in [-1, 1], held over the communication step; on a proportional actuator the step-average of the switched control." causality="output" variability="continuous" initial="calculated" min="-1.0" max="1.0"/>
+    <Float64 name="force" valueReference="5" description="Force demand u force_max (N); connect to the plant&apos;s force input." causality="output" variability="continuous" initial="calculated" unit="N"/>
+    <Int32 name="region" valueReference="6" description="Where the state is (Theorem 8): -2 = R- (right of the switching region, u = -1), -1 = Q- (switching region, velocity &gt; 0), 0 = at the target, 1 = Q+ (switching region, velocity &lt; 0), 2 = R+ (left of it, u = +1)." causality="output" variability="discrete" initial="calculated" min="-2" max="2"/>
+    <Boolean name="reached" valueReference="7" description="True while the state is within position_tolerance and velocity_tolerance of the target; the controller then holds it there." causality="output" variability="discrete" initial="calculated"/>
+    <Float64 name="nu_hat" valueReference="8" description="The friction-level estimate nu_hat in use, from the decision rule (dimensionless, in (-1, 1))." causality="output" variability="continuous" initial="calculated"/>
+    <Int32 name="switch_count" valueReference="9" description="Number of sign changes of u since the start of the simulation." causality="output" variability="discrete" initial="calculated" min="0"/>
+    <Enumeration name="structure" valueReference="10" description="Control structure: open_loop_expected_control (Ex. 9), open_loop_expected_switching (Ex. 10), closed_loop_bang_bang (Ex. 11), closed_loop_continuous (Ex. 12) or closed_loop_boundary_layer (extension)." causality="parameter" variability="fixed" initial="exact" declaredType="structure" start="3"/>
+    <Enumeration name="actuator" valueReference="11" description="Actuator: proportional (any u in [-1, 1]; switches inside a step are applied as duty cycles) or on_off (u in {-1, 0, 1} only)." causality="parameter" variability="fixed" initial="exact" declaredType="actuator" start="1"/>
+    <Float64 name="sample_period" valueReference="12" description="Sample period h (s), &gt;= 0, the controller&apos;s prediction horizon before its first step; 0 = the last communication step size." causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" start="0.0"/>
+    <Float64 name="mass" valueReference="13" description="Mass m of the moving body (kg), 0 &lt; mass. With force_max it sets the largest acceleration a_max = force_max/mass." causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.0" start="1.0"/>
+    <Float64 name="force_max" valueReference="14" description="Actuator force limit (N), 0 &lt; force_max: the force at u = +-1. Friction is a fraction of it: friction force = force_max V f(velocity)." causality="parameter" variability="fixed" initial="exact" unit="N" min="0.0" start="1.0"/>
+    <Enumeration name="friction_model" valueReference="15" description="Friction shape f(velocity): coulomb (sign), stribeck (peak 1 at rest falling to coulomb_ratio) or coulomb_viscous (coulomb_ratio + viscous_k|velocity|, at most 1)." causality="parameter" variability="fixed" initial="exact" declaredType="friction_model" start="1"/>
+    <Float64 name="coulomb_ratio" valueReference="16" description="Coulomb share c of the shape, 0 &lt; c &lt;= 1: the high-speed value of f for stribeck, its value at rest for coulomb_viscous. Unused by coulomb." causality="parameter" variability="fixed" initial="exact" min="0.0" max="1.0" start="0.5"/>
+    <Float64 name="stribeck_velocity" valueReference="17" description="Stribeck velocity z_s (m/s), &gt; 0: the speed over which static friction falls to Coulomb friction (stribeck only)." causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.0" start="0.1"/>
+    <Float64 name="stribeck_exponent" valueReference="18" description="Stribeck exponent delta, &gt; 0: f = sign(z)(c + (1 - c) exp(-(|z|/z_s)^delta)); 2 = Gaussian fall (stribeck only)." causality="parameter" variability="fixed" initial="exact" min="0.0" start="2.0"/>
+    <Float64 name="viscous_k" valueReference="19" description="Viscous slope k (s/m), &gt;= 0: f = sign(z) min(1, c + k|z|) (coulomb_viscous only)." causality="parameter" variability="fixed" initial="exact" unit="s/m" min="0.0" start="1.0"/>
+    <Float64 name="stiction" valueReference="20" description="Stiction factor s, &gt;= 0: at rest the body stays stuck while |u| &lt;= s max(V, 0) and breaks away once |u| exceeds it; 1 = static friction equal to the peak sliding friction." causality="parameter" variability="fixed" initial="exact" min="0.0" start="1.0"/>
+    <Float64 name="nu_min" valueReference="21" description="Lower bound nu- of the friction level V (friction force / force_max at f = 1), -1 &lt; nu_min &lt;= nu_max." causality="parameter" variability="fixed" initial="exact" min="-1.0" max="1.0" start="0.2"/>
+    <Float64 name="nu_max" valueReference="22" description="Upper bound nu+ of the friction level V, nu_min &lt;= nu_max &lt; 1." causality="parameter" variability="fixed" initial="exact" min="-1.0" max="1.0" start="0.4"/>
+    <Enumeration name="density" valueReference="23" description="Density h of the friction level on [nu_min, nu_max]: uniform, truncated_normal (density_mean, density_std), beta (beta_a, beta_b), triangular (triangular_mode) or empirical (density_samples)." causality="parameter" variability="fixed" initial="exact" declaredType="density" start="1"/>
+    <Float64 name="density_mean" valueReference="24" description="Mean of the normal before truncation to [nu_min, nu_max] (truncated_normal only)." causality="parameter" variability="fixed" initial="exact" start="0.3"/>
+    <Float64 name="density_std" valueReference="25" description="Standard deviation of the normal before truncation, &gt; 0 (truncated_normal only)." causality="parameter" variability="fixed" initial="exact" min="0.0" start="0.05"/>
+    <Float64 name="beta_a" valueReference="26" description="Shape parameter a of the beta density, &gt; 0 (beta only)." causality="parameter" variability="fixed" initial="exact" min="0.0" start="2.0"/>
+    <Float64 name="beta_b" valueReference="27" description="Shape parameter b of the beta density, &gt; 0 (beta only)." causality="parameter" variability="fixed" initial="exact" min="0.0" start="2.0"/>
+    <Float64 name="triangular_mode" valueReference="28" description="Mode of the triangular density, nu_min &lt;= triangular_mode &lt;= nu_max (triangular only)." causality="parameter" variability="fixed" initial="exact" start="0.3"/>
+    <String name="density_samples" valueReference="29" description="Observed friction levels for the empirical density: comma-separated numbers in [nu_min, nu_max], at least two, e.g. &quot;0.25, 0.31, 0.29&quot; (empirical only)." causality="parameter" variability="fixed" initial="exact">
+      <Start value=""/>
+    </String>
+    <Enumeration name="rule" valueReference="30" description="Decision rule for nu_hat: bayes, minimax_no_overshoot (nu_min), minimax_no_sliding (nu_max), minimax or fixed (nu_hat_fixed)." causality="parameter" variability="fixed" initial="exact" declaredType="rule" start="1"/>
+    <Float64 name="loss_p" valueReference="31" description="Loss weight p &gt; 0 of an estimate that is too low (sliding, slower arrival) [36]." causality="parameter" variability="fixed" initial="exact" min="0.0" start="1.0"/>
+    <Float64 name="loss_q" valueReference="32" description="Loss weight q &gt; 0 of an estimate that is too high (over-regulation, overshoot) [36]." causality="parameter" variability="fixed" initial="exact" min="0.0" start="1.0"/>
+    <Float64 name="nu_hat_fixed" valueReference="33" description="The estimate nu_hat for rule = fixed, -1 &lt; nu_hat_fixed &lt; 1." causality="parameter" variability="fixed" initial="exact" min="-1.0" max="1.0" start="0.3"/>
+    <Float64 name="nu_tilde_offset" valueReference="34" description="Band width nu_hat - nu_tilde &gt; 0 of the continuous structures, grows with the plant&apos;s delay (Ex. 12); needs nu_tilde &gt; -1." causality="parameter" variability="fixed" initial="exact" min="0.0" start="0.1"/>
+    <Float64 name="velocity_limit" valueReference="35" description="Velocity limit b (m/s), &gt;= 0: u = -1 above b, +1 below -b [56]-[59]; 0 = no limit." causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.0" start="0.0"/>
+    <Float64 name="velocity_limit_tilde" valueReference="36" description="Soft velocity limit b_tilde (m/s), 0 &lt;= b_tilde &lt;= b: between b_tilde and b the control ramps to -+1, so the cruise speed settles without chattering; 0 = same as velocity_limit (a hard limit)." causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.0" start="0.0"/>
+    <Float64 name="position_tolerance" valueReference="37" description="Arrival tolerance on the position (m), &gt; 0: the target is reached within it." causality="parameter" variability="fixed" initial="exact" unit="m" min="0.0" start="0.001"/>
+    <Float64 name="velocity_tolerance" valueReference="38" description="Arrival tolerance on the velocity (m/s), &gt; 0." causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.0" start="0.001"/>
+    <Float64 name="start_position" valueReference="39" description="Start position x1(0) (m) for which the open-loop structures plan their control." causality="parameter" variability="fixed" initial="exact" unit="m" start="0.0"/>
+    <Float64 name="start_velocity" valueReference="40" description="Start velocity x2(0) (m/s) for which the open-loop structures plan their control." causality="parameter" variability="fixed" initial="exact" unit="m/s" start="0.0"/>
+    <Enumeration name="process" valueReference="41" description="Friction-level process V(t): constant (one draw from the density at initialisation), ou (stationary with marginal density h, correlation time tau) or position (varies along the guideway, correlation length ell)." causality="parameter" variability="fixed" initial="exact" declaredType="process" start="1"/>
+    <Float64 name="tau" valueReference="42" description="Correlation time of the ou process (s), &gt;= 1e-5 (process = ou only)." causality="parameter" variability="fixed" initial="exact" unit="s" min="1e-5" start="1.0"/>
+    <Float64 name="ell" valueReference="43" description="Correlation length of the position process (m), &gt;= 1e-5 (process = position only)." causality="parameter" variability="fixed" initial="exact" unit="m" min="1e-5" start="0.5"/>
+    <Int32 name="mc_samples" valueReference="44" description="Number N &gt;= 1 of friction realisations the open-loop structures average over." causality="parameter" variability="fixed" initial="exact" min="1" start="1000"/>
+    <Int32 name="seed" valueReference="45" description="Seed of the random generator of the realisations (open-loop structures): the same seed gives the same control." causality="parameter" variability="fixed" initial="exact" start="1"/>
+  </ModelVariables>
+  <ModelStructure>
+    <Output valueReference="4" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="5" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="6" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="7" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="8" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="9" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <InitialUnknown valueReference="4"/>
+    <InitialUnknown valueReference="5"/>
+    <InitialUnknown valueReference="6"/>
+    <InitialUnknown valueReference="7"/>
+    <InitialUnknown valueReference="8"/>
+    <InitialUnknown valueReference="9"/>
+  </ModelStructure>
+</fmiModelDescription>
