@@ -1,7 +1,11 @@
-"""Fixtures of the fmpy suite: the built FMUs and ready-to-use FMU2Slave instances.
+"""Fixtures of the fmpy suite: the built FMUs and ready-to-use instances.
 
-The FMUs come from target/fmu (or $RTOC_FMU_DIR); nothing is built here:
-`cargo xtask test` builds them first, `cargo xtask build` does it by hand.
+The FMUs come from target/fmu (FMI 2.0) and target/fmu/fmi3 (FMI 3.0), or
+$RTOC_FMU_DIR; nothing is built here: `cargo xtask test` builds them first,
+`cargo xtask build` does it by hand. The FMI 2.0 builds are driven by fmpy's
+FMU2Slave, the FMI 3.0 builds by fmpy's FMU3Slave through `Fmu3`, which
+gives it the FMI 2.0 names the suite uses (and nothing else), so that a test
+written once runs against both builds.
 """
 
 import functools
@@ -12,15 +16,17 @@ from ctypes import byref
 import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+from fmpy.fmi3 import FMU3Slave
 from fmpy.logging import addLoggerProxy
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = pathlib.Path(os.environ.get("RTOC_FMU_DIR", ROOT / "target" / "fmu"))
 NAMES = ["TimeOptimalController", "RandomFrictionPlant"]
+VERSIONS = ["2.0", "3.0"]
 
 
-def fmu_path(name):
-    path = FMU_DIR / f"{name}.fmu"
+def fmu_path(name, version="2.0"):
+    path = FMU_DIR / ("fmi3" if version == "3.0" else "") / f"{name}.fmu"
     if not path.exists():
         pytest.fail(f"{path} not found: run `cargo xtask build` first (`cargo xtask test` does)")
     return str(path)
@@ -30,6 +36,34 @@ def fmu_path(name):
 def any_fmu(request):
     """The path of each FMU in turn."""
     return fmu_path(request.param)
+
+
+@pytest.fixture(params=VERSIONS)
+def version(request):
+    """Each FMI version the FMUs are built for, in turn."""
+    return request.param
+
+
+def fmi_name(name, version):
+    """The C name of an FMI 2.0 function in `version` (FMI 3.0's for "3.0")."""
+    if version == "2.0":
+        return name
+    return {
+        "fmi2GetReal": "fmi3GetFloat64",
+        "fmi2SetReal": "fmi3SetFloat64",
+        "fmi2GetInteger": "fmi3GetInt32",
+        "fmi2SetInteger": "fmi3SetInt32",
+        "fmi2SetupExperiment": "fmi3EnterInitializationMode",
+        "fmi2GetFMUstate": "fmi3GetFMUState",
+        "fmi2SetFMUstate": "fmi3SetFMUState",
+        "fmi2DeSerializeFMUstate": "fmi3DeserializeFMUState",
+        "fmi2Set": "fmi3Set",
+    }.get(name, name.replace("fmi2", "fmi3"))
+
+
+def state_name(state, version):
+    """A machine state as the FMUs of `version` name it (FMI 3.0 section 3.2)."""
+    return {"StepComplete": "StepMode"}.get(state, state) if version == "3.0" else state
 
 
 class Logged:
@@ -45,28 +79,100 @@ class Logged:
         self.callbacks.logger = fmi2CallbackLoggerTYPE(log)
         addLoggerProxy(byref(self.callbacks))
 
+    def log3(self, _env, status, category, message):
+        """The same record for an FMI 3.0 logMessage callback."""
+        self.messages.append((status, category.decode(), message.decode()))
+
     def texts(self):
         return [m for _, _, m in self.messages]
+
+
+class Fmu3(FMU3Slave):
+    """fmpy's FMI 3.0 slave under the FMI 2.0 names the suite uses: the
+    experiment of setupExperiment goes to fmi3EnterInitializationMode, Reals
+    are Float64s, Integers Int32s and Enumerations Int64s (by the model
+    description), FMU states keep their 2.0 spelling."""
+
+    def __init__(self, md, **kwargs):
+        super().__init__(**kwargs)
+        self.types = {v.valueReference: v.type for v in md.modelVariables}
+        self.experiment = dict(tolerance=None, startTime=0.0, stopTime=None)
+
+    def instantiate(self, loggingOn=False, logged=None, **kwargs):
+        super().instantiate(loggingOn=loggingOn, logMessage=logged.log3 if logged else None, **kwargs)
+
+    def setupExperiment(self, tolerance=None, startTime=0.0, stopTime=None):
+        self.experiment = dict(tolerance=tolerance, startTime=startTime, stopTime=stopTime)
+
+    def enterInitializationMode(self, **experiment):
+        return super().enterInitializationMode(**(experiment or self.experiment))
+
+    def getReal(self, vr):
+        return self.getFloat64(vr)
+
+    def setReal(self, vr, values):
+        return self.setFloat64(vr, values)
+
+    def _split(self, vr):
+        enum = [i for i, r in enumerate(vr) if self.types.get(r) == "Enumeration"]
+        ints = [i for i in range(len(vr)) if i not in enum]
+        return ints, enum
+
+    def getInteger(self, vr):
+        ints, enum = self._split(vr)
+        out = [0] * len(vr)
+        for idx, get in ((ints, self.getInt32), (enum, self.getInt64)):
+            if idx:
+                for i, x in zip(idx, get([vr[i] for i in idx])):
+                    out[i] = x
+        return out
+
+    def setInteger(self, vr, values):
+        ints, enum = self._split(vr)
+        for idx, set_ in ((ints, self.setInt32), (enum, self.setInt64)):
+            if idx:
+                set_([vr[i] for i in idx], [values[i] for i in idx])
+
+    def getFMUstate(self):
+        return self.getFMUState()
+
+    def setFMUstate(self, state):
+        return self.setFMUState(state)
+
+    def freeFMUstate(self, state):
+        return self.freeFMUState(state)
+
+    def serializeFMUstate(self, state):
+        return self.serializeFMUState(state)
+
+    def deSerializeFMUstate(self, blob, state=None):
+        return self.deserializeFMUState(blob, state)
 
 
 class Slaves:
     """Extracts an FMU once and makes instances of it."""
 
-    def __init__(self, name, tmp):
-        self.path = fmu_path(name)
+    def __init__(self, name, tmp, version="2.0"):
+        self.version = version
+        self.path = fmu_path(name, version)
         self.md = read_model_description(self.path)
-        self.dir = extract(self.path, unzipdir=str(tmp / name))
+        self.dir = extract(self.path, unzipdir=str(tmp / f"{name}-{version}"))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.made = []
 
     def new(self, name="instance", guid=None, logging=False, logged=None):
-        slave = FMU2Slave(
+        common = dict(
             guid=guid or self.md.guid,
             unzipDirectory=self.dir,
             modelIdentifier=self.md.coSimulation.modelIdentifier,
             instanceName=name,
         )
-        slave.instantiate(loggingOn=logging, callbacks=logged.callbacks if logged else None)
+        if self.version == "3.0":
+            slave = Fmu3(self.md, **common)
+            slave.instantiate(loggingOn=logging, logged=logged)
+        else:
+            slave = FMU2Slave(**common)
+            slave.instantiate(loggingOn=logging, callbacks=logged.callbacks if logged else None)
         self.made.append(slave)
         return slave
 
@@ -82,9 +188,9 @@ class Slaves:
     def set(self, slave, **values):
         for name, value in values.items():
             v = next(x for x in self.md.modelVariables if x.name == name)
-            if v.type == "Real":
+            if v.type in ("Real", "Float64"):
                 slave.setReal([v.valueReference], [float(value)])
-            elif v.type in ("Integer", "Enumeration"):
+            elif v.type in ("Integer", "Int32", "Enumeration"):
                 slave.setInteger([v.valueReference], [int(value)])
             elif v.type == "Boolean":
                 slave.setBoolean([v.valueReference], [bool(value)])
@@ -103,6 +209,22 @@ def controller(tmp_path_factory):
 @pytest.fixture(scope="session")
 def plant(tmp_path_factory):
     return Slaves("RandomFrictionPlant", tmp_path_factory.mktemp("fmus"))
+
+
+@pytest.fixture(scope="session")
+def controller3(tmp_path_factory):
+    return Slaves("TimeOptimalController", tmp_path_factory.mktemp("fmus3"), "3.0")
+
+
+@pytest.fixture(scope="session")
+def plant3(tmp_path_factory):
+    return Slaves("RandomFrictionPlant", tmp_path_factory.mktemp("fmus3"), "3.0")
+
+
+@pytest.fixture
+def builds(version, controller, plant, controller3, plant3):
+    """`(controller, plant)` Slaves of the build of `version`."""
+    return (controller, plant) if version == "2.0" else (controller3, plant3)
 
 
 @pytest.fixture
