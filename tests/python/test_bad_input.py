@@ -1,8 +1,9 @@
 """The bad-input battery from fmpy: the cases of crates/reliability (generated
 from the model descriptions plus crates/reliability/bad_input.json), each
-answered with fmi2Error and a logged message naming the variable, the value
-and the allowed range; after fmi2Reset the same instance runs a good
-simulation identical to a fresh instance's.
+answered with fmi2Error (fmi3Error) and a logged message naming the variable,
+the value and the allowed range; after fmi2Reset (fmi3Reset) the same
+instance runs a good simulation identical to a fresh instance's. The same
+cases run against the FMI 2.0 and the FMI 3.0 builds.
 """
 
 import json
@@ -14,7 +15,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 
-from conftest import NAMES, ROOT, Logged, fmu_path
+from conftest import NAMES, ROOT, VERSIONS, Logged, fmi_name, fmu_path
 
 CASES_FILE = ROOT / "crates" / "reliability" / "bad_input.json"
 
@@ -69,6 +70,11 @@ def settable(v):
     return v.causality in ("parameter", "input")
 
 
+def kind(v):
+    """The FMI 2.0 type of a variable of either build's model description."""
+    return {"Float64": "Real", "Int32": "Integer"}.get(v.type, v.type)
+
+
 def bound(x, none):
     return none if x is None else rust(float(x))
 
@@ -83,7 +89,7 @@ def table_cases(md):
             out.append(dict(variable=v.name, value=value, context={}, stage="set",
                             names=v.name, shown=rust(value), allowed=allowed))
 
-        if v.type == "Real":
+        if kind(v) == "Real":
             declared = v.min is not None or v.max is not None
             finite = f"finite number in the allowed range {rng}" if declared else "finite number"
             for x in (math.nan, math.inf, -math.inf):
@@ -94,7 +100,7 @@ def table_cases(md):
             if v.max is not None:
                 case(float(v.max) + 1.0, f"allowed range {rng}")
                 case(sys.float_info.max, f"allowed range {rng}")
-        elif v.type == "Integer":
+        elif kind(v) == "Integer":
             if v.min is not None:
                 case(int(float(v.min)) - 1, f"allowed range {rng}")
                 case(-2**31, f"allowed range {rng}")
@@ -130,7 +136,9 @@ def all_cases():
     for name in NAMES:
         md = read_model_description(fmu_path(name))
         for c in table_cases(md) + json_cases(name):
-            yield pytest.param(name, c, id=f"{name}-{c['variable']}={c['value']!r}-{c['stage']}")
+            for version in VERSIONS:
+                yield pytest.param(name, version, c,
+                                   id=f"{name}-{version}-{c['variable']}={c['value']!r}-{c['stage']}")
 
 
 def test_every_parameter_and_input_has_an_entry_in_bad_input_json():
@@ -144,12 +152,12 @@ def test_every_parameter_and_input_has_an_entry_in_bad_input_json():
 def set_value(slaves, slave, name, value):
     v = next(x for x in slaves.md.modelVariables if x.name == name)
     vr = [v.valueReference]
-    if v.type == "Real":
+    if kind(v) == "Real":
         slave.setReal(vr, [float(value)])
     elif v.type == "Enumeration" and isinstance(value, str):
         item = next(i for i, it in enumerate(v.declaredType.items) if it.name == value)
         slave.setInteger(vr, [item + 1])
-    elif v.type in ("Integer", "Enumeration"):
+    elif kind(v) in ("Integer", "Enumeration"):
         slave.setInteger(vr, [int(value)])
     elif v.type == "Boolean":
         slave.setBoolean(vr, [bool(value)])
@@ -164,7 +172,7 @@ def good_run(slaves, slave, context):
     for n, v in context.items():
         set_value(slaves, slave, n, v)
     slave.exitInitializationMode()
-    reals = [v.valueReference for v in slaves.md.modelVariables if v.type == "Real"]
+    reals = [v.valueReference for v in slaves.md.modelVariables if kind(v) == "Real"]
     out = []
     for k in range(20):
         if slaves.md.coSimulation.modelIdentifier == "RandomFrictionPlant":
@@ -181,9 +189,11 @@ def references():
     return {}
 
 
-@pytest.mark.parametrize("name,case", list(all_cases()))
-def test_bad_input_is_an_error_that_names_it_and_reset_recovers(controller, plant, references, name, case):
-    slaves = controller if name == "TimeOptimalController" else plant
+@pytest.mark.parametrize("name,version,case", list(all_cases()))
+def test_bad_input_is_an_error_that_names_it_and_reset_recovers(
+        controller, plant, controller3, plant3, references, name, version, case):
+    builds = {"2.0": (controller, plant), "3.0": (controller3, plant3)}[version]
+    slaves = builds[0] if name == "TimeOptimalController" else builds[1]
     logged = Logged()
     s = slaves.new("bad input", logging=True, logged=logged)
     s.setupExperiment(startTime=0.0)
@@ -206,7 +216,8 @@ def test_bad_input_is_an_error_that_names_it_and_reset_recovers(controller, plan
             else:
                 s.doStep(1e-3, 1e-3)
     assert err.value.status == 3, str(err.value)
-    expected_call = {"set": "fmi2Set", "init": "fmi2ExitInitializationMode", "step": "fmi2DoStep"}[case["stage"]]
+    expected_call = fmi_name(
+        {"set": "fmi2Set", "init": "fmi2ExitInitializationMode", "step": "fmi2DoStep"}[case["stage"]], version)
     assert expected_call in str(err.value), (case, str(err.value))
     errors = "\n".join(m for status, _, m in logged.messages if status >= 3)
     assert f"`{case['names']}`" in errors, (case, errors)
@@ -214,7 +225,7 @@ def test_bad_input_is_an_error_that_names_it_and_reset_recovers(controller, plan
     assert case["allowed"] in errors, (case, errors)
     # fmi2Reset, then the same instance runs as a fresh one.
     s.reset()
-    key = (name, json.dumps(case["context"], sort_keys=True))
+    key = (name, version, json.dumps(case["context"], sort_keys=True))
     if key not in references:
         fresh = slaves.new("reference")
         references[key] = good_run(slaves, fresh, case["context"])

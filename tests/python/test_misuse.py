@@ -4,18 +4,64 @@ an fmpy user can make them): calls out of state order, unknown value
 references, null arrays with a count, bad step sizes, a wrong GUID or
 fmuType, odd resource locations, fmi2FreeInstance(NULL). Each returns an
 error status with a logged message, or is a documented no-op; none crashes.
+The generic cases run against the FMI 2.0 and the FMI 3.0 builds (`Raw`
+makes the raw calls of each standard); the FMI 3.0 instantiation cases are
+in test_fmi3.py.
 """
 
 import math
-from ctypes import byref, c_double, c_int, c_uint
+from ctypes import byref, c_bool, c_double, c_int, c_uint
 
 import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2CoSimulation, fmi2ModelExchange
 
-from conftest import Logged
+from conftest import VERSIONS, Logged, fmi_name, state_name
 
 FMUS = ["controller", "plant"]
+
+
+class Raw:
+    """The raw C calls of the standard of `slave` (fmpy's bindings), with
+    the arguments the FMI 2.0 suite passes."""
+
+    def __init__(self, slave, version):
+        self.s, self.version = slave, version
+
+    def __getattr__(self, fn2):
+        """A function by its FMI 2.0 name (`fmi2Reset`)."""
+        return getattr(self.s, fmi_name(fn2, self.version))
+
+    def do_step(self, c, t, h):
+        if self.version == "2.0":
+            return self.s.fmi2DoStep(c, t, h, 1)
+        flags = [c_bool() for _ in range(3)]
+        last = c_double()
+        return self.s.fmi3DoStep(c, t, h, True, *map(byref, flags), byref(last))
+
+    def set_real(self, c, vr, x):
+        vrs, xs = (c_uint * 1)(vr), (c_double * 1)(x)
+        if self.version == "2.0":
+            return self.s.fmi2SetReal(c, vrs, 1, xs)
+        return self.s.fmi3SetFloat64(c, vrs, 1, xs, 1)
+
+    def setup_experiment(self, c):
+        if self.version == "2.0":
+            return self.s.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0)
+        return self.enter_initialization_mode(c)
+
+    def enter_initialization_mode(self, c):
+        if self.version == "2.0":
+            return self.s.fmi2EnterInitializationMode(c)
+        return self.s.fmi3EnterInitializationMode(c, False, 0.0, 0.0, False, 0.0)
+
+    def array(self, fn2, c, n):
+        """A get or set with null arrays of length `n`."""
+        f = getattr(self.s, fmi_name(fn2, self.version))
+        return f(c, None, n, None) if self.version == "2.0" else f(c, None, n, None, n)
+
+    def null_array_message(self, n):
+        return f"{'vr' if self.version == '2.0' else 'valueReferences'} is NULL but its length is {n}"
 
 
 def status_of(call, *args):
@@ -46,9 +92,22 @@ def fresh(slaves, state):
     return s, logged
 
 
+@pytest.fixture(params=[(f, v) for v in VERSIONS for f in FMUS], ids=lambda p: f"{p[0]}-{p[1]}")
+def slaves(request, controller, plant, controller3, plant3):
+    """Each FMU of each build."""
+    fmu, version = request.param
+    builds = {"2.0": (controller, plant), "3.0": (controller3, plant3)}[version]
+    return builds[FMUS.index(fmu)]
+
+
 @pytest.fixture(params=FMUS)
-def slaves(request, controller, plant):
+def slaves2(request, controller, plant):
+    """Each FMU of the FMI 2.0 build (for the cases particular to FMI 2.0)."""
     return controller if request.param == "controller" else plant
+
+
+def raw(slaves, s):
+    return Raw(s, slaves.version)
 
 
 def first_input(slaves):
@@ -57,14 +116,14 @@ def first_input(slaves):
 
 def first_fixed_parameter(slaves):
     return next(v for v in slaves.md.modelVariables
-                if v.causality == "parameter" and v.type == "Real" and v.variability == "fixed")
+                if v.causality == "parameter" and v.type in ("Real", "Float64") and v.variability == "fixed")
 
 
 @pytest.mark.parametrize("state", ["instantiated", "init"])
 def test_do_step_before_initialisation_is_an_error_naming_the_state(slaves, state):
     s, logged = fresh(slaves, state)
-    assert status_of(s.fmi2DoStep, s.component, 0.0, 1e-3, 1) == 3
-    assert "fmi2DoStep: not allowed in state" in errors(logged)
+    assert status_of(raw(slaves, s).do_step, s.component, 0.0, 1e-3) == 3
+    assert f"{fmi_name('fmi2DoStep', slaves.version)}: not allowed in state" in errors(logged)
     s.freeInstance()
 
 
@@ -73,7 +132,8 @@ def test_setting_a_fixed_parameter_after_initialisation_is_an_error_naming_it(sl
     p = first_fixed_parameter(slaves)
     with pytest.raises(FMICallException):
         s.setReal([p.valueReference], [float(p.start)])
-    assert f"`{p.name}` (causality parameter, variability fixed) cannot be set in state StepComplete" in errors(logged)
+    state = state_name("StepComplete", slaves.version)
+    assert f"`{p.name}` (causality parameter, variability fixed) cannot be set in state {state}" in errors(logged)
     s.freeInstance()
 
 
@@ -83,15 +143,16 @@ def test_after_terminate_only_reading_reset_and_free_remain(slaves, call):
     s, logged = fresh(slaves, "terminated")
     vr = first_input(slaves)
     c = s.component
-    raw = {
-        "doStep": lambda: s.fmi2DoStep(c, 0.0, 1e-3, 1),
-        "setReal": lambda: s.fmi2SetReal(c, (c_uint * 1)(vr), 1, (c_double * 1)(0.5)),
-        "enterInitializationMode": lambda: s.fmi2EnterInitializationMode(c),
-        "exitInitializationMode": lambda: s.fmi2ExitInitializationMode(c),
-        "setupExperiment": lambda: s.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0),
-        "terminate": lambda: s.fmi2Terminate(c),
+    r = raw(slaves, s)
+    call_ = {
+        "doStep": lambda: r.do_step(c, 0.0, 1e-3),
+        "setReal": lambda: r.set_real(c, vr, 0.5),
+        "enterInitializationMode": lambda: r.enter_initialization_mode(c),
+        "exitInitializationMode": lambda: r.fmi2ExitInitializationMode(c),
+        "setupExperiment": lambda: r.setup_experiment(c),
+        "terminate": lambda: r.fmi2Terminate(c),
     }[call]
-    assert status_of(raw) == 3
+    assert status_of(call_) == 3
     assert "not allowed in state Terminated" in errors(logged)
     # Still readable, and fmi2Reset brings it back.
     s.getReal([vr])
@@ -120,20 +181,19 @@ def test_null_arrays_with_a_count_are_errors_and_empty_calls_no_ops(slaves):
     for fn in ("fmi2GetReal", "fmi2SetReal", "fmi2GetInteger", "fmi2SetInteger",
                "fmi2GetBoolean", "fmi2SetBoolean", "fmi2GetString", "fmi2SetString"):
         s, logged = fresh(slaves, "step")
-        f = getattr(s, fn)
-        assert status_of(f, s.component, None, 3, None) == 3, fn
-        assert "vr is NULL but its length is 3" in errors(logged), fn
+        r = raw(slaves, s)
+        assert status_of(r.array, fn, s.component, 3) == 3, fn
+        assert r.null_array_message(3) in errors(logged), fn
         s.freeInstance()
         s, logged = fresh(slaves, "step")
-        f = getattr(s, fn)
-        assert status_of(f, s.component, None, 0, None) == 0, fn
+        assert status_of(raw(slaves, s).array, fn, s.component, 0) == 0, fn
         s.freeInstance()
 
 
 @pytest.mark.parametrize("h", [0.0, -1e-3, math.nan, math.inf])
 def test_bad_step_sizes_are_errors_naming_them(slaves, h):
     s, logged = fresh(slaves, "step")
-    assert status_of(s.fmi2DoStep, s.component, 0.0, h, 1) == 3
+    assert status_of(raw(slaves, s).do_step, s.component, 0.0, h) == 3
     shown = {0.0: "0", -1e-3: "-0.001", math.inf: "inf"}.get(h, "NaN")
     assert f"communicationStepSize = {shown}: must be finite and > 0" in errors(logged)
     s.reset()
@@ -142,7 +202,7 @@ def test_bad_step_sizes_are_errors_naming_them(slaves, h):
 
 def test_a_nan_communication_point_is_an_error(slaves):
     s, logged = fresh(slaves, "step")
-    assert status_of(s.fmi2DoStep, s.component, math.nan, 1e-3, 1) == 3
+    assert status_of(raw(slaves, s).do_step, s.component, math.nan, 1e-3) == 3
     assert "currentCommunicationPoint = NaN" in errors(logged)
     s.freeInstance()
 
@@ -157,22 +217,22 @@ def raw_instantiate(slaves, guid, fmu_type=fmi2CoSimulation, resources=b"file://
 
 
 @pytest.mark.parametrize("guid", [b"{00000000-0000-0000-0000-000000000000}", b"", b"nonsense"])
-def test_a_wrong_guid_is_refused_with_a_message(slaves, guid):
-    s, c, logged = raw_instantiate(slaves, guid)
+def test_a_wrong_guid_is_refused_with_a_message(slaves2, guid):
+    s, c, logged = raw_instantiate(slaves2, guid)
     assert not c
     assert f"GUID {guid.decode()} does not match" in errors(logged)
 
 
 @pytest.mark.parametrize("fmu_type", [fmi2ModelExchange, 2, -1])
-def test_a_wrong_fmu_type_is_refused_with_a_message(slaves, fmu_type):
-    s, c, logged = raw_instantiate(slaves, slaves.md.guid.encode(), fmu_type=fmu_type)
+def test_a_wrong_fmu_type_is_refused_with_a_message(slaves2, fmu_type):
+    s, c, logged = raw_instantiate(slaves2, slaves2.md.guid.encode(), fmu_type=fmu_type)
     assert not c
     assert f"fmuType = {fmu_type}" in errors(logged)
 
 
 @pytest.mark.parametrize("resources", [None, b"", b"relative/dir", b"http://example.invalid/x", b"file:///nonexistent"])
-def test_any_resource_location_is_accepted_the_models_need_none(slaves, resources):
-    s, c, logged = raw_instantiate(slaves, slaves.md.guid.encode(), resources=resources)
+def test_any_resource_location_is_accepted_the_models_need_none(slaves2, resources):
+    s, c, logged = raw_instantiate(slaves2, slaves2.md.guid.encode(), resources=resources)
     assert c, logged.messages
     assert s.fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0) == 0
     assert s.fmi2EnterInitializationMode(c) == 0
@@ -183,15 +243,16 @@ def test_any_resource_location_is_accepted_the_models_need_none(slaves, resource
 
 def test_free_instance_of_null_is_a_no_op_and_null_instances_are_errors(slaves):
     s, logged = fresh(slaves, "step")
-    s.fmi2FreeInstance(None)
-    assert status_of(s.fmi2DoStep, None, 0.0, 1e-3, 1) == 3
-    assert status_of(s.fmi2Reset, None) == 3
+    r = raw(slaves, s)
+    r.fmi2FreeInstance(None)
+    assert status_of(r.do_step, None, 0.0, 1e-3) == 3
+    assert status_of(r.fmi2Reset, None) == 3
     s.doStep(0.0, 1e-3)  # the real instance is untouched
     s.freeInstance()
 
 
-def test_unsupported_functions_are_errors_with_the_reason(slaves):
-    s, logged = fresh(slaves, "step")
+def test_unsupported_functions_are_errors_with_the_reason(slaves2):
+    s, logged = fresh(slaves2, "step")
     vr = (c_uint * 1)(0)
     order = (c_int * 1)(1)
     value = (c_double * 1)(0.0)
@@ -200,11 +261,17 @@ def test_unsupported_functions_are_errors_with_the_reason(slaves):
     s.freeInstance()
 
 
-def test_fmu_states_of_the_other_fmu_are_refused(controller, plant):
+@pytest.fixture
+def pair(version, controller, plant, controller3, plant3):
+    return (controller, plant) if version == "2.0" else (controller3, plant3)
+
+
+def test_fmu_states_of_the_other_fmu_are_refused(pair):
+    controller, plant = pair
     c, _ = fresh(controller, "step")
     p, logged = fresh(plant, "step")
     state = c.getFMUstate()
-    assert status_of(p.fmi2SetFMUstate, p.component, state) == 3
+    assert status_of(raw(plant, p).fmi2SetFMUstate, p.component, state) == 3
     assert "not a state of this FMU" in errors(logged)
     blob = c.serializeFMUstate(state)
     logged.messages.clear()
@@ -216,13 +283,14 @@ def test_fmu_states_of_the_other_fmu_are_refused(controller, plant):
     p.freeInstance()
 
 
-def test_a_handle_of_the_other_fmu_is_refused_not_misread(controller, plant):
+def test_a_handle_of_the_other_fmu_is_refused_not_misread(pair):
+    controller, plant = pair
     c, _ = fresh(controller, "step")
     p, _ = fresh(plant, "step")
     # The plant's library given the controller's instance: refused, and the
     # controller is untouched (neither read as a plant nor freed).
-    assert status_of(p.fmi2DoStep, c.component, 0.0, 1e-3, 1) == 3
-    p.fmi2FreeInstance(c.component)
+    assert status_of(raw(plant, p).do_step, c.component, 0.0, 1e-3) == 3
+    raw(plant, p).fmi2FreeInstance(c.component)
     c.doStep(0.0, 1e-3)
     p.doStep(0.0, 1e-3)
     c.freeInstance()
