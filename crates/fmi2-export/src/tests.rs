@@ -27,7 +27,7 @@ const MODE: EnumerationType = EnumerationType {
     ],
 };
 
-static VARIABLES: &[Variable] = &[
+pub(crate) static VARIABLES: &[Variable] = &[
     Variable::parameter_real("gain", 2.0, "", "Gain, > 0.").min(0.0),
     Variable::parameter_real("offset", 0.5, "m", "Offset, tunable.").tunable(),
     Variable::parameter_enumeration("mode", "mode", "add", "How y is formed."),
@@ -40,7 +40,7 @@ static VARIABLES: &[Variable] = &[
     Variable::output_boolean("positive", "y > 0."),
 ];
 
-static INFO: ModelInfo = ModelInfo::new(
+pub(crate) static INFO: ModelInfo = ModelInfo::new(
     "TestModel",
     "A model to test the FMI layer",
     VARIABLES,
@@ -60,7 +60,7 @@ static INFO: ModelInfo = ModelInfo::new(
 
 /// `gain` is derived from the parameters, `area` and `steps` are memory.
 #[derive(Clone, Debug, PartialEq)]
-struct TestModel {
+pub(crate) struct TestModel {
     gain: f64,
     area: f64,
     steps: i32,
@@ -68,7 +68,7 @@ struct TestModel {
 
 /// The memory of a [`TestModel`].
 #[derive(Serialize, Deserialize)]
-struct TestMemory {
+pub(crate) struct TestMemory {
     area: f64,
     steps: i32,
 }
@@ -212,16 +212,16 @@ impl Model for OtherModel {
 
 // ---------------------------------------------------------------- the harness
 
-const GAIN: u32 = 0;
-const OFFSET: u32 = 1;
-const MODE_VR: u32 = 2;
-const LABEL: u32 = 3;
-const EXPLODE: u32 = 4;
-const X: u32 = 5;
-const Y: u32 = 6;
-const AREA: u32 = 7;
-const STEPS: u32 = 8;
-const POSITIVE: u32 = 9;
+pub(crate) const GAIN: u32 = 0;
+pub(crate) const OFFSET: u32 = 1;
+pub(crate) const MODE_VR: u32 = 2;
+pub(crate) const LABEL: u32 = 3;
+pub(crate) const EXPLODE: u32 = 4;
+pub(crate) const X: u32 = 5;
+pub(crate) const Y: u32 = 6;
+pub(crate) const AREA: u32 = 7;
+pub(crate) const STEPS: u32 = 8;
+pub(crate) const POSITIVE: u32 = 9;
 
 type M = TestModel;
 
