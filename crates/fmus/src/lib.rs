@@ -350,18 +350,25 @@ mod tests {
 
     #[test]
     fn the_committed_model_descriptions_are_current() {
+        type Description = fn(&ModelInfo) -> String;
+        let fronts: [(&str, Description); 2] = [
+            ("", model_description),
+            ("fmi3/", fmi2_export::fmi3::xml::model_description),
+        ];
         for info in all() {
-            let path = format!(
-                "{}/../../modelDescription/{}.xml",
-                env!("CARGO_MANIFEST_DIR"),
-                info.model_identifier
-            );
-            let committed = std::fs::read_to_string(&path).unwrap_or_default();
-            assert!(
-                committed == model_description(info),
-                "{path} differs from the variable table of {}: run `cargo xtask gen` (or `cargo xtask build`) and commit the result",
-                info.model_identifier
-            );
+            for (dir, description) in fronts {
+                let path = format!(
+                    "{}/../../modelDescription/{dir}{}.xml",
+                    env!("CARGO_MANIFEST_DIR"),
+                    info.model_identifier
+                );
+                let committed = std::fs::read_to_string(&path).unwrap_or_default();
+                assert!(
+                    committed == description(info),
+                    "{path} differs from the variable table of {}: run `cargo xtask gen` (or `cargo xtask build`) and commit the result",
+                    info.model_identifier
+                );
+            }
         }
     }
 
