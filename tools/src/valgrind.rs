@@ -2,7 +2,7 @@
 //! valgrind memcheck, small: no invalid access, no definite leak.
 //!
 //! The FMU libraries are the debug builds of `fmu-controller` and
-//! `fmu-plant`: the same source as the shipped release builds, with overflow
+//! `fmu-plant` (and their FMI 3.0 twins): the same source as the shipped release builds, with overflow
 //! checks on, and without the speculative loads of the optimiser, which
 //! memcheck reports as "conditional jump depends on uninitialised value"
 //! although no result depends on them (seen in `Instance::after_set` of the
@@ -25,9 +25,10 @@ type Run = (
 /// second of native work each; memcheck makes it 20-50 times longer).
 /// The soak binary runs two of its tests: the drift test short and the
 /// state round trips (the threads test is all compute, nothing new for memcheck).
-const TESTS: [Run; 5] = [
+const TESTS: [Run; 6] = [
     ("misuse", &[], &[]),
     ("bad_input", &[("RTOC_BAD_INPUT_STRIDE", "5")], &[]),
+    ("bad_input_fmi3", &[("RTOC_BAD_INPUT_STRIDE", "5")], &[]),
     ("fuzz", &[("RTOC_FUZZ_SEQUENCES", "40")], &[]),
     (
         "memory",
@@ -80,7 +81,17 @@ fn test_binaries() -> Result<Vec<(String, PathBuf)>> {
 /// Runs each reliability test binary under memcheck; fails on any error.
 pub fn run_all() -> Result<()> {
     ensure_valgrind()?;
-    run(cargo().args(["build", "-p", "fmu-controller", "-p", "fmu-plant"]))?;
+    run(cargo().args([
+        "build",
+        "-p",
+        "fmu-controller",
+        "-p",
+        "fmu-plant",
+        "-p",
+        "fmu-controller-fmi3",
+        "-p",
+        "fmu-plant-fmi3",
+    ]))?;
     let binaries = test_binaries()?;
     let logs = target_dir().join("valgrind");
     std::fs::create_dir_all(&logs).map_err(|e| format!("cannot create {}: {e}", logs.display()))?;

@@ -11,7 +11,7 @@
 //! * `RTOC_FMU_LIB_DIR`, when set: that directory, as it is (used by the
 //!   valgrind step of `cargo xtask test`, which must not spawn cargo);
 //! * otherwise `<target>/release`, after `cargo build --release -p
-//!   fmu-controller -p fmu-plant` run once per test process, so that
+//!   fmu-controller -p fmu-plant` (and their `-fmi3` twins) run once per test process, so that
 //!   `cargo test --workspace` never tests stale binaries (cargo's own
 //!   up-to-date check makes the call cheap when nothing changed).
 
@@ -293,7 +293,7 @@ pub fn library_dir() -> PathBuf {
     .clone()
 }
 
-/// `cargo build --release -p fmu-controller -p fmu-plant` (a no-op when current).
+/// `cargo build --release` of the four FMU libraries, FMI 2.0 and 3.0 (a no-op when current).
 fn build_libraries() {
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let status = Command::new(cargo)
@@ -305,6 +305,10 @@ fn build_libraries() {
             "fmu-controller",
             "-p",
             "fmu-plant",
+            "-p",
+            "fmu-controller-fmi3",
+            "-p",
+            "fmu-plant-fmi3",
         ])
         .current_dir(root())
         .status()

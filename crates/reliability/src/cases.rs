@@ -14,7 +14,9 @@
 //! expected call, the logged error names the variable, the value and the
 //! allowed range, a rejected `fmi2Set` leaves the old value in place, and
 //! after `fmi2Reset` the same instance runs a good simulation bit-identical
-//! to a fresh instance's.
+//! to a fresh instance's. The cases run against either build through an
+//! [`Importer`]: the FMI 2.0 [`Fmu`](crate::Fmu) or the FMI 3.0
+//! [`Fmu3`](crate::fmi3::Fmu3) (the same errors, under FMI 3.0's function names).
 
 use std::collections::BTreeMap;
 
@@ -23,7 +25,8 @@ use serde_json::Value as Json;
 
 use crate::Status;
 use crate::api::{Kind, root};
-use crate::fmu::{Fmu, Val};
+use crate::fmu::Val;
+use crate::importer::Importer;
 
 /// Where the error must show up.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -261,7 +264,7 @@ pub const GOOD_STEPS: u32 = 40;
 
 /// A good simulation: start values plus `context`, [`GOOD_STEPS`] steps of
 /// 1 ms with a moving input; returns every variable's bits after each step.
-pub fn good_run(f: &Fmu, context: &[(String, Val)]) -> Result<Vec<Vec<u64>>, String> {
+pub fn good_run<F: Importer>(f: &F, context: &[(String, Val)]) -> Result<Vec<Vec<u64>>, String> {
     let check = |s: Status, what: &str| {
         if s == Status::OK {
             Ok(())
@@ -269,8 +272,7 @@ pub fn good_run(f: &Fmu, context: &[(String, Val)]) -> Result<Vec<Vec<u64>>, Str
             Err(format!("{what} returned {s:?}; log {:#?}", f.messages()))
         }
     };
-    check(f.setup(0.0, None), "fmi2SetupExperiment")?;
-    check(f.enter_init(), "fmi2EnterInitializationMode")?;
+    check(f.start(0.0), "entering initialisation mode")?;
     for (name, v) in context {
         check(f.set(name, v), &format!("setting {name}"))?;
     }
@@ -278,7 +280,7 @@ pub fn good_run(f: &Fmu, context: &[(String, Val)]) -> Result<Vec<Vec<u64>>, Str
     let mut out = Vec::new();
     for n in 0..GOOD_STEPS {
         let t = f64::from(n) * 1e-3;
-        let input = match f.kind {
+        let input = match f.kind() {
             Kind::Plant => ("force", 0.9 * (f64::from(n) / 5.0).sin() + 0.5),
             Kind::Controller => ("position", 0.01 * f64::from(n)),
         };
@@ -290,26 +292,8 @@ pub fn good_run(f: &Fmu, context: &[(String, Val)]) -> Result<Vec<Vec<u64>>, Str
 }
 
 /// The value of `name` as the FMU reports it (bits, for comparisons).
-fn current(f: &Fmu, name: &str) -> (Status, u64) {
-    let (vr, v) = f.var(name);
-    match v.ty {
-        VarType::Real { .. } => {
-            let (s, x) = f.get_real_vr(vr);
-            (s, x.to_bits())
-        }
-        VarType::Integer { .. } | VarType::Enumeration { .. } => {
-            let (s, x) = f.get_integer_vr(vr);
-            (s, x as u32 as u64)
-        }
-        VarType::Boolean { .. } => {
-            let (s, x) = f.get_boolean_vr(vr);
-            (s, x as u64)
-        }
-        VarType::String { .. } => {
-            let (s, x) = f.get_string_vr(vr);
-            (s, x.len() as u64)
-        }
-    }
+fn current<F: Importer>(f: &F, name: &str) -> (Status, u64) {
+    f.bits(f.var(name).0)
 }
 
 /// The ways a value can appear in a message: as given, and for a number
@@ -332,10 +316,10 @@ pub struct Outcome {
     pub calls: u64,
 }
 
-/// Runs one case on a fresh instance; `reference` is the good run of a fresh
-/// instance with the case's context. Returns what went wrong, if anything.
-pub fn run(case: &Case, reference: &[Vec<u64>]) -> Result<Outcome, String> {
-    let f = Fmu::new(case.kind);
+/// Runs one case on a fresh instance of `F`; `reference` is the good run of a
+/// fresh instance with the case's context. Returns what went wrong, if anything.
+pub fn run<F: Importer>(case: &Case, reference: &[Vec<u64>]) -> Result<Outcome, String> {
+    let f = F::fresh(case.kind);
     let fail = |what: String| {
         Err(format!(
             "{}: {what}\nlog: {:#?}",
@@ -344,7 +328,7 @@ pub fn run(case: &Case, reference: &[Vec<u64>]) -> Result<Outcome, String> {
         ))
     };
     let mut calls = 3u64;
-    if f.setup(0.0, None) != Status::OK || f.enter_init() != Status::OK {
+    if f.start(0.0) != Status::OK {
         return fail("could not enter initialisation mode".into());
     }
     for (name, v) in &case.context {
@@ -428,7 +412,7 @@ pub fn run(case: &Case, reference: &[Vec<u64>]) -> Result<Outcome, String> {
     let again = good_run(&f, &case.context)?;
     calls += 3
         + case.context.len() as u64
-        + u64::from(GOOD_STEPS) * (2 + f.kind.info().variables.len() as u64);
+        + u64::from(GOOD_STEPS) * (2 + f.kind().info().variables.len() as u64);
     if again != reference {
         let n = again.iter().zip(reference).position(|(a, b)| a != b);
         return fail(format!(

@@ -9,7 +9,9 @@
 //!   non-finite, or malformed ([`cases`], generated from the variable tables
 //!   plus `bad_input.json`), each answered with `fmi2Error` and a message
 //!   naming the variable, the value and the allowed range, then `fmi2Reset`
-//!   and a normal run, bit-identical to a fresh instance's;
+//!   and a normal run, bit-identical to a fresh instance's; the same cases
+//!   against the FMI 3.0 builds ([`fmi3`]), whose good runs must also be
+//!   the 2.0 builds' bit for bit;
 //! * `misuse`: calls out of state order, unknown references, null arrays,
 //!   bad step sizes, bad instantiation arguments;
 //! * `fuzz`: seeded random call sequences checked against an independent
@@ -21,13 +23,16 @@
 
 pub mod api;
 pub mod cases;
+pub mod fmi3;
 pub mod fmu;
+pub mod importer;
 pub mod oracle;
 pub mod rng;
 
 pub use api::{Api, Kind};
 pub use fmi2_export::Status;
 pub use fmu::{Fmu, Instantiation, Message, Val, status};
+pub use importer::Importer;
 
 /// The resident set size of this process in bytes (`/proc/self/statm`).
 pub fn rss_bytes() -> u64 {

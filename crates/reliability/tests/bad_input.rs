@@ -68,7 +68,7 @@ fn battery(kind: Kind) {
             cases::good_run(&f, &case.context)
                 .unwrap_or_else(|e| panic!("the good run of {} fails: {e}", case.label()))
         });
-        match cases::run(case, reference) {
+        match cases::run::<Fmu>(case, reference) {
             Ok(o) => calls += o.calls,
             Err(e) => failures.push(e),
         }
