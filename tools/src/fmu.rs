@@ -19,7 +19,7 @@ struct Standard {
     dir: &'static str,
     /// The suffix of the cdylib packages (`fmu-controller<suffix>`).
     package_suffix: &'static str,
-    /// The platform directory under `binaries/` (FMI 2.0 section 2.3, FMI 3.0 section 2.5.1.1).
+    /// The platform directory under `binaries/` (FMI 2.0 section 2.3, FMI 3.0 section 2.5).
     platform: &'static str,
     /// The C functions every library must export.
     functions: &'static [&'static str],

@@ -152,7 +152,7 @@ impl Call {
         let integers = match front {
             // FMI 2.0 section 2.2.7: enumerations are accessed as Integers.
             Front::Fmi2 => Access::Integer.bit() | Access::Enumeration.bit(),
-            // FMI 3.0 section 2.2.6.3: Int32 variables by fmi3Get/SetInt32,
+            // FMI 3.0: Int32 variables by fmi3Get/SetInt32,
             // enumerations by fmi3Get/SetInt64.
             Front::Fmi3 => Access::Integer.bit(),
         };

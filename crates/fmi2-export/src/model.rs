@@ -365,7 +365,7 @@ impl Logger {
             } => {
                 let message = c_string(message);
                 // SAFETY: the importer gave this callback for this instance
-                // (FMI 3.0 section 2.3.1); both strings live across the call.
+                // (fmi3LogMessageCallback); both strings live across the call.
                 unsafe {
                     logger(
                         *environment,

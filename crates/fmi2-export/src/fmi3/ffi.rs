@@ -62,7 +62,7 @@ unsafe fn name_of(instance_name: fmi3String) -> Option<String> {
     Some(String::from_utf8_lossy(bytes).into_owned())
 }
 
-/// `fmi3InstantiateCoSimulation` (FMI 3.0 section 4.3.1). Returns null on
+/// `fmi3InstantiateCoSimulation`. Returns null on
 /// failure, after logging the reason through `logMessage` (if any).
 #[allow(clippy::too_many_arguments)]
 pub unsafe extern "C" fn instantiate_co_simulation<M: Model>(
@@ -163,7 +163,7 @@ pub unsafe extern "C" fn set_debug_logging<M: Model>(
     unsafe { crate::ffi::set_debug_logging::<M>(instance, on, n_categories, categories) }
 }
 
-/// `fmi3EnterInitializationMode` (FMI 3.0 section 3.2.2): the experiment of
+/// `fmi3EnterInitializationMode`: the experiment of
 /// 2.0's `fmi2SetupExperiment` (with its checks), then initialisation mode.
 pub unsafe extern "C" fn enter_initialization_mode<M: Model>(
     instance: fmi3Instance,
@@ -186,7 +186,7 @@ pub unsafe extern "C" fn enter_initialization_mode<M: Model>(
     }
 }
 
-/// `fmi3DoStep` (FMI 3.0 section 4.2.1): the 2.0 step; no event handling is
+/// `fmi3DoStep`: the 2.0 step; no event handling is
 /// ever needed, the FMU never asks to terminate and never returns early, so
 /// `lastSuccessfulTime` is the instance's time after the call.
 #[allow(clippy::too_many_arguments)]
@@ -410,7 +410,7 @@ pub unsafe extern "C" fn get_int32<M: Model>(
     }
 }
 
-/// `fmi3GetInt64`: the Enumerations (FMI 3.0 section 2.2.6.3).
+/// `fmi3GetInt64`: the Enumerations (FMI 3.0 reaches enumerations as Int64).
 pub unsafe extern "C" fn get_int64<M: Model>(
     instance: fmi3Instance,
     vr: *const fmi3ValueReference,

@@ -230,7 +230,7 @@ fn the_standard_sequence_runs_in_step_mode_with_the_experiment_of_enter_initiali
     let (s, flags, last) = f.step(2.0, 0.25);
     assert_eq!((s, flags, last), (Status::OK, [0, 0, 0], 2.25));
     assert_eq!(f.get(&[time, Y, time]), [2.25, 2.5, 2.25]);
-    // FMI 2.0 section 2.1.6 and FMI 3.0 section 3.2.2 alike: not past stopTime.
+    // FMI 2.0 and 3.0 alike: no step past a defined stopTime.
     let (s, _, last) = f.step(2.25, 0.5);
     assert_eq!((s, last), (Status::Error, 2.25));
     assert!(

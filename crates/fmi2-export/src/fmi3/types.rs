@@ -65,7 +65,7 @@ pub const fmi3True: fmi3Boolean = 1;
 /// The false value of [`fmi3Boolean`].
 pub const fmi3False: fmi3Boolean = 0;
 
-/// `fmi3LogMessageCallback` (FMI 3.0 section 2.3.1).
+/// `fmi3LogMessageCallback`.
 pub type fmi3LogMessageCallback =
     Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String)>;
 /// `fmi3IntermediateUpdateCallback` (never called: `providesIntermediateUpdate="false"`).

@@ -52,7 +52,7 @@ fn write_document(w: &mut W, info: &ModelInfo) -> io::Result<()> {
     Ok(())
 }
 
-/// Capability flags (FMI 3.0 section 4.3.1): those of the 2.0 build, and
+/// Capability flags (FMI 3.0, `<CoSimulation>`): those of the 2.0 build, and
 /// neither intermediate update nor event mode.
 fn write_co_simulation(w: &mut W, id: &str) -> io::Result<()> {
     w.create_element("CoSimulation")
@@ -181,7 +181,7 @@ fn write_variable(w: &mut W, info: &ModelInfo, vr: usize, v: &Variable) -> io::R
             .zip(start)
             .and_then(|(t, s)| t.value_of(s))
             .map(|x| x.to_string()),
-        // FMI 3.0 section 2.4.7.6: a String's start is a `<Start value=.../>` child.
+        // FMI 3.0: a String's start is a `<Start value=.../>` child.
         VarType::String { start } => {
             return match start {
                 Some(s) => e
@@ -203,7 +203,7 @@ fn write_variable(w: &mut W, info: &ModelInfo, vr: usize, v: &Variable) -> io::R
     Ok(())
 }
 
-/// `ModelStructure` (FMI 3.0 section 2.4.8): every output with its direct
+/// `ModelStructure` (FMI 3.0, `<Output>`/`<InitialUnknown>`): every output with its direct
 /// dependencies on inputs (by value reference), and the initial unknowns
 /// (outputs and calculated parameters with `initial` calculated/approx),
 /// whose dependencies are left out: they may depend on every known.
