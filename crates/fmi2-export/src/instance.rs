@@ -42,6 +42,20 @@ impl MachineState {
     const fn bit(self) -> u8 {
         1 << self as u8
     }
+
+    /// The name of the state in the messages of `front` (FMI 3.0 calls
+    /// `StepComplete` `StepMode`).
+    pub fn name_in(self, front: Front) -> &'static str {
+        match (front, self) {
+            (Front::Fmi3, _) => super::fmi3::state_name(self),
+            (Front::Fmi2, MachineState::Instantiated) => "Instantiated",
+            (Front::Fmi2, MachineState::InitializationMode) => "InitializationMode",
+            (Front::Fmi2, MachineState::StepComplete) => "StepComplete",
+            (Front::Fmi2, MachineState::Terminated) => "Terminated",
+            (Front::Fmi2, MachineState::Error) => "Error",
+            (Front::Fmi2, MachineState::Fatal) => "Fatal",
+        }
+    }
 }
 
 const INSTANTIATED: u8 = MachineState::Instantiated.bit();
@@ -520,10 +534,7 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn not_allowed(&mut self, call: Call) -> Status {
-        let state = match self.front {
-            Front::Fmi2 => format!("{:?}", self.core.state),
-            Front::Fmi3 => super::fmi3::state_name(self.core.state).to_string(),
-        };
+        let state = self.core.state.name_in(self.front);
         self.fail(call, &format!("not allowed in state {state}"))
     }
 
@@ -789,10 +800,7 @@ impl<M: Model> Instance<M> {
                     v.name,
                     v.causality.as_str(),
                     v.variability.as_str(),
-                    match self.front {
-                        Front::Fmi2 => format!("{:?}", self.core.state),
-                        Front::Fmi3 => super::fmi3::state_name(self.core.state).to_string(),
-                    }
+                    self.core.state.name_in(self.front)
                 );
                 self.fail(call, &msg)
             }
