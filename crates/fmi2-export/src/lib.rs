@@ -1,7 +1,9 @@
-//! A generic FMI 2.0 Co-Simulation slave layer: the only unsafe code of the project.
+//! A generic FMI 2.0 (and 3.0) Co-Simulation slave layer: the only unsafe
+//! code of the project.
 //!
 //! Generic over a small [`Model`] trait and knowing nothing about friction,
-//! it implements the whole C API of an FMI 2.0 Co-Simulation slave:
+//! it implements the whole C API of an FMI 2.0 Co-Simulation slave, and of
+//! an FMI 3.0 one in [`fmi3`] over the same instance:
 //!
 //! * [`table`]: the variable table of an FMU ([`ModelInfo`]), the single source
 //!   of truth from which [`xml`] writes `modelDescription.xml` and [`docs`] the
@@ -19,10 +21,11 @@
 //!   with [`export_fmi3!`](crate::export_fmi3) and its model description
 //!   (the differences between the two standards are listed there, once).
 //!
-//! An FMU is a type implementing [`Model`] plus one line in a `cdylib` crate:
+//! An FMU is a type implementing [`Model`] plus one line in a `cdylib` crate
+//! per standard:
 //!
 //! ```ignore
-//! fmi2_export::export_fmi2!(rtoc_fmus::plant::Plant);
+//! fmi2_export::export_fmi2!(rtoc_fmus::plant::Plant); // or export_fmi3!
 //! ```
 //!
 //! Instances share nothing: there is no global mutable state, so any number

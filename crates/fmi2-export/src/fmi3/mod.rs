@@ -6,7 +6,7 @@
 //! * [`ffi`] and [`export_fmi3!`](crate::export_fmi3): every function of
 //!   the FMI 3.0 header, pointer and length checks, panic containment;
 //! * [`xml`]: the FMI 3.0 `modelDescription.xml`, from the same
-//!   [`ModelInfo`](crate::ModelInfo) as the 2.0 one.
+//!   [`ModelInfo`] as the 2.0 one.
 //!
 //! # Where FMI 3.0 differs from 2.0 (and nowhere else)
 //!
