@@ -38,6 +38,12 @@ def any_fmu(request):
     return fmu_path(request.param)
 
 
+@pytest.fixture(params=[(n, v) for v in VERSIONS for n in NAMES], ids=lambda p: f"{p[0]}-{p[1]}")
+def any_build(request):
+    """The path of each FMU of each build (FMI 2.0 and 3.0) in turn."""
+    return fmu_path(*request.param)
+
+
 @pytest.fixture(params=VERSIONS)
 def version(request):
     """Each FMI version the FMUs are built for, in turn."""

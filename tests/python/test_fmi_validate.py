@@ -1,4 +1,5 @@
-"""Both FMUs are valid FMI 2.0 Co-Simulation FMUs that fmpy loads, validates and simulates."""
+"""Both FMUs are valid FMI 2.0 Co-Simulation FMUs that fmpy loads, validates and
+simulates (validation and simulation with defaults also for the FMI 3.0 builds)."""
 
 import math
 import zipfile
@@ -10,8 +11,8 @@ from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
 
 
-def test_validate_reports_no_problem(any_fmu):
-    assert validate_fmu(any_fmu) == []
+def test_validate_reports_no_problem(any_build):
+    assert validate_fmu(any_build) == []
 
 
 def test_archive_layout(any_fmu):
@@ -42,8 +43,8 @@ def test_model_description_capabilities(any_fmu):
     assert units >= {"m", "m/s", "m/s2", "N", "kg", "s"}
 
 
-def test_simulates_with_defaults(any_fmu):
-    result = simulate_fmu(any_fmu)
+def test_simulates_with_defaults(any_build):
+    result = simulate_fmu(any_build)
     assert result["time"][0] == 0.0
     assert math.isclose(result["time"][-1], 5.0)
     for name in result.dtype.names:
