@@ -106,9 +106,15 @@ pub enum Call {
     /// `fmi3SetInt64` (FMI 3.0 only: the Enumerations).
     SetInt64,
     /// A function of the FMI 3.0 header for a feature these FMUs do not
-    /// have (other types, clocks, event mode, Model Exchange, ...), by its C name.
-    Unsupported(&'static str),
+    /// have (other types, clocks, event mode, Model Exchange, ...), by its
+    /// index in [`fmi3::ffi::EXPORTED_FUNCTIONS`](super::fmi3::ffi::EXPORTED_FUNCTIONS)
+    /// (an index, not the name, so that a `Call` stays two bytes: every
+    /// entry point passes one).
+    Unsupported(u8),
 }
+
+// Every FMI call passes a `Call` along; keep it small.
+const _: () = assert!(std::mem::size_of::<Call>() <= 2);
 
 impl Call {
     /// The C name, e.g. `"fmi2DoStep"`.
@@ -148,7 +154,7 @@ impl Call {
             GetStringStatus => "fmi2GetStringStatus",
             GetInt64 => "fmi3GetInt64",
             SetInt64 => "fmi3SetInt64",
-            Unsupported(name) => name,
+            Unsupported(i) => super::fmi3::ffi::EXPORTED_FUNCTIONS[usize::from(i)],
         }
     }
 
@@ -160,7 +166,9 @@ impl Call {
         }
     }
 
-    /// The [`Access`] kinds whose variables this call reads or writes under `front`.
+    /// The [`Access`] kinds whose variables this call reads or writes under
+    /// `front` (inlined: at every call site `self` is a constant).
+    #[inline(always)]
     fn accepts(self, front: Front) -> u8 {
         use Call::*;
         let integers = match front {

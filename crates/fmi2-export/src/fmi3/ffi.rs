@@ -665,7 +665,11 @@ pub unsafe fn unsupported<M: Model>(
     name: &'static str,
     what: &str,
 ) -> Status {
-    let call = Call::Unsupported(name);
+    let index = EXPORTED_FUNCTIONS
+        .iter()
+        .position(|&f| f == name)
+        .expect("an unsupported function is a function of the header");
+    let call = Call::Unsupported(u8::try_from(index).expect("fewer than 256 functions"));
     // SAFETY: caller contract.
     unsafe { guard::<M>(instance, call, |inst| inst.unsupported(call, what)) }
 }

@@ -78,7 +78,7 @@ pub(crate) fn call_name(call: Call) -> &'static str {
         }
         GetInt64 => "fmi3GetInt64",
         SetInt64 => "fmi3SetInt64",
-        Unsupported(name) => name,
+        Unsupported(_) => call.name(),
     }
 }
 
