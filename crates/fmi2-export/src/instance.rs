@@ -280,7 +280,9 @@ pub(crate) struct VarMeta {
     min: f64,
     /// The declared maximum, `f64::MAX` when there is none.
     max: f64,
-    access: Access,
+    /// [`Access::bit`] of the variable's type, tested against [`Call::accepts`]
+    /// by one `and` on every get and set.
+    access: u8,
     /// The [`MachineState::bit`]s of the states in which [`settable`] holds.
     settable: u8,
     /// [`Variable::is_calculated`].
@@ -303,7 +305,7 @@ impl VarMeta {
         .into_iter()
         .filter(|&s| settable(v, s))
         .fold(0, |bits, s| bits | s.bit());
-        let access = access_of(&v.ty);
+        let access = access_of(&v.ty).bit();
         Self {
             min: v.min.unwrap_or(f64::NEG_INFINITY).max(-f64::MAX),
             max: v.max.unwrap_or(f64::INFINITY).min(f64::MAX),
@@ -730,14 +732,16 @@ impl<M: Model> Instance<M> {
 
     /// Common checks of the `fmi2Get<Type>` functions; refreshes the outputs
     /// when a calculated variable is read.
+    ///
+    /// `accepts` is `call.accepts(self.front)`, computed by the caller,
+    /// where `call` is a constant (this function may stay out of line).
     #[inline]
-    fn prepare_get(&mut self, call: Call, vrs: &[u32]) -> Result<(), Status> {
+    fn prepare_get(&mut self, call: Call, accepts: u8, vrs: &[u32]) -> Result<(), Status> {
         self.enter(call)?;
-        let accepts = call.accepts(self.front);
         let mut calculated = false;
         for &vr in vrs {
             match self.meta.get(vr as usize) {
-                Some(m) if m.access.bit() & accepts != 0 => calculated |= m.calculated,
+                Some(m) if m.access & accepts != 0 => calculated |= m.calculated,
                 _ => return Err(self.not_gettable(call, vr)),
             }
         }
@@ -780,15 +784,14 @@ impl<M: Model> Instance<M> {
     }
 
     /// Common checks of the `fmi2Set<Type>` functions: known, right type,
-    /// settable now.
+    /// settable now; `accepts` as for [`prepare_get`](Self::prepare_get).
     #[inline]
-    fn prepare_set(&mut self, call: Call, vrs: &[u32]) -> Result<(), Status> {
+    fn prepare_set(&mut self, call: Call, accepts: u8, vrs: &[u32]) -> Result<(), Status> {
         self.enter(call)?;
-        let accepts = call.accepts(self.front);
         let state = self.core.state.bit();
         for &vr in vrs {
             match self.meta.get(vr as usize) {
-                Some(m) if m.access.bit() & accepts != 0 && m.settable & state != 0 => {}
+                Some(m) if m.access & accepts != 0 && m.settable & state != 0 => {}
                 _ => return Err(self.not_settable(call, vr)),
             }
         }
@@ -875,7 +878,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetReal`.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(Call::GetReal, vrs) {
+        if let Err(s) = self.prepare_get(Call::GetReal, Call::GetReal.accepts(self.front), vrs) {
             return s;
         }
         self.core.values.get_reals(vrs, out);
@@ -892,9 +895,10 @@ impl<M: Model> Instance<M> {
         self.get_integers(Call::GetInt64, vrs, out)
     }
 
+    #[inline]
     fn get_integers(&mut self, call: Call, vrs: &[u32], out: &mut [i32]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(call, vrs) {
+        if let Err(s) = self.prepare_get(call, call.accepts(self.front), vrs) {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
@@ -908,7 +912,9 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(Call::GetBoolean, vrs) {
+        if let Err(s) =
+            self.prepare_get(Call::GetBoolean, Call::GetBoolean.accepts(self.front), vrs)
+        {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
@@ -922,7 +928,8 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetString`.
     pub fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(Call::GetString, vrs) {
+        if let Err(s) = self.prepare_get(Call::GetString, Call::GetString.accepts(self.front), vrs)
+        {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
@@ -937,7 +944,7 @@ impl<M: Model> Instance<M> {
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         assert_eq!(vrs.len(), values.len());
         let call = Call::SetReal;
-        if let Err(s) = self.prepare_set(call, vrs) {
+        if let Err(s) = self.prepare_set(call, call.accepts(self.front), vrs) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -964,9 +971,10 @@ impl<M: Model> Instance<M> {
         self.set_integers(Call::SetInt64, vrs, values)
     }
 
+    #[inline]
     fn set_integers(&mut self, call: Call, vrs: &[u32], values: &[i32]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        if let Err(s) = self.prepare_set(call, vrs) {
+        if let Err(s) = self.prepare_set(call, call.accepts(self.front), vrs) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -995,7 +1003,9 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        if let Err(s) = self.prepare_set(Call::SetBoolean, vrs) {
+        if let Err(s) =
+            self.prepare_set(Call::SetBoolean, Call::SetBoolean.accepts(self.front), vrs)
+        {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -1008,7 +1018,8 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetString` (the strings are copied).
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        if let Err(s) = self.prepare_set(Call::SetString, vrs) {
+        if let Err(s) = self.prepare_set(Call::SetString, Call::SetString.accepts(self.front), vrs)
+        {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
