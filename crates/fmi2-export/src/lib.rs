@@ -1,7 +1,9 @@
-//! A generic FMI 2.0 Co-Simulation slave layer: the only unsafe code of the project.
+//! A generic FMI 2.0 (and 3.0) Co-Simulation slave layer: the only unsafe
+//! code of the project.
 //!
 //! Generic over a small [`Model`] trait and knowing nothing about friction,
-//! it implements the whole C API of an FMI 2.0 Co-Simulation slave:
+//! it implements the whole C API of an FMI 2.0 Co-Simulation slave, and of
+//! an FMI 3.0 one in [`fmi3`] over the same instance:
 //!
 //! * [`table`]: the variable table of an FMU ([`ModelInfo`]), the single source
 //!   of truth from which [`xml`] writes `modelDescription.xml` and [`docs`] the
@@ -15,12 +17,16 @@
 //! * [`state`]: the versioned byte format of serialized FMU states;
 //! * [`ffi`] and [`export_fmi2!`](crate::export_fmi2): the 34 `extern "C"`
 //!   functions, pointer checks and panic containment;
-//! * [`types`]: the C types.
+//! * [`types`]: the C types;
+//! * [`fmi3`]: the FMI 3.0 Co-Simulation front over the same instance,
+//!   with [`export_fmi3!`](crate::export_fmi3) and its model description
+//!   (the differences between the two standards are listed there, once).
 //!
-//! An FMU is a type implementing [`Model`] plus one line in a `cdylib` crate:
+//! An FMU is a type implementing [`Model`] plus one line in a `cdylib` crate
+//! per standard:
 //!
 //! ```ignore
-//! fmi2_export::export_fmi2!(rtoc_fmus::plant::Plant);
+//! fmi2_export::export_fmi2!(rtoc_fmus::plant::Plant); // or export_fmi3!
 //! ```
 //!
 //! Instances share nothing: there is no global mutable state, so any number
@@ -29,6 +35,7 @@
 pub mod description;
 pub mod docs;
 pub mod ffi;
+pub mod fmi3;
 pub mod instance;
 pub mod model;
 pub mod state;
@@ -40,7 +47,7 @@ pub mod xml;
 #[cfg(test)]
 mod tests;
 
-pub use instance::{Call, FmuState, Instance, MachineState};
+pub use instance::{Call, FmuState, Front, Instance, MachineState};
 pub use model::{Category, Experiment, LOG_CATEGORIES, LogTarget, Logger, Model, ModelError};
 pub use table::{
     Causality, DefaultExperiment, Dependencies, EnumItem, EnumerationType, Initial, ModelInfo,
