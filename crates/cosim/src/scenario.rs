@@ -11,11 +11,13 @@
 
 use std::collections::BTreeMap;
 
+use fmi2_export::Enumeration;
 use rtoc::control::controller::Actuator;
 use rtoc::control::decision::Rule;
 use rtoc::control::law::Structure;
 use rtoc::friction::FrictionShape;
 use rtoc::plant::process::ProcessKind;
+use rtoc_fmus::types;
 use serde::{Deserialize, Serialize};
 
 use crate::value::Value;
@@ -105,63 +107,46 @@ impl Scenario {
     /// The controller's closed-loop `structure`.
     #[must_use]
     pub fn structure(self, structure: Structure) -> Self {
-        let item = match structure {
-            Structure::BangBang => "closed_loop_bang_bang",
-            Structure::Continuous => "closed_loop_continuous",
-            Structure::BoundaryLayer => "closed_loop_boundary_layer",
-        };
-        self.controller("structure", item)
+        self.controller("structure", types::Structure::from(structure).name())
     }
 
     /// The controller's `actuator`.
     #[must_use]
     pub fn actuator(self, actuator: Actuator) -> Self {
-        let item = match actuator {
-            Actuator::Proportional => "proportional",
-            Actuator::OnOff => "on_off",
-        };
-        self.controller("actuator", item)
+        self.controller("actuator", types::Actuator::from(actuator).name())
     }
 
     /// The controller's decision `rule` and its parameters.
     #[must_use]
     pub fn rule(self, rule: Rule) -> Self {
+        let s = self.controller("rule", types::Rule::from(&rule).name());
         match rule {
-            Rule::Bayes { p, q } => self
-                .controller("rule", "bayes")
-                .controller("loss_p", p)
-                .controller("loss_q", q),
-            Rule::Minimax { p, q } => self
-                .controller("rule", "minimax")
-                .controller("loss_p", p)
-                .controller("loss_q", q),
-            Rule::MinimaxNoOvershoot => self.controller("rule", "minimax_no_overshoot"),
-            Rule::MinimaxNoSliding => self.controller("rule", "minimax_no_sliding"),
-            Rule::Fixed(nu) => self
-                .controller("rule", "fixed")
-                .controller("nu_hat_fixed", nu),
+            Rule::Bayes { p, q } | Rule::Minimax { p, q } => {
+                s.controller("loss_p", p).controller("loss_q", q)
+            }
+            Rule::MinimaxNoOvershoot | Rule::MinimaxNoSliding => s,
+            Rule::Fixed(nu) => s.controller("nu_hat_fixed", nu),
         }
     }
 
     /// The friction shape, for both FMUs.
     #[must_use]
     pub fn friction(self, shape: FrictionShape) -> Self {
+        let s = self.both("friction_model", types::FrictionModel::from(&shape).name());
         match shape {
-            FrictionShape::Coulomb => self.both("friction_model", "coulomb"),
+            FrictionShape::Coulomb => s,
             FrictionShape::Stribeck {
                 coulomb_ratio,
                 stribeck_velocity,
                 stribeck_exponent,
-            } => self
-                .both("friction_model", "stribeck")
+            } => s
                 .both("coulomb_ratio", coulomb_ratio)
                 .both("stribeck_velocity", stribeck_velocity)
                 .both("stribeck_exponent", stribeck_exponent),
             FrictionShape::CoulombViscous {
                 coulomb_ratio,
                 viscous_k,
-            } => self
-                .both("friction_model", "coulomb_viscous")
+            } => s
                 .both("coulomb_ratio", coulomb_ratio)
                 .both("viscous_k", viscous_k),
         }
@@ -170,10 +155,11 @@ impl Scenario {
     /// The plant's friction `process` and its parameter.
     #[must_use]
     pub fn process(self, process: ProcessKind) -> Self {
+        let s = self.plant("process", types::Process::from(&process).name());
         match process {
-            ProcessKind::Constant => self.plant("process", "constant"),
-            ProcessKind::Ou { tau } => self.plant("process", "ou").plant("tau", tau),
-            ProcessKind::Position { ell } => self.plant("process", "position").plant("ell", ell),
+            ProcessKind::Constant => s,
+            ProcessKind::Ou { tau } => s.plant("tau", tau),
+            ProcessKind::Position { ell } => s.plant("ell", ell),
         }
     }
 

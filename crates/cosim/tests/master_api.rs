@@ -5,6 +5,8 @@
 mod common;
 
 use cosim::{Error, Fmus, Scenario, Value};
+use fmi2_export::Enumeration;
+use rtoc_fmus::types::Rule;
 
 #[test]
 fn missing_fmus_say_how_to_build_them() {
@@ -23,17 +25,9 @@ fn enumerations_are_read_from_the_model_description() {
     let cosim::description::Kind::Enumeration(items) = &rule.kind else {
         panic!("rule is {:?}", rule.kind);
     };
-    let names: Vec<&str> = items.iter().map(|(n, _)| n.as_str()).collect();
-    assert_eq!(
-        names,
-        [
-            "bayes",
-            "minimax_no_overshoot",
-            "minimax_no_sliding",
-            "minimax",
-            "fixed"
-        ]
-    );
+    let items: Vec<(&str, i32)> = items.iter().map(|(n, v)| (n.as_str(), *v)).collect();
+    let declared: Vec<(&str, i32)> = Rule::ALL.iter().map(|r| (r.name(), r.value())).collect();
+    assert_eq!(items, declared);
     assert_eq!(c.variable("force").unwrap().causality, "output");
     assert_eq!(
         common::fmus().plant.variable("force").unwrap().causality,
@@ -49,17 +43,9 @@ fn an_enumeration_by_name_and_by_value_is_the_same_setting() {
         .both("nu_max", 0.5)
         .plant("nu_min", 0.3)
         .plant("nu_max", 0.3);
-    let items = match &fmus.controller.variable("rule").unwrap().kind {
-        cosim::description::Kind::Enumeration(items) => items.clone(),
-        _ => unreachable!(),
-    };
-    let value = items
-        .iter()
-        .find(|(n, _)| n == "minimax_no_sliding")
-        .unwrap()
-        .1;
-    let by_name =
-        cosim::simulate(fmus, &base.clone().controller("rule", "minimax_no_sliding")).unwrap();
+    let item = Rule::MinimaxNoSliding;
+    let value = item.value();
+    let by_name = cosim::simulate(fmus, &base.clone().controller("rule", item.name())).unwrap();
     let by_value = cosim::simulate(fmus, &base.controller("rule", value)).unwrap();
     assert_eq!(by_name.samples, by_value.samples);
     let nu_hat = {

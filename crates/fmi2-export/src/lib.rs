@@ -6,7 +6,9 @@
 //! * [`table`]: the variable table of an FMU ([`ModelInfo`]), the single source
 //!   of truth from which [`xml`] writes `modelDescription.xml` and [`docs`] the
 //!   parameter reference;
-//! * [`values`]: the values of all variables, read and written by the model by name;
+//! * [`values`]: the values of all variables, read and written by the model
+//!   through typed handles checked against the table at compile time;
+//! * [`enumeration`]: FMI Enumeration types as Rust enums ([`enumeration!`](macro@crate::enumeration));
 //! * [`model`]: the [`Model`] trait, model errors and the [`Logger`];
 //! * [`instance`]: one instance with the state machine of FMI 2.0 section
 //!   4.2.4, value-reference dispatch and the checks of every argument, as
@@ -26,6 +28,7 @@
 //! of instances can live in one process and run on different threads.
 
 pub mod docs;
+pub mod enumeration;
 pub mod ffi;
 pub mod instance;
 pub mod model;
@@ -38,6 +41,7 @@ pub mod xml;
 #[cfg(test)]
 mod tests;
 
+pub use enumeration::Enumeration;
 pub use instance::{Call, FmuState, Instance, MachineState};
 pub use model::{Category, Experiment, LOG_CATEGORIES, LogTarget, Logger, Model, ModelError};
 pub use table::{
@@ -45,5 +49,5 @@ pub use table::{
     Unit, VarType, Variability, Variable,
 };
 pub use types::Status;
-pub use values::{BooleanVar, IntegerVar, RealVar, Value, Values};
+pub use values::{BooleanVar, EnumVar, IntegerVar, RealVar, StringVar, UnknownItem, Value, Values};
 pub use xml::model_description;

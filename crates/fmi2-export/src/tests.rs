@@ -12,25 +12,25 @@ use super::*;
 
 // ---------------------------------------------------------------- the test model
 
-const MODE: EnumerationType = EnumerationType {
-    name: "mode",
-    description: "How y is formed",
-    items: &[
-        EnumItem {
-            name: "add",
-            description: "y = gain x + offset",
-        },
-        EnumItem {
-            name: "multiply",
-            description: "y = gain x offset",
-        },
-    ],
-};
+crate::enumeration! {
+    /// The test model's `mode`.
+    enum Mode = "mode", "How y is formed" {
+        Add = "add", "y = gain x + offset",
+        Multiply = "multiply", "y = gain x offset",
+    }
+}
 
-static VARIABLES: &[Variable] = &[
+const MODE: EnumerationType = Mode::TYPE;
+
+const VARIABLES: &[Variable] = &[
     Variable::parameter_real("gain", 2.0, "", "Gain, > 0.").min(0.0),
     Variable::parameter_real("offset", 0.5, "m", "Offset, tunable.").tunable(),
-    Variable::parameter_enumeration("mode", "mode", "add", "How y is formed."),
+    Variable::parameter_enumeration(
+        "mode",
+        Mode::TYPE.name,
+        Mode::Add.item_name(),
+        "How y is formed.",
+    ),
     Variable::parameter_string("label", "hello", "A label echoed to `echo`."),
     Variable::parameter_boolean("explode", false, "Panic in the next step."),
     Variable::input_real("x", 1.0, "m", "The input."),
@@ -58,6 +58,22 @@ static INFO: ModelInfo = ModelInfo::new(
     },
 );
 
+/// The test model's variables, as the model reads and writes them.
+mod var {
+    use super::{Mode, VARIABLES as T};
+    use crate::{BooleanVar, EnumVar, IntegerVar, RealVar};
+
+    pub const GAIN: RealVar = RealVar::named(T, "gain");
+    pub const OFFSET: RealVar = RealVar::named(T, "offset");
+    pub const MODE: EnumVar<Mode> = EnumVar::named(T, "mode");
+    pub const EXPLODE: BooleanVar = BooleanVar::named(T, "explode");
+    pub const X: RealVar = RealVar::named(T, "x");
+    pub const Y: RealVar = RealVar::named(T, "y");
+    pub const AREA: RealVar = RealVar::named(T, "area");
+    pub const STEPS: IntegerVar = IntegerVar::named(T, "steps");
+    pub const POSITIVE: BooleanVar = BooleanVar::named(T, "positive");
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct TestModel {
     gain: f64,
@@ -71,7 +87,7 @@ impl Model for TestModel {
     }
 
     fn initialize(v: &Values, _e: &Experiment, log: &Logger) -> Result<Self, ModelError> {
-        let gain = v.real("gain");
+        let gain = v.real(var::GAIN);
         if !(gain.is_finite() && gain > 0.0) {
             return Err(ModelError::new(format!(
                 "invalid value {gain} for `gain`: allowed 0 < gain < inf"
@@ -91,24 +107,24 @@ impl Model for TestModel {
         _t: f64,
         _log: &Logger,
     ) -> Result<(), ModelError> {
-        let (x, offset) = (v.real("x"), v.real("offset"));
-        let y = match v.enumeration("mode") {
-            "add" => self.gain * x + offset,
-            _ => self.gain * x * offset,
+        let (x, offset) = (v.real(var::X), v.real(var::OFFSET));
+        let y = match v.enumeration(var::MODE)? {
+            Mode::Add => self.gain * x + offset,
+            Mode::Multiply => self.gain * x * offset,
         };
-        v.set_real("y", y);
-        v.set_real("area", self.area);
-        v.set_integer("steps", self.steps);
-        v.set_boolean("positive", y > 0.0);
+        v.set_real(var::Y, y);
+        v.set_real(var::AREA, self.area);
+        v.set_integer(var::STEPS, self.steps);
+        v.set_boolean(var::POSITIVE, y > 0.0);
         Ok(())
     }
 
     fn do_step(&mut self, v: &mut Values, _t: f64, h: f64, log: &Logger) -> Result<(), ModelError> {
-        if v.boolean("explode") {
+        if v.boolean(var::EXPLODE) {
             panic!("boom");
         }
         // Something that is not associative, so replays must really be identical.
-        self.area += (v.real("y") * h).sin() + 1e-3 * (self.area * 7.1).cos();
+        self.area += (v.real(var::Y) * h).sin() + 1e-3 * (self.area * 7.1).cos();
         self.steps += 1;
         log.event(&format!("step {}", self.steps));
         Ok(())

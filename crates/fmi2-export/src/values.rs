@@ -1,13 +1,16 @@
 //! The current values of all variables of an instance.
 //!
-//! Models read their parameters and inputs and write their outputs here, by
-//! variable name (the names of the table). A name that is not in the table, or
-//! an access with the wrong type, is a programming error of the model glue and
-//! panics; the layer turns the panic into `fmi2Fatal` and the model's unit
-//! tests find it first.
+//! Models read their parameters and inputs and write their outputs here
+//! through typed handles ([`RealVar`], [`EnumVar`], ...) that are constants
+//! checked against the table when the model is built: no access by name at
+//! run time, so none can name a missing variable. Enumerations read as the
+//! model's Rust enum ([`Enumeration`]).
+
+use std::marker::PhantomData;
 
 use serde::{Deserialize, Serialize};
 
+use super::enumeration::Enumeration;
 use super::table::{ModelInfo, VarType, Variable};
 
 /// One variable's value.
@@ -301,84 +304,20 @@ impl Values {
         }
     }
 
-    fn index(&self, name: &str) -> usize {
-        match self.info.vr(name) {
-            Some(vr) => vr as usize,
-            None => panic!("no variable `{name}` in {}", self.info.model_identifier),
-        }
+    /// The slot of handle `vr`, which the handle's constructor checked to
+    /// be of `kind` in the table these values are built from.
+    #[inline(always)]
+    fn slot(&self, vr: u32, kind: Kind) -> Slot {
+        let s = self.slots[vr as usize];
+        debug_assert_eq!(s.kind, kind);
+        s
     }
 
-    /// The slot of `name`, which must be of `kind`; else the panic of the
-    /// by-name accessors, naming `what` it should be.
-    fn slot_of(&self, name: &str, kind: Kind, what: &str) -> usize {
-        let i = self.index(name);
-        if self.slots[i].kind != kind {
-            panic!("`{name}` is not {what}: {:?}", self.value(i));
-        }
-        i
-    }
-
-    /// The Real `name`.
-    pub fn real(&self, name: &str) -> f64 {
-        self.slots[self.slot_of(name, Kind::Real, "a Real")].as_f64()
-    }
-
-    /// The Integer `name`.
-    pub fn integer(&self, name: &str) -> i32 {
-        self.slots[self.slot_of(name, Kind::Integer, "an Integer")].as_i32()
-    }
-
-    /// The Boolean `name`.
-    pub fn boolean(&self, name: &str) -> bool {
-        self.slots[self.slot_of(name, Kind::Boolean, "a Boolean")].bits != 0
-    }
-
-    /// The String `name`.
-    pub fn string(&self, name: &str) -> &str {
-        let i = self.slot_of(name, Kind::String, "a String");
-        &self.strings[self.slots[i].bits as usize]
-    }
-
-    /// The item name of the Enumeration `name` (for a `match` in the glue).
-    pub fn enumeration(&self, name: &str) -> &'static str {
-        let i = self.index(name);
-        let (Kind::Enumeration, VarType::Enumeration { type_name, .. }) =
-            (self.slots[i].kind, &self.info.variables[i].ty)
-        else {
-            panic!("`{name}` is not an Enumeration");
-        };
-        let value = self.slots[i].as_i32();
-        let item = self.info.enumeration(type_name).and_then(|e| e.item(value));
-        item.map(|it| it.name)
-            .unwrap_or_else(|| panic!("`{name}` holds no item of `{type_name}`: {value}"))
-    }
-
-    /// The Real at value reference `vr` (hot paths: resolve the reference
-    /// once with [`ModelInfo::vr`]).
-    #[inline]
-    pub fn real_at(&self, vr: u32) -> f64 {
-        match self.slots.get(vr as usize) {
-            Some(s) if s.kind == Kind::Real => s.as_f64(),
-            _ => self.wrong_type(vr, "a Real"),
-        }
-    }
-
-    /// Sets the Real at value reference `vr`.
-    #[inline]
-    pub fn set_real_at(&mut self, vr: u32, x: f64) {
-        match self.slots.get_mut(vr as usize) {
-            Some(s) if s.kind == Kind::Real => s.bits = x.to_bits(),
-            _ => self.wrong_type(vr, "a Real"),
-        }
-    }
-
-    /// Sets the Boolean at value reference `vr`.
-    #[inline]
-    pub fn set_boolean_at(&mut self, vr: u32, x: bool) {
-        match self.slots.get_mut(vr as usize) {
-            Some(s) if s.kind == Kind::Boolean => s.bits = u64::from(x),
-            _ => self.wrong_type(vr, "a Boolean"),
-        }
+    #[inline(always)]
+    fn slot_mut(&mut self, vr: u32, kind: Kind) -> &mut Slot {
+        let s = &mut self.slots[vr as usize];
+        debug_assert_eq!(s.kind, kind);
+        s
     }
 
     /// The number of variables (value references `0..len`).
@@ -392,131 +331,355 @@ impl Values {
         self.slots.is_empty()
     }
 
-    /// The Real `var` (see [`RealVar`]).
+    /// The Real `var`.
     #[inline(always)]
-    pub fn real_of(&self, var: RealVar) -> f64 {
-        let s = self.slots[var.0 as usize];
-        debug_assert_eq!(s.kind, Kind::Real);
-        s.as_f64()
+    pub fn real(&self, var: RealVar) -> f64 {
+        self.slot(var.0, Kind::Real).as_f64()
     }
 
-    /// Sets the Real `var`.
+    /// Sets the Real `var` (no causality or range check: for the model's own
+    /// outputs, and for tests that set parameters directly).
     #[inline(always)]
-    pub fn set_real_of(&mut self, var: RealVar, x: f64) {
-        let s = &mut self.slots[var.0 as usize];
-        debug_assert_eq!(s.kind, Kind::Real);
-        s.bits = x.to_bits();
+    pub fn set_real(&mut self, var: RealVar, x: f64) {
+        self.slot_mut(var.0, Kind::Real).bits = x.to_bits();
+    }
+
+    /// The Integer `var`.
+    #[inline(always)]
+    pub fn integer(&self, var: IntegerVar) -> i32 {
+        self.slot(var.0, Kind::Integer).as_i32()
     }
 
     /// Sets the Integer `var`.
     #[inline(always)]
-    pub fn set_integer_of(&mut self, var: IntegerVar, x: i32) {
-        let s = &mut self.slots[var.0 as usize];
-        debug_assert_eq!(s.kind, Kind::Integer);
-        s.bits = u64::from(x as u32);
+    pub fn set_integer(&mut self, var: IntegerVar, x: i32) {
+        *self.slot_mut(var.0, Kind::Integer) = Slot::int(Kind::Integer, x);
+    }
+
+    /// The Boolean `var`.
+    #[inline(always)]
+    pub fn boolean(&self, var: BooleanVar) -> bool {
+        self.slot(var.0, Kind::Boolean).bits != 0
     }
 
     /// Sets the Boolean `var`.
     #[inline(always)]
-    pub fn set_boolean_of(&mut self, var: BooleanVar, x: bool) {
-        let s = &mut self.slots[var.0 as usize];
-        debug_assert_eq!(s.kind, Kind::Boolean);
-        s.bits = u64::from(x);
+    pub fn set_boolean(&mut self, var: BooleanVar, x: bool) {
+        self.slot_mut(var.0, Kind::Boolean).bits = u64::from(x);
     }
 
-    /// The panic of the `*_at` accessors (a bug of the model glue), out of
-    /// line so that their fast paths keep nothing for its message.
-    #[cold]
-    #[inline(never)]
-    fn wrong_type(&self, vr: u32, what: &str) -> ! {
-        match self.get(vr) {
-            Some(other) => panic!("value reference {vr} is not {what}: {other:?}"),
-            None => panic!("no value reference {vr} in {}", self.info.model_identifier),
-        }
+    /// The String `var`.
+    pub fn string(&self, var: StringVar) -> &str {
+        &self.strings[self.slot(var.0, Kind::String).bits as usize]
     }
 
-    /// Sets the Real `name` (no causality check: for the model's own outputs).
-    pub fn set_real(&mut self, name: &str, x: f64) {
-        let i = self.slot_of(name, Kind::Real, "a Real");
-        self.slots[i] = Slot::real(x);
+    /// Sets the String `var`.
+    pub fn set_string(&mut self, var: StringVar, x: &str) {
+        let i = self.slot(var.0, Kind::String).bits as usize;
+        x.clone_into(&mut self.strings[i]);
     }
 
-    /// Sets the Integer `name`.
-    pub fn set_integer(&mut self, name: &str, x: i32) {
-        let i = self.slot_of(name, Kind::Integer, "an Integer");
-        self.slots[i] = Slot::int(Kind::Integer, x);
+    /// The item of the Enumeration `var`; an [`UnknownItem`] naming the
+    /// variable and the allowed items if its value is none (the layer
+    /// refuses such values on set, so this is for values from elsewhere,
+    /// never a fallback to some item).
+    pub fn enumeration<E: Enumeration>(&self, var: EnumVar<E>) -> Result<E, UnknownItem> {
+        let value = self.slot(var.vr, Kind::Enumeration).as_i32();
+        E::from_value(value).ok_or_else(|| UnknownItem {
+            variable: self.info.variables[var.vr as usize].name,
+            value,
+            allowed: E::TYPE.allowed(),
+        })
     }
 
-    /// Sets the Boolean `name`.
-    pub fn set_boolean(&mut self, name: &str, x: bool) {
-        let i = self.slot_of(name, Kind::Boolean, "a Boolean");
-        self.slots[i].bits = u64::from(x);
-    }
-
-    /// Sets the String `name`.
-    pub fn set_string(&mut self, name: &str, x: &str) {
-        let i = self.slot_of(name, Kind::String, "a String");
-        x.clone_into(&mut self.strings[self.slots[i].bits as usize]);
+    /// Sets the Enumeration `var` to `item`.
+    pub fn set_enumeration<E: Enumeration>(&mut self, var: EnumVar<E>, item: E) {
+        *self.slot_mut(var.vr, Kind::Enumeration) = Slot::int(Kind::Enumeration, item.value());
     }
 }
 
-/// A variable of the table checked once to be a Real, for the models' hot
-/// paths: [`Values::real_of`] and [`Values::set_real_of`] are an indexed
-/// load or store (bounds-checked) without the type test of
-/// [`Values::real_at`]. Made only by [`RealVar::of`], from the table the
-/// values are built from.
+/// An Enumeration variable holding a value that is not an item of its type.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct UnknownItem {
+    /// The variable's name.
+    pub variable: &'static str,
+    /// The value it holds.
+    pub value: i32,
+    /// The items of its type, `"1 = a, 2 = b"`.
+    pub allowed: String,
+}
+
+impl std::fmt::Display for UnknownItem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "invalid value {} for `{}`: allowed {}",
+            self.value, self.variable, self.allowed
+        )
+    }
+}
+
+impl std::error::Error for UnknownItem {}
+
+// ------------------------------------------------------------------ handles
+//
+// A model reads and writes its variables through typed handles, one
+// constant per variable, built from the table by name at compile time:
+//
+//     pub const MASS: RealVar = RealVar::named(VARIABLES, "mass");
+//
+// A name that is not in the table, or a variable of another type, fails
+// the build (a panic in const evaluation), so the accessors of [`Values`]
+// are an indexed load or store that cannot name a missing variable.
+
+/// A Real variable of a table (see the handles above).
+///
+/// A misspelt name does not build:
+///
+/// ```compile_fail
+/// use fmi2_export::{RealVar, Variable};
+/// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
+/// const MASS: RealVar = RealVar::named(VARS, "mas");
+/// let _ = MASS;
+/// ```
+///
+/// nor does a handle of another type:
+///
+/// ```compile_fail
+/// use fmi2_export::{IntegerVar, Variable};
+/// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
+/// const MASS: IntegerVar = IntegerVar::named(VARS, "mass");
+/// let _ = MASS;
+/// ```
+///
+/// while the right one does:
+///
+/// ```
+/// use fmi2_export::{RealVar, Variable};
+/// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
+/// const MASS: RealVar = RealVar::named(VARS, "mass");
+/// assert_eq!(MASS.vr(), 0);
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RealVar(u32);
 
-/// A variable checked once to be an Integer (see [`RealVar`]).
+/// An Integer variable of a table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct IntegerVar(u32);
 
-/// A variable checked once to be a Boolean (see [`RealVar`]).
+/// A Boolean variable of a table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BooleanVar(u32);
 
-/// The value reference of `name` in `info` if it has the type `is`.
-fn typed(info: &ModelInfo, name: &str, is: fn(&VarType) -> bool) -> Option<u32> {
-    let vr = info.vr(name)?;
-    is(&info.variables[vr as usize].ty).then_some(vr)
+/// A String variable of a table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct StringVar(u32);
+
+/// An Enumeration variable of a table whose type is `E`'s.
+#[derive(Debug, PartialEq, Eq)]
+pub struct EnumVar<E> {
+    vr: u32,
+    item: PhantomData<E>,
 }
 
-impl RealVar {
-    /// The Real `name` of `info`; `None` if there is none of that type.
-    pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
-        typed(info, name, |t| matches!(t, VarType::Real { .. })).map(Self)
-    }
-
-    /// The Real at value reference `vr` of a table known at compile time,
-    /// for a constant: the model's tests check it against the table with
-    /// [`of`](Self::of) (a wrong one reads another variable's bits, or is
-    /// out of bounds and panics; it is never unsafe).
-    pub const fn known(vr: u32) -> Self {
-        Self(vr)
+impl<E> Clone for EnumVar<E> {
+    fn clone(&self) -> Self {
+        *self
     }
 }
 
-impl IntegerVar {
-    /// The Integer `name` of `info`; `None` if there is none of that type.
-    pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
-        typed(info, name, |t| matches!(t, VarType::Integer { .. })).map(Self)
+impl<E> Copy for EnumVar<E> {}
+
+/// `a == b` in const evaluation.
+const fn same(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    if a.len() != b.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < a.len() {
+        if a[i] != b[i] {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+
+/// The position of `name` in `vars`; a panic (in a constant: a build
+/// error) if there is none.
+const fn position(vars: &[Variable], name: &str) -> usize {
+    let mut i = 0;
+    while i < vars.len() {
+        if same(vars[i].name, name) {
+            return i;
+        }
+        i += 1;
+    }
+    panic!("no variable of that name in the table")
+}
+
+/// The value reference at position `i` if the variable there has the
+/// handle's type (`is`); else a panic (in a constant: a build error).
+const fn typed(i: usize, is: bool) -> u32 {
+    if !is {
+        panic!("the variable of that name has another type");
+    }
+    i as u32
+}
+
+macro_rules! handle {
+    ($Var:ident, $pattern:pat, $what:literal) => {
+        impl $Var {
+            #[doc = concat!("The ", $what, " `name` of the table `vars` (a build error in a constant if there is none).")]
+            pub const fn named(vars: &[Variable], name: &str) -> Self {
+                let i = position(vars, name);
+                Self(typed(i, matches!(vars[i].ty, $pattern)))
+            }
+
+            #[doc = concat!("The ", $what, " `name` of `info`, found at run time; `None` if there is none of that type.")]
+            pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
+                let vr = info.vr(name)?;
+                matches!(info.variables[vr as usize].ty, $pattern).then_some(Self(vr))
+            }
+
+            /// Its value reference.
+            pub const fn vr(self) -> u32 {
+                self.0
+            }
+        }
+    };
+}
+
+handle!(RealVar, VarType::Real { .. }, "Real");
+handle!(IntegerVar, VarType::Integer { .. }, "Integer");
+handle!(BooleanVar, VarType::Boolean { .. }, "Boolean");
+handle!(StringVar, VarType::String { .. }, "String");
+
+impl<E: Enumeration> EnumVar<E> {
+    /// The Enumeration `name` of the table `vars`, of `E`'s type (a build
+    /// error in a constant if there is none).
+    pub const fn named(vars: &[Variable], name: &str) -> Self {
+        let i = position(vars, name);
+        let is = match vars[i].ty {
+            VarType::Enumeration { type_name, .. } => same(type_name, E::TYPE.name),
+            _ => false,
+        };
+        Self {
+            vr: typed(i, is),
+            item: PhantomData,
+        }
     }
 
-    /// As [`RealVar::known`].
-    pub const fn known(vr: u32) -> Self {
-        Self(vr)
+    /// The Enumeration `name` of `info` of `E`'s type, found at run time.
+    pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
+        let vr = info.vr(name)?;
+        matches!(info.variables[vr as usize].ty,
+            VarType::Enumeration { type_name, .. } if type_name == E::TYPE.name)
+        .then_some(Self {
+            vr,
+            item: PhantomData,
+        })
+    }
+
+    /// Its value reference.
+    pub const fn vr(self) -> u32 {
+        self.vr
     }
 }
 
-impl BooleanVar {
-    /// The Boolean `name` of `info`; `None` if there is none of that type.
-    pub fn of(info: &ModelInfo, name: &str) -> Option<Self> {
-        typed(info, name, |t| matches!(t, VarType::Boolean { .. })).map(Self)
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::table::{DefaultExperiment, ModelInfo};
+
+    crate::enumeration! {
+        /// A test type.
+        enum Colour = "colour", "A colour" {
+            Red = "red", "Red",
+            Green = "green", "Green",
+        }
     }
 
-    /// As [`RealVar::known`].
-    pub const fn known(vr: u32) -> Self {
-        Self(vr)
+    const VARS: &[Variable] = &[
+        Variable::parameter_real("gain", 2.0, "", "A gain."),
+        Variable::parameter_enumeration(
+            "colour",
+            Colour::TYPE.name,
+            Colour::Green.item_name(),
+            "A colour.",
+        ),
+        Variable::parameter_string("label", "hi", "A label."),
+        Variable::output_integer("count", "A count."),
+    ];
+
+    static INFO: ModelInfo = ModelInfo::new(
+        "T",
+        "A table",
+        VARS,
+        &[Colour::TYPE],
+        &[],
+        DefaultExperiment {
+            start_time: 0.0,
+            stop_time: 1.0,
+            step_size: 0.1,
+        },
+    );
+
+    const GAIN: RealVar = RealVar::named(VARS, "gain");
+    const COLOUR: EnumVar<Colour> = EnumVar::named(VARS, "colour");
+    const LABEL: StringVar = StringVar::named(VARS, "label");
+    const COUNT: IntegerVar = IntegerVar::named(VARS, "count");
+
+    #[test]
+    fn handles_are_the_positions_in_the_table() {
+        assert_eq!(
+            (GAIN.vr(), COLOUR.vr(), LABEL.vr(), COUNT.vr()),
+            (0, 1, 2, 3)
+        );
+        assert_eq!(RealVar::of(&INFO, "gain"), Some(GAIN));
+        assert_eq!(RealVar::of(&INFO, "count"), None, "an Integer");
+        assert_eq!(EnumVar::<Colour>::of(&INFO, "colour"), Some(COLOUR));
+        assert_eq!(IntegerVar::of(&INFO, "nothing"), None);
+    }
+
+    #[test]
+    fn values_read_and_write_through_handles() {
+        let mut v = Values::start(&INFO);
+        assert_eq!(v.real(GAIN), 2.0);
+        assert_eq!(v.enumeration(COLOUR), Ok(Colour::Green));
+        assert_eq!(v.string(LABEL), "hi");
+        v.set_real(GAIN, -3.5);
+        v.set_enumeration(COLOUR, Colour::Red);
+        v.set_string(LABEL, "ho");
+        v.set_integer(COUNT, 7);
+        assert_eq!(v.get(0), Some(Value::Real(-3.5)));
+        assert_eq!(v.get(1), Some(Value::Enumeration(1)));
+        assert_eq!(v.get(2), Some(Value::String("ho".into())));
+        assert_eq!(v.integer(COUNT), 7);
+    }
+
+    #[test]
+    fn a_value_that_is_no_item_is_an_error_naming_the_variable_and_the_items() {
+        let mut v = Values::start(&INFO);
+        v.put_integer(COLOUR.vr(), 3);
+        let e = v.enumeration(COLOUR).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "invalid value 3 for `colour`: allowed 1 = red, 2 = green"
+        );
+    }
+
+    #[test]
+    fn the_generated_type_lists_the_items_in_value_order() {
+        assert_eq!(Colour::TYPE.name, "colour");
+        let names: Vec<_> = Colour::TYPE.items.iter().map(|i| i.name).collect();
+        assert_eq!(names, ["red", "green"]);
+        assert_eq!(Colour::Green.value(), 2);
+        assert_eq!(Colour::Green.name(), "green");
+        assert_eq!(Colour::from_name("green"), Some(Colour::Green));
+        assert_eq!(Colour::from_value(0), None);
+        assert_eq!(Colour::from_value(i32::MIN), None);
+        assert_eq!(Colour::from_value(3), None);
     }
 }

@@ -4,13 +4,14 @@
 //! source of truth of its interface, docs/design.md section 6) and its model (`model.rs`,
 //! the glue from variables to the mathematics). What both FMUs share is
 //! declared once here, so that a parameter means the same thing, with the
-//! same name, unit and start value, in both: the units, the enumerations of
-//! the friction shape, density and process, and the friction and density
-//! parameters.
+//! same name, unit and start value, in both: the units, the friction and
+//! density parameters, and (in [`types`]) the enumeration types, as Rust
+//! enums.
 
 pub mod controller;
 pub mod params;
 pub mod plant;
+pub mod types;
 
 use fmi2_export::{ModelInfo, Unit};
 
@@ -72,82 +73,10 @@ pub const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = fmi2_export::Defa
     step_size: 1e-3,
 };
 
-/// The enumeration types both FMUs use (`TypeDefinitions`).
-pub mod types {
-    use fmi2_export::{EnumItem, EnumerationType};
-
-    /// `friction_model`: the friction shape f (docs/design.md section 1).
-    pub const FRICTION_MODEL: EnumerationType = EnumerationType {
-        name: "friction_model",
-        description: "Friction shape f(velocity), |f| <= 1, scaled by the friction level V",
-        items: &[
-            EnumItem {
-                name: "coulomb",
-                description: "Coulomb: f = sign(velocity) [4]",
-            },
-            EnumItem {
-                name: "stribeck",
-                description: "Stribeck: f = sign(z)(c + (1 - c) exp(-(|z|/z_s)^delta)), peak 1 at rest, c at high speed",
-            },
-            EnumItem {
-                name: "coulomb_viscous",
-                description: "Coulomb + bounded viscous: f = sign(z) min(1, c + k|z|)",
-            },
-        ],
-    };
-
-    /// `density`: the density h of the friction level on its support (docs/design.md section 3).
-    pub const DENSITY: EnumerationType = EnumerationType {
-        name: "density",
-        description: "Density h of the friction level on [nu_min, nu_max]",
-        items: &[
-            EnumItem {
-                name: "uniform",
-                description: "Uniform on [nu_min, nu_max]",
-            },
-            EnumItem {
-                name: "truncated_normal",
-                description: "Normal (density_mean, density_std) truncated to [nu_min, nu_max]",
-            },
-            EnumItem {
-                name: "beta",
-                description: "Beta (beta_a, beta_b) stretched onto [nu_min, nu_max]",
-            },
-            EnumItem {
-                name: "triangular",
-                description: "Triangular on [nu_min, nu_max] with mode triangular_mode",
-            },
-            EnumItem {
-                name: "empirical",
-                description: "Kernel density estimate from density_samples",
-            },
-        ],
-    };
-
-    /// `process`: the friction-level process V (docs/design.md section 1).
-    pub const PROCESS: EnumerationType = EnumerationType {
-        name: "process",
-        description: "Friction-level process V(t), values in [nu_min, nu_max]",
-        items: &[
-            EnumItem {
-                name: "constant",
-                description: "V = nu, one draw from the density at initialisation",
-            },
-            EnumItem {
-                name: "ou",
-                description: "Stationary, continuous, marginal density exactly h: V = H^-1(Phi(Y)), Y Ornstein-Uhlenbeck with correlation time tau",
-            },
-            EnumItem {
-                name: "position",
-                description: "Varies along the guideway: V = H^-1(Phi(G(position))), G Gaussian with correlation length ell",
-            },
-        ],
-    };
-}
-
 /// The variables both FMUs declare, identical in name, type, unit, start and meaning.
 pub mod shared {
-    use fmi2_export::Variable;
+    use crate::types::{Density, FrictionModel, Process};
+    use fmi2_export::{Enumeration, Variable};
 
     /// `mass`.
     pub const MASS: Variable = Variable::parameter_real(
@@ -170,8 +99,8 @@ pub mod shared {
     /// `friction_model`.
     pub const FRICTION_MODEL: Variable = Variable::parameter_enumeration(
         "friction_model",
-        "friction_model",
-        "coulomb",
+        FrictionModel::TYPE.name,
+        FrictionModel::Coulomb.item_name(),
         "Friction shape f(velocity): coulomb (sign), stribeck (peak 1 at rest falling to coulomb_ratio) or coulomb_viscous (coulomb_ratio + viscous_k|velocity|, at most 1).",
     );
 
@@ -244,8 +173,8 @@ pub mod shared {
     /// `density`.
     pub const DENSITY: Variable = Variable::parameter_enumeration(
         "density",
-        "density",
-        "uniform",
+        Density::TYPE.name,
+        Density::Uniform.item_name(),
         "Density h of the friction level on [nu_min, nu_max]: uniform, truncated_normal (density_mean, density_std), beta (beta_a, beta_b), triangular (triangular_mode) or empirical (density_samples).",
     );
 
@@ -302,8 +231,8 @@ pub mod shared {
     /// `process`.
     pub const PROCESS: Variable = Variable::parameter_enumeration(
         "process",
-        "process",
-        "constant",
+        Process::TYPE.name,
+        Process::Constant.item_name(),
         "Friction-level process V(t): constant (one draw from the density at initialisation), ou (stationary with marginal density h, correlation time tau) or position (varies along the guideway, correlation length ell).",
     );
 
@@ -672,14 +601,14 @@ mod tests {
     fn both_models_run_with_their_defaults() {
         let c = run::<controller::Controller>(10);
         assert_eq!(
-            c.values().real("u"),
+            c.values().real(controller::variables::var::U),
             1.0,
             "from rest at 0 towards 1: accelerate"
         );
-        assert_eq!(c.values().real("force"), 1.0);
+        assert_eq!(c.values().real(controller::variables::var::FORCE), 1.0);
         let p = run::<plant::Plant>(10);
-        assert_eq!(p.values().real("position"), 0.0);
-        assert!(p.values().boolean("stuck"));
+        assert_eq!(p.values().real(plant::variables::var::POSITION), 0.0);
+        assert!(p.values().boolean(plant::variables::var::STUCK));
     }
 
     #[test]

@@ -17,7 +17,10 @@
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 use std::hint::black_box;
 
-use fmi2_export::ModelInfo;
+use fmi2_export::{Enumeration, ModelInfo, RealVar};
+use rtoc_fmus::controller::variables::var as cv;
+use rtoc_fmus::plant::variables::var as pv;
+use rtoc_fmus::types::{FrictionModel, Process, Rule, Structure};
 
 type Comp = *mut c_void;
 #[repr(C)]
@@ -37,23 +40,14 @@ struct Fmu {
     do_step: unsafe extern "C" fn(Comp, f64, f64, c_int) -> c_int,
 }
 
-fn enum_value(info: &ModelInfo, var: &str, item: &str) -> c_int {
-    let v = &info.variables[info.vr(var).expect("variable") as usize];
-    let ty = match &v.ty {
-        fmi2_export::VarType::Enumeration { type_name, .. } => *type_name,
-        _ => panic!("{var} is not an enumeration"),
-    };
-    let e = info.enumeration(ty).expect("type");
-    1 + e.items.iter().position(|i| i.name == item).expect("item") as c_int
-}
-
 impl Fmu {
-    /// Loads `lib` for `info`, sets `reals` and `enums`, initialises.
+    /// Loads `lib` for `info`, sets `reals` and `enums` (value reference,
+    /// value), initialises.
     unsafe fn load(
         lib: &str,
         info: &'static ModelInfo,
-        reals: &[(&str, f64)],
-        enums: &[(&str, &str)],
+        reals: &[(RealVar, f64)],
+        enums: &[(u32, i32)],
     ) -> Self {
         unsafe {
             let lib = libloading::Library::new(lib).expect("load the FMU library");
@@ -99,20 +93,14 @@ impl Fmu {
             assert!(!c.is_null(), "fmi2Instantiate failed");
             assert_eq!(setup(c, 0, 0.0, 0.0, 0, 0.0), 0);
             assert_eq!(enter(c), 0);
-            for (name, x) in reals {
-                let vr = info.vr(name).expect("variable");
+            for (var, x) in reals {
                 let set_real: libloading::Symbol<
                     unsafe extern "C" fn(Comp, *const c_uint, usize, *const f64) -> c_int,
                 > = lib.get(b"fmi2SetReal").expect("symbol");
-                assert_eq!(set_real(c, &vr, 1, x), 0, "set {name}");
+                assert_eq!(set_real(c, &var.vr(), 1, x), 0, "set {var:?}");
             }
-            for (name, item) in enums {
-                let vr = info.vr(name).expect("variable");
-                assert_eq!(
-                    set_int(c, &vr, 1, &enum_value(info, name, item)),
-                    0,
-                    "set {name}"
-                );
+            for (vr, item) in enums {
+                assert_eq!(set_int(c, vr, 1, item), 0, "set {vr}");
             }
             assert_eq!(exit(c), 0, "fmi2ExitInitializationMode");
             let set_real = *lib.get(b"fmi2SetReal").expect("symbol");
@@ -146,25 +134,23 @@ fn main() {
         "controller_coulomb_bang_bang" | "controller_stribeck_boundary_layer" => {
             let lib = format!("{dir}/libfmu_controller.so");
             let stribeck = case.contains("stribeck");
-            let mut enums = vec![(
-                "structure",
-                if stribeck {
-                    "closed_loop_boundary_layer"
-                } else {
-                    "closed_loop_bang_bang"
-                },
-            )];
+            let structure = if stribeck {
+                Structure::ClosedLoopBoundaryLayer
+            } else {
+                Structure::ClosedLoopBangBang
+            };
+            let mut enums = vec![(cv::STRUCTURE.vr(), structure.value())];
             if stribeck {
-                enums.push(("friction_model", "stribeck"));
-                enums.push(("rule", "minimax_no_overshoot"));
+                enums.push((
+                    cv::SHARED.friction_model.vr(),
+                    FrictionModel::Stribeck.value(),
+                ));
+                enums.push((cv::RULE.vr(), Rule::MinimaxNoOvershoot.value()));
             }
-            let reals = [("sample_period", h), ("target_position", 1.0)];
+            let reals = [(cv::SAMPLE_PERIOD, h), (cv::TARGET_POSITION, 1.0)];
             let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, controller, &reals, &enums) });
-            let ins = [
-                controller.vr("position").unwrap(),
-                controller.vr("velocity").unwrap(),
-            ];
-            let outs = [controller.vr("force").unwrap()];
+            let ins = [cv::POSITION.vr(), cv::VELOCITY.vr()];
+            let outs = [cv::FORCE.vr()];
             // a double integrator with Coulomb friction 0.3 (and stiction),
             // restarted every 2.5 s so that every step is part of a manoeuvre
             // or of holding the target
@@ -214,13 +200,14 @@ fn main() {
             let mut enums = vec![];
             let mut reals = vec![];
             if stribeck {
-                enums.push(("friction_model", "stribeck"));
-                enums.push(("process", "ou"));
-                reals.push(("tau", 0.1));
+                let shared = pv::SHARED;
+                enums.push((shared.friction_model.vr(), FrictionModel::Stribeck.value()));
+                enums.push((shared.process.vr(), Process::Ou.value()));
+                reals.push((shared.tau, 0.1));
             }
             let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, plant, &reals, &enums) });
-            let ins = [plant.vr("force").unwrap()];
-            let outs = [plant.vr("position").unwrap(), plant.vr("velocity").unwrap()];
+            let ins = [pv::FORCE.vr()];
+            let outs = [pv::POSITION.vr(), pv::VELOCITY.vr()];
             let mut sum = 0.0;
             for k in 0..steps {
                 let t = k as f64 * h;

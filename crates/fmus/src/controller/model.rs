@@ -15,10 +15,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::variables::var;
 use crate::params;
-use fmi2_export::{
-    BooleanVar, Experiment, IntegerVar, Logger, Model, ModelError, ModelInfo, RealVar, Values,
-};
+use crate::types;
+use fmi2_export::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
 use rtoc::control::controller::{
     Actuator, ClosedLoop, ControllerParams, Decision, InputError, Inputs,
 };
@@ -28,80 +28,6 @@ use rtoc::control::openloop::{OpenLoop, OpenLoopKind, OpenLoopParams};
 use rtoc::control::oracle::Mechanics;
 use rtoc::error::{ParamError, non_negative, positive};
 use rtoc::plant::process::FrictionProcess;
-
-/// The variables read or written every step, checked once for their type.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Refs {
-    position: RealVar,
-    velocity: RealVar,
-    target_position: RealVar,
-    target_velocity: RealVar,
-    u: RealVar,
-    force: RealVar,
-    region: IntegerVar,
-    reached: BooleanVar,
-    nu_hat: RealVar,
-    switch_count: IntegerVar,
-}
-
-impl Refs {
-    /// The variables by name, checked for their type.
-    #[cfg(test)]
-    fn resolve(info: &ModelInfo) -> Self {
-        fn found<T>(var: Option<T>, name: &str) -> T {
-            var.unwrap_or_else(|| panic!("`{name}` missing from the table or of another type"))
-        }
-        let real = |name: &str| found(RealVar::of(info, name), name);
-        Self {
-            position: real("position"),
-            velocity: real("velocity"),
-            target_position: real("target_position"),
-            target_velocity: real("target_velocity"),
-            u: real("u"),
-            force: real("force"),
-            region: found(IntegerVar::of(info, "region"), "region"),
-            reached: found(BooleanVar::of(info, "reached"), "reached"),
-            nu_hat: real("nu_hat"),
-            switch_count: found(IntegerVar::of(info, "switch_count"), "switch_count"),
-        }
-    }
-}
-
-/// The variables read or written every step: the table's first ten (their
-/// value references are part of the model description; the tests check
-/// these against the table). Constants, so that one length check covers
-/// every access.
-const REFS: Refs = Refs {
-    position: RealVar::known(0),
-    velocity: RealVar::known(1),
-    target_position: RealVar::known(2),
-    target_velocity: RealVar::known(3),
-    u: RealVar::known(4),
-    force: RealVar::known(5),
-    region: IntegerVar::known(6),
-    reached: BooleanVar::known(7),
-    nu_hat: RealVar::known(8),
-    switch_count: IntegerVar::known(9),
-};
-
-/// The number of variables [`REFS`] covers.
-const HOT: usize = 10;
-
-/// Panics unless `v` holds the [`REFS`] (it always does: the values are
-/// built from the same table): checked once so that the accesses after it
-/// need no bounds check of their own.
-#[inline(always)]
-fn holds_refs(v: &Values) {
-    if v.len() < HOT {
-        too_few_variables(v.len());
-    }
-}
-
-#[cold]
-#[inline(never)]
-fn too_few_variables(n: usize) -> ! {
-    panic!("{n} values for the controller's {HOT} step variables")
-}
 
 /// An open-loop profile and the time it starts at.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -146,20 +72,13 @@ fn input_failed(e: InputError) -> ModelError {
 }
 
 fn rule(v: &Values) -> Result<Rule, ParamError> {
-    let (p, q) = (v.real("loss_p"), v.real("loss_q"));
-    Ok(match v.enumeration("rule") {
-        "bayes" => Rule::Bayes { p, q },
-        "minimax_no_overshoot" => Rule::MinimaxNoOvershoot,
-        "minimax_no_sliding" => Rule::MinimaxNoSliding,
-        "minimax" => Rule::Minimax { p, q },
-        "fixed" => Rule::Fixed(v.real("nu_hat_fixed")),
-        other => {
-            return Err(ParamError::new(
-                "rule",
-                other,
-                "bayes, minimax_no_overshoot, minimax_no_sliding, minimax or fixed",
-            ));
-        }
+    let (p, q) = (v.real(var::LOSS_P), v.real(var::LOSS_Q));
+    Ok(match params::item(v, var::RULE)? {
+        types::Rule::Bayes => Rule::Bayes { p, q },
+        types::Rule::MinimaxNoOvershoot => Rule::MinimaxNoOvershoot,
+        types::Rule::MinimaxNoSliding => Rule::MinimaxNoSliding,
+        types::Rule::Minimax => Rule::Minimax { p, q },
+        types::Rule::Fixed => Rule::Fixed(v.real(var::NU_HAT_FIXED)),
     })
 }
 
@@ -169,31 +88,24 @@ enum Kind {
 }
 
 fn structure(v: &Values) -> Result<Kind, ParamError> {
-    Ok(match v.enumeration("structure") {
-        "open_loop_expected_control" => Kind::Open(OpenLoopKind::ExpectedControl),
-        "open_loop_expected_switching" => Kind::Open(OpenLoopKind::ExpectedSwitching),
-        "closed_loop_bang_bang" => Kind::Closed(Structure::BangBang),
-        "closed_loop_continuous" => Kind::Closed(Structure::Continuous),
-        "closed_loop_boundary_layer" => Kind::Closed(Structure::BoundaryLayer),
-        other => {
-            return Err(ParamError::new(
-                "structure",
-                other,
-                "one of the structure enumeration's items",
-            ));
-        }
+    use types::Structure as S;
+    Ok(match params::item(v, var::STRUCTURE)? {
+        S::OpenLoopExpectedControl => Kind::Open(OpenLoopKind::ExpectedControl),
+        S::OpenLoopExpectedSwitching => Kind::Open(OpenLoopKind::ExpectedSwitching),
+        S::ClosedLoopBangBang => Kind::Closed(Structure::BangBang),
+        S::ClosedLoopContinuous => Kind::Closed(Structure::Continuous),
+        S::ClosedLoopBoundaryLayer => Kind::Closed(Structure::BoundaryLayer),
     })
 }
 
 impl Controller {
     #[inline(always)]
     fn inputs(&self, v: &Values) -> Inputs {
-        holds_refs(v);
         Inputs {
-            position: v.real_of(REFS.position),
-            velocity: v.real_of(REFS.velocity),
-            target_position: v.real_of(REFS.target_position),
-            target_velocity: v.real_of(REFS.target_velocity),
+            position: v.real(var::POSITION),
+            velocity: v.real(var::VELOCITY),
+            target_position: v.real(var::TARGET_POSITION),
+            target_velocity: v.real(var::TARGET_VELOCITY),
         }
     }
 
@@ -251,17 +163,17 @@ impl Controller {
             )
             .into());
         }
-        let samples = v.integer("mc_samples");
+        let samples = v.integer(var::MC_SAMPLES);
         let samples = usize::try_from(samples)
             .ok()
             .filter(|n| *n >= 1)
             .ok_or_else(|| ParamError::new("mc_samples", samples, "1 <= mc_samples"))?;
-        let density = params::density(v)?;
-        let seed = params::seed(v)?;
-        let process =
-            FrictionProcess::new(params::process(v)?, &density, seed, experiment.start_time)?;
-        let start = (v.real("start_position"), v.real("start_velocity"));
-        let target = (v.real("target_position"), v.real("target_velocity"));
+        let s = var::SHARED;
+        let density = s.density(v)?;
+        let seed = s.seed(v)?;
+        let process = FrictionProcess::new(s.process(v)?, &density, seed, experiment.start_time)?;
+        let start = (v.real(var::START_POSITION), v.real(var::START_VELOCITY));
+        let target = (v.real(var::TARGET_POSITION), v.real(var::TARGET_VELOCITY));
         let start_inputs = Inputs {
             position: start.0,
             velocity: start.1,
@@ -311,20 +223,18 @@ impl Model for Controller {
     }
 
     fn initialize(v: &Values, experiment: &Experiment, log: &Logger) -> Result<Self, ModelError> {
-        let mass = positive("mass", v.real("mass"))?;
-        let force_max = positive("force_max", v.real("force_max"))?;
+        let s = var::SHARED;
+        let mass = positive("mass", v.real(s.mass))?;
+        let force_max = positive("force_max", v.real(s.force_max))?;
         let a_max = params::a_max(mass, force_max)?;
-        let shape = params::friction_shape(v)?;
-        let density = params::density(v)?;
+        let shape = s.friction_shape(v)?;
+        let density = s.density(v)?;
         let nu_hat = rule(v)?.estimate(&density)?;
         let kind = structure(v)?;
-        let actuator = match v.enumeration("actuator") {
-            "on_off" => Actuator::OnOff,
-            _ => Actuator::Proportional,
-        };
-        let sample_period = non_negative("sample_period", v.real("sample_period"))?;
+        let actuator = Actuator::from(params::item(v, var::ACTUATOR)?);
+        let sample_period = non_negative("sample_period", v.real(var::SAMPLE_PERIOD))?;
         // checked whatever the structure: a bad value is an error even where unused
-        params::seed(v)?;
+        s.seed(v)?;
         let law_structure = match kind {
             Kind::Closed(s) => s,
             // the open loops use the Example 11 curves to classify the state
@@ -337,10 +247,10 @@ impl Model for Controller {
                 a_max,
                 support: density.support(),
                 nu_hat,
-                nu_tilde_offset: v.real("nu_tilde_offset"),
+                nu_tilde_offset: v.real(var::NU_TILDE_OFFSET),
                 velocity_limit: VelocityLimit::from_parameters(
-                    v.real("velocity_limit"),
-                    v.real("velocity_limit_tilde"),
+                    v.real(var::VELOCITY_LIMIT),
+                    v.real(var::VELOCITY_LIMIT_TILDE),
                 )?,
             },
             actuator: if matches!(kind, Kind::Open(_)) {
@@ -348,13 +258,13 @@ impl Model for Controller {
             } else {
                 actuator
             },
-            position_tolerance: v.real("position_tolerance"),
-            velocity_tolerance: v.real("velocity_tolerance"),
+            position_tolerance: v.real(var::POSITION_TOLERANCE),
+            velocity_tolerance: v.real(var::VELOCITY_TOLERANCE),
         })?;
         let plan = match kind {
             Kind::Closed(_) => None,
             Kind::Open(k) => {
-                let stiction = non_negative("stiction", v.real("stiction"))?;
+                let stiction = non_negative("stiction", v.real(s.stiction))?;
                 let mechanics = Mechanics {
                     a_max,
                     shape,
@@ -383,16 +293,14 @@ impl Model for Controller {
         time: f64,
         _log: &Logger,
     ) -> Result<(), ModelError> {
-        holds_refs(v);
         let d = self.decide(v, time)?;
-        let r = REFS;
-        v.set_real_of(r.u, d.u);
-        v.set_real_of(r.force, d.u * self.force_max);
-        v.set_integer_of(r.region, d.region.code());
-        v.set_boolean_of(r.reached, d.reached);
-        v.set_real_of(r.nu_hat, self.closed.nu_hat());
-        v.set_integer_of(
-            r.switch_count,
+        v.set_real(var::U, d.u);
+        v.set_real(var::FORCE, d.u * self.force_max);
+        v.set_integer(var::REGION, d.region.code());
+        v.set_boolean(var::REACHED, d.reached);
+        v.set_real(var::NU_HAT, self.closed.nu_hat());
+        v.set_integer(
+            var::SWITCH_COUNT,
             i32::try_from(d.switch_count).unwrap_or(i32::MAX),
         );
         Ok(())
@@ -456,10 +364,7 @@ impl Controller {
             let was_reached = closed.has_reached();
             // the target is only needed to latch a reached one
             let (target_position, target_velocity) = if d.reached {
-                (
-                    v.real_of(REFS.target_position),
-                    v.real_of(REFS.target_velocity),
-                )
+                (v.real(var::TARGET_POSITION), v.real(var::TARGET_VELOCITY))
             } else {
                 (0.0, 0.0)
             };
@@ -487,17 +392,5 @@ impl Controller {
         log.event(&format!(
             "t = {time}: target ({target_position}, {target_velocity}) reached"
         ));
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The constant value references are the table's.
-    #[test]
-    fn refs_are_the_tables() {
-        assert_eq!(Refs::resolve(Controller::info()), REFS);
-        assert!(Controller::info().variables.len() >= HOT);
     }
 }

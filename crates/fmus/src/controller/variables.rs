@@ -7,83 +7,12 @@
 //! names and meanings as in `RandomFrictionPlant`, so that a user can set
 //! both FMUs from one parameter set, or deliberately mismatch them.
 
-use crate::{DEFAULT_EXPERIMENT, UNITS, shared, types};
-use fmi2_export::{EnumItem, EnumerationType, ModelInfo, Variable};
-
-/// `structure`: the control structures of the paper's section 4.
-pub const STRUCTURE: EnumerationType = EnumerationType {
-    name: "structure",
-    description: "Control structure (paper section 4)",
-    items: &[
-        EnumItem {
-            name: "open_loop_expected_control",
-            description: "Example 9: open loop, the expected value of the time-optimal controls of mc_samples realisations (needs actuator = proportional)",
-        },
-        EnumItem {
-            name: "open_loop_expected_switching",
-            description: "Example 10: open loop bang-bang, switching at the expected switching time and stopping at the expected arrival time",
-        },
-        EnumItem {
-            name: "closed_loop_bang_bang",
-            description: "Example 11: closed-loop bang-bang on the switching curve of the estimate nu_hat",
-        },
-        EnumItem {
-            name: "closed_loop_continuous",
-            description: "Example 12: closed loop, continuous control in the band between the nu_hat and nu_tilde curves (needs actuator = proportional)",
-        },
-        EnumItem {
-            name: "closed_loop_boundary_layer",
-            description: "Extension (not in the paper): control going linearly from -1 to +1 across the band, continuous, no overshoot, no chattering (needs actuator = proportional)",
-        },
-    ],
-};
-
-/// `rule`: the decision rules for the estimate nu_hat (Example 11).
-pub const RULE: EnumerationType = EnumerationType {
-    name: "rule",
-    description: "Decision rule for the friction-level estimate nu_hat (paper Example 11)",
-    items: &[
-        EnumItem {
-            name: "bayes",
-            description: "Bayes: the quantile of order loss_p/(loss_p + loss_q) of the density [44]",
-        },
-        EnumItem {
-            name: "minimax_no_overshoot",
-            description: "Minimax, over-regulation forbidden: nu_hat = nu_min (sliding, never overshoot) [39]",
-        },
-        EnumItem {
-            name: "minimax_no_sliding",
-            description: "Minimax, under-estimation forbidden: nu_hat = nu_max (overshoot, never slide) [40]",
-        },
-        EnumItem {
-            name: "minimax",
-            description: "Minimax with both losses finite: nu_hat = (loss_p nu_max + loss_q nu_min)/(loss_p + loss_q) [37]",
-        },
-        EnumItem {
-            name: "fixed",
-            description: "nu_hat = nu_hat_fixed, given by the user",
-        },
-    ],
-};
-
-/// `actuator`: what the actuator can apply (docs/design.md section 7).
-pub const ACTUATOR: EnumerationType = EnumerationType {
-    name: "actuator",
-    description: "Actuator type: what values of u it can apply",
-    items: &[
-        EnumItem {
-            name: "proportional",
-            description: "Any u in [-1, 1]: a switch inside a step is applied as the step-average (duty cycle), so it lands on time",
-        },
-        EnumItem {
-            name: "on_off",
-            description: "Only u = -1, 0, +1: the paper's +-1 actuator, with its chattering",
-        },
-    ],
-};
+use crate::types::{Actuator, Density, FrictionModel, Process, Rule, Structure};
+use crate::{DEFAULT_EXPERIMENT, UNITS, shared};
+use fmi2_export::{Enumeration, ModelInfo, Variable};
 
 /// The variables, value reference = position.
-pub static VARIABLES: &[Variable] = &[
+pub const VARIABLES: &[Variable] = &[
     // Inputs.
     Variable::input_real("position", 0.0, "m", "Measured position x1 of the body (m); connect the plant's position."),
     Variable::input_real("velocity", 0.0, "m/s", "Measured velocity x2 of the body (m/s); connect the plant's velocity."),
@@ -127,14 +56,14 @@ pub static VARIABLES: &[Variable] = &[
     // Parameters: structure and sampling.
     Variable::parameter_enumeration(
         "structure",
-        "structure",
-        "closed_loop_bang_bang",
+        Structure::TYPE.name,
+        Structure::ClosedLoopBangBang.item_name(),
         "Control structure: open_loop_expected_control (Ex. 9), open_loop_expected_switching (Ex. 10), closed_loop_bang_bang (Ex. 11), closed_loop_continuous (Ex. 12) or closed_loop_boundary_layer (extension).",
     ),
     Variable::parameter_enumeration(
         "actuator",
-        "actuator",
-        "proportional",
+        Actuator::TYPE.name,
+        Actuator::Proportional.item_name(),
         "Actuator: proportional (any u in [-1, 1]; switches inside a step are applied as duty cycles) or on_off (u in {-1, 0, 1} only).",
     ),
     Variable::parameter_real(
@@ -165,8 +94,8 @@ pub static VARIABLES: &[Variable] = &[
     // The decision rule.
     Variable::parameter_enumeration(
         "rule",
-        "rule",
-        "bayes",
+        Rule::TYPE.name,
+        Rule::Bayes.item_name(),
         "Decision rule for nu_hat: bayes, minimax_no_overshoot (nu_min), minimax_no_sliding (nu_max), minimax or fixed (nu_hat_fixed).",
     ),
     Variable::parameter_real(
@@ -262,13 +191,51 @@ pub static INFO: ModelInfo = ModelInfo::new(
     "Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile.",
     VARIABLES,
     &[
-        STRUCTURE,
-        types::FRICTION_MODEL,
-        types::DENSITY,
-        RULE,
-        types::PROCESS,
-        ACTUATOR,
+        Structure::TYPE,
+        FrictionModel::TYPE,
+        Density::TYPE,
+        Rule::TYPE,
+        Process::TYPE,
+        Actuator::TYPE,
     ],
     UNITS,
     DEFAULT_EXPERIMENT,
 );
+
+/// The variables the glue reads and writes, as handles checked against
+/// [`VARIABLES`] when the crate is built (a misspelt or retyped name does
+/// not compile).
+pub mod var {
+    use super::VARIABLES as T;
+    use crate::params::Shared;
+    use crate::types::{Actuator, Rule, Structure};
+    use fmi2_export::{BooleanVar, EnumVar, IntegerVar, RealVar};
+
+    pub const POSITION: RealVar = RealVar::named(T, "position");
+    pub const VELOCITY: RealVar = RealVar::named(T, "velocity");
+    pub const TARGET_POSITION: RealVar = RealVar::named(T, "target_position");
+    pub const TARGET_VELOCITY: RealVar = RealVar::named(T, "target_velocity");
+    pub const U: RealVar = RealVar::named(T, "u");
+    pub const FORCE: RealVar = RealVar::named(T, "force");
+    pub const REGION: IntegerVar = IntegerVar::named(T, "region");
+    pub const REACHED: BooleanVar = BooleanVar::named(T, "reached");
+    pub const NU_HAT: RealVar = RealVar::named(T, "nu_hat");
+    pub const SWITCH_COUNT: IntegerVar = IntegerVar::named(T, "switch_count");
+    pub const STRUCTURE: EnumVar<Structure> = EnumVar::named(T, "structure");
+    pub const ACTUATOR: EnumVar<Actuator> = EnumVar::named(T, "actuator");
+    pub const SAMPLE_PERIOD: RealVar = RealVar::named(T, "sample_period");
+    pub const RULE: EnumVar<Rule> = EnumVar::named(T, "rule");
+    pub const LOSS_P: RealVar = RealVar::named(T, "loss_p");
+    pub const LOSS_Q: RealVar = RealVar::named(T, "loss_q");
+    pub const NU_HAT_FIXED: RealVar = RealVar::named(T, "nu_hat_fixed");
+    pub const NU_TILDE_OFFSET: RealVar = RealVar::named(T, "nu_tilde_offset");
+    pub const VELOCITY_LIMIT: RealVar = RealVar::named(T, "velocity_limit");
+    pub const VELOCITY_LIMIT_TILDE: RealVar = RealVar::named(T, "velocity_limit_tilde");
+    pub const POSITION_TOLERANCE: RealVar = RealVar::named(T, "position_tolerance");
+    pub const VELOCITY_TOLERANCE: RealVar = RealVar::named(T, "velocity_tolerance");
+    pub const START_POSITION: RealVar = RealVar::named(T, "start_position");
+    pub const START_VELOCITY: RealVar = RealVar::named(T, "start_velocity");
+    pub const MC_SAMPLES: IntegerVar = IntegerVar::named(T, "mc_samples");
+    /// The parameters shared with the plant.
+    pub const SHARED: Shared = Shared::of(T);
+}

@@ -9,6 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::variables::var;
 use crate::params;
 use fmi2_export::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
 use rtoc::error::{finite, non_negative, positive};
@@ -17,41 +18,10 @@ use rtoc::plant::{Plant as Core, PlantParams};
 /// The integrator tolerance when neither `tolerance` nor the master sets one.
 const DEFAULT_TOLERANCE: f64 = 1e-9;
 
-/// Value references of the variables read or written every step.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct Refs {
-    force: u32,
-    position: u32,
-    velocity: u32,
-    acceleration: u32,
-    friction_force: u32,
-    nu: u32,
-    stuck: u32,
-}
-
-impl Refs {
-    fn resolve(info: &ModelInfo) -> Self {
-        let vr = |name: &str| {
-            info.vr(name)
-                .unwrap_or_else(|| panic!("`{name}` missing from the table"))
-        };
-        Self {
-            force: vr("force"),
-            position: vr("position"),
-            velocity: vr("velocity"),
-            acceleration: vr("acceleration"),
-            friction_force: vr("friction_force"),
-            nu: vr("nu"),
-            stuck: vr("stuck"),
-        }
-    }
-}
-
 /// The `RandomFrictionPlant` model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
     core: Core,
-    refs: Refs,
     stops: u64,
 }
 
@@ -61,21 +31,23 @@ impl Model for Plant {
     }
 
     fn initialize(v: &Values, experiment: &Experiment, log: &Logger) -> Result<Self, ModelError> {
-        let density = params::density(v)?;
-        let mut p = PlantParams::new(density);
-        p.mass = positive("mass", v.real("mass"))?;
-        p.force_max = positive("force_max", v.real("force_max"))?;
+        let s = var::SHARED;
+        let mut p = PlantParams::new(s.density(v)?);
+        p.mass = positive("mass", v.real(s.mass))?;
+        p.force_max = positive("force_max", v.real(s.force_max))?;
         // The core divides by a_max = force_max/mass without checking it.
         params::a_max(p.mass, p.force_max)?;
-        p.position_start = finite("position_start", v.real("position_start"))?;
-        p.velocity_start = finite("velocity_start", v.real("velocity_start"))?;
-        p.friction = params::friction_shape(v)?;
-        p.stiction = non_negative("stiction", v.real("stiction"))?;
-        p.process = params::process(v)?;
-        p.seed = params::seed(v)?;
-        p.actuator_time_constant =
-            non_negative("actuator_time_constant", v.real("actuator_time_constant"))?;
-        let tolerance = non_negative("tolerance", v.real("tolerance"))?;
+        p.position_start = finite("position_start", v.real(var::POSITION_START))?;
+        p.velocity_start = finite("velocity_start", v.real(var::VELOCITY_START))?;
+        p.friction = s.friction_shape(v)?;
+        p.stiction = non_negative("stiction", v.real(s.stiction))?;
+        p.process = s.process(v)?;
+        p.seed = s.seed(v)?;
+        p.actuator_time_constant = non_negative(
+            "actuator_time_constant",
+            v.real(var::ACTUATOR_TIME_CONSTANT),
+        )?;
+        let tolerance = non_negative("tolerance", v.real(var::TOLERANCE))?;
         p.tolerance = if tolerance > 0.0 {
             tolerance
         } else {
@@ -92,11 +64,7 @@ impl Model for Plant {
             core.nu(),
             p.tolerance
         ));
-        Ok(Self {
-            core,
-            refs: Refs::resolve(Self::info()),
-            stops: 0,
-        })
+        Ok(Self { core, stops: 0 })
     }
 
     fn calculate_outputs(
@@ -105,16 +73,15 @@ impl Model for Plant {
         _time: f64,
         _log: &Logger,
     ) -> Result<(), ModelError> {
-        let r = self.refs;
-        let out = self.core.outputs(v.real_at(r.force));
-        v.set_real_at(r.position, out.position);
-        v.set_real_at(r.velocity, out.velocity);
-        v.set_real_at(r.acceleration, out.acceleration);
+        let out = self.core.outputs(v.real(var::FORCE));
+        v.set_real(var::POSITION, out.position);
+        v.set_real(var::VELOCITY, out.velocity);
+        v.set_real(var::ACCELERATION, out.acceleration);
         // The variable is the friction force *on the body* (its description):
         // mass·acceleration = force + friction_force.
-        v.set_real_at(r.friction_force, -out.friction_force);
-        v.set_real_at(r.nu, out.nu);
-        v.set_boolean_at(r.stuck, out.stuck);
+        v.set_real(var::FRICTION_FORCE, -out.friction_force);
+        v.set_real(var::NU, out.nu);
+        v.set_boolean(var::STUCK, out.stuck);
         Ok(())
     }
 
@@ -125,7 +92,7 @@ impl Model for Plant {
         step: f64,
         log: &Logger,
     ) -> Result<(), ModelError> {
-        let force = v.real_at(self.refs.force);
+        let force = v.real(var::FORCE);
         self.core.step_to(force, time + step)?;
         let stops = self.core.stop_count();
         if stops > self.stops {

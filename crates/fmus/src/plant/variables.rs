@@ -2,11 +2,12 @@
 //! source of truth of its interface. The value reference of a variable is its
 //! position here; append new variables at the end.
 
-use crate::{DEFAULT_EXPERIMENT, UNITS, shared, types};
-use fmi2_export::{ModelInfo, Variable};
+use crate::types::{Density, FrictionModel, Process};
+use crate::{DEFAULT_EXPERIMENT, UNITS, shared};
+use fmi2_export::{Enumeration, ModelInfo, Variable};
 
 /// The variables, value reference = position.
-pub static VARIABLES: &[Variable] = &[
+pub const VARIABLES: &[Variable] = &[
     // Input.
     Variable::input_real(
         "force",
@@ -84,7 +85,30 @@ pub static INFO: ModelInfo = ModelInfo::new(
     "RandomFrictionPlant",
     "A mass on a guideway with random friction: x1' = x2, x2' in a_max (u - V(t) F(x2)), with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions.",
     VARIABLES,
-    &[types::FRICTION_MODEL, types::DENSITY, types::PROCESS],
+    &[FrictionModel::TYPE, Density::TYPE, Process::TYPE],
     UNITS,
     DEFAULT_EXPERIMENT,
 );
+
+/// The variables the glue reads and writes, as handles checked against
+/// [`VARIABLES`] when the crate is built (a misspelt or retyped name does
+/// not compile).
+pub mod var {
+    use super::VARIABLES as T;
+    use crate::params::Shared;
+    use fmi2_export::{BooleanVar, RealVar};
+
+    pub const FORCE: RealVar = RealVar::named(T, "force");
+    pub const POSITION: RealVar = RealVar::named(T, "position");
+    pub const VELOCITY: RealVar = RealVar::named(T, "velocity");
+    pub const ACCELERATION: RealVar = RealVar::named(T, "acceleration");
+    pub const FRICTION_FORCE: RealVar = RealVar::named(T, "friction_force");
+    pub const NU: RealVar = RealVar::named(T, "nu");
+    pub const STUCK: BooleanVar = BooleanVar::named(T, "stuck");
+    pub const POSITION_START: RealVar = RealVar::named(T, "position_start");
+    pub const VELOCITY_START: RealVar = RealVar::named(T, "velocity_start");
+    pub const ACTUATOR_TIME_CONSTANT: RealVar = RealVar::named(T, "actuator_time_constant");
+    pub const TOLERANCE: RealVar = RealVar::named(T, "tolerance");
+    /// The parameters shared with the controller.
+    pub const SHARED: Shared = Shared::of(T);
+}
