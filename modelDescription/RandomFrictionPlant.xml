@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RandomFrictionPlant" guid="{e65ded4f-28ba-839f-a28b-a142a7fbd2a6}" description="A mass on a guideway with random friction: x1&apos; = x2, x2&apos; in a_max (u - V(t) F(x2)), with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RandomFrictionPlant" guid="{1ae9687b-3ebe-8cac-a2d4-e2a66f0e86fc}" description="A mass on a guideway with random friction: x1&apos; = x2, x2&apos; in a_max (u - V(t) F(x2)), with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RandomFrictionPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -88,11 +88,11 @@
     </ScalarVariable>
     <!-- index 8 -->
     <ScalarVariable name="mass" valueReference="7" description="Mass m of the moving body (kg), 0 &lt; mass. With force_max it sets the largest acceleration a_max = force_max/mass." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.0" start="1.0"/>
+      <Real unit="kg" start="1.0"/>
     </ScalarVariable>
     <!-- index 9 -->
     <ScalarVariable name="force_max" valueReference="8" description="Actuator force limit (N), 0 &lt; force_max: the force at u = +-1. Friction is a fraction of it: friction force = force_max V f(velocity)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0.0" start="1.0"/>
+      <Real unit="N" start="1.0"/>
     </ScalarVariable>
     <!-- index 10 -->
     <ScalarVariable name="position_start" valueReference="9" description="Initial position x1(0) (m)." causality="parameter" variability="fixed" initial="exact">
@@ -107,16 +107,16 @@
       <Enumeration declaredType="friction_model" start="1"/>
     </ScalarVariable>
     <!-- index 13 -->
-    <ScalarVariable name="coulomb_ratio" valueReference="12" description="Coulomb share c of the shape, 0 &lt; c &lt;= 1: the high-speed value of f for stribeck, its value at rest for coulomb_viscous. Unused by coulomb." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="coulomb_ratio" valueReference="12" description="Coulomb share c of the shape: the high-speed value of f for stribeck (0 &lt; c &lt;= 1), its value at rest for coulomb_viscous (0 &lt;= c &lt;= 1). Unused by coulomb." causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="1.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="stribeck_velocity" valueReference="13" description="Stribeck velocity z_s (m/s), &gt; 0: the speed over which static friction falls to Coulomb friction (stribeck only)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0.0" start="0.1"/>
+      <Real unit="m/s" start="0.1"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="stribeck_exponent" valueReference="14" description="Stribeck exponent delta, &gt; 0: f = sign(z)(c + (1 - c) exp(-(|z|/z_s)^delta)); 2 = Gaussian fall (stribeck only)." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="2.0"/>
+      <Real start="2.0"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="viscous_k" valueReference="15" description="Viscous slope k (s/m), &gt;= 0: f = sign(z) min(1, c + k|z|) (coulomb_viscous only)." causality="parameter" variability="fixed" initial="exact">
@@ -128,11 +128,11 @@
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="nu_min" valueReference="17" description="Lower bound nu- of the friction level V (friction force / force_max at f = 1), -1 &lt; nu_min &lt;= nu_max." causality="parameter" variability="fixed" initial="exact">
-      <Real min="-1.0" max="1.0" start="0.2"/>
+      <Real start="0.2"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="nu_max" valueReference="18" description="Upper bound nu+ of the friction level V, nu_min &lt;= nu_max &lt; 1." causality="parameter" variability="fixed" initial="exact">
-      <Real min="-1.0" max="1.0" start="0.4"/>
+      <Real start="0.4"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="density" valueReference="19" description="Density h of the friction level on [nu_min, nu_max]: uniform, truncated_normal (density_mean, density_std), beta (beta_a, beta_b), triangular (triangular_mode) or empirical (density_samples)." causality="parameter" variability="fixed" initial="exact">
@@ -144,15 +144,15 @@
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="density_std" valueReference="21" description="Standard deviation of the normal before truncation, &gt; 0 (truncated_normal only)." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="0.05"/>
+      <Real start="0.05"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="beta_a" valueReference="22" description="Shape parameter a of the beta density, &gt; 0 (beta only)." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="2.0"/>
+      <Real start="2.0"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="beta_b" valueReference="23" description="Shape parameter b of the beta density, &gt; 0 (beta only)." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="2.0"/>
+      <Real start="2.0"/>
     </ScalarVariable>
     <!-- index 25 -->
     <ScalarVariable name="triangular_mode" valueReference="24" description="Mode of the triangular density, nu_min &lt;= triangular_mode &lt;= nu_max (triangular only)." causality="parameter" variability="fixed" initial="exact">
@@ -175,16 +175,16 @@
       <Real unit="m" min="1e-5" start="0.5"/>
     </ScalarVariable>
     <!-- index 30 -->
-    <ScalarVariable name="seed" valueReference="29" description="Seed of the friction-level process: the same seed gives the same realisation whatever the communication step." causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1"/>
+    <ScalarVariable name="seed" valueReference="29" description="Seed (&gt;= 0) of the friction-level process: the same seed gives the same realisation whatever the communication step." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" start="1"/>
     </ScalarVariable>
     <!-- index 31 -->
     <ScalarVariable name="actuator_time_constant" valueReference="30" description="Time constant T_a (s), &gt;= 0, of a first-order lag T_a F&apos; = force - F between the force input and the body; 0 = no lag." causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="tolerance" valueReference="31" description="Relative tolerance of the integrator and its event location, &gt; 0; 0 = the tolerance of fmi2SetupExperiment when the master defines one, else 1e-9." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="1e-9"/>
+    <ScalarVariable name="tolerance" valueReference="31" description="Relative tolerance of the integrator and its event location, 1e-14 &lt;= tolerance &lt;= 0.1; 0 = the tolerance of fmi2SetupExperiment when the master defines one, else 1e-9." causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.0" max="0.1" start="1e-9"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

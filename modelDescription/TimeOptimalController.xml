@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{4c2166df-6139-8130-a171-ec72a9940f1c}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{dd25480e-945b-8291-b53e-79782be76ea0}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TimeOptimalController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -136,27 +136,27 @@
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable name="mass" valueReference="13" description="Mass m of the moving body (kg), 0 &lt; mass. With force_max it sets the largest acceleration a_max = force_max/mass." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="0.0" start="1.0"/>
+      <Real unit="kg" start="1.0"/>
     </ScalarVariable>
     <!-- index 15 -->
     <ScalarVariable name="force_max" valueReference="14" description="Actuator force limit (N), 0 &lt; force_max: the force at u = +-1. Friction is a fraction of it: friction force = force_max V f(velocity)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0.0" start="1.0"/>
+      <Real unit="N" start="1.0"/>
     </ScalarVariable>
     <!-- index 16 -->
     <ScalarVariable name="friction_model" valueReference="15" description="Friction shape f(velocity): coulomb (sign), stribeck (peak 1 at rest falling to coulomb_ratio) or coulomb_viscous (coulomb_ratio + viscous_k|velocity|, at most 1)." causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="friction_model" start="1"/>
     </ScalarVariable>
     <!-- index 17 -->
-    <ScalarVariable name="coulomb_ratio" valueReference="16" description="Coulomb share c of the shape, 0 &lt; c &lt;= 1: the high-speed value of f for stribeck, its value at rest for coulomb_viscous. Unused by coulomb." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="coulomb_ratio" valueReference="16" description="Coulomb share c of the shape: the high-speed value of f for stribeck (0 &lt; c &lt;= 1), its value at rest for coulomb_viscous (0 &lt;= c &lt;= 1). Unused by coulomb." causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="1.0" start="0.5"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable name="stribeck_velocity" valueReference="17" description="Stribeck velocity z_s (m/s), &gt; 0: the speed over which static friction falls to Coulomb friction (stribeck only)." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0.0" start="0.1"/>
+      <Real unit="m/s" start="0.1"/>
     </ScalarVariable>
     <!-- index 19 -->
     <ScalarVariable name="stribeck_exponent" valueReference="18" description="Stribeck exponent delta, &gt; 0: f = sign(z)(c + (1 - c) exp(-(|z|/z_s)^delta)); 2 = Gaussian fall (stribeck only)." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="2.0"/>
+      <Real start="2.0"/>
     </ScalarVariable>
     <!-- index 20 -->
     <ScalarVariable name="viscous_k" valueReference="19" description="Viscous slope k (s/m), &gt;= 0: f = sign(z) min(1, c + k|z|) (coulomb_viscous only)." causality="parameter" variability="fixed" initial="exact">
@@ -168,11 +168,11 @@
     </ScalarVariable>
     <!-- index 22 -->
     <ScalarVariable name="nu_min" valueReference="21" description="Lower bound nu- of the friction level V (friction force / force_max at f = 1), -1 &lt; nu_min &lt;= nu_max." causality="parameter" variability="fixed" initial="exact">
-      <Real min="-1.0" max="1.0" start="0.2"/>
+      <Real start="0.2"/>
     </ScalarVariable>
     <!-- index 23 -->
     <ScalarVariable name="nu_max" valueReference="22" description="Upper bound nu+ of the friction level V, nu_min &lt;= nu_max &lt; 1." causality="parameter" variability="fixed" initial="exact">
-      <Real min="-1.0" max="1.0" start="0.4"/>
+      <Real start="0.4"/>
     </ScalarVariable>
     <!-- index 24 -->
     <ScalarVariable name="density" valueReference="23" description="Density h of the friction level on [nu_min, nu_max]: uniform, truncated_normal (density_mean, density_std), beta (beta_a, beta_b), triangular (triangular_mode) or empirical (density_samples)." causality="parameter" variability="fixed" initial="exact">
@@ -184,15 +184,15 @@
     </ScalarVariable>
     <!-- index 26 -->
     <ScalarVariable name="density_std" valueReference="25" description="Standard deviation of the normal before truncation, &gt; 0 (truncated_normal only)." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="0.05"/>
+      <Real start="0.05"/>
     </ScalarVariable>
     <!-- index 27 -->
     <ScalarVariable name="beta_a" valueReference="26" description="Shape parameter a of the beta density, &gt; 0 (beta only)." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="2.0"/>
+      <Real start="2.0"/>
     </ScalarVariable>
     <!-- index 28 -->
     <ScalarVariable name="beta_b" valueReference="27" description="Shape parameter b of the beta density, &gt; 0 (beta only)." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="2.0"/>
+      <Real start="2.0"/>
     </ScalarVariable>
     <!-- index 29 -->
     <ScalarVariable name="triangular_mode" valueReference="28" description="Mode of the triangular density, nu_min &lt;= triangular_mode &lt;= nu_max (triangular only)." causality="parameter" variability="fixed" initial="exact">
@@ -208,19 +208,19 @@
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable name="loss_p" valueReference="31" description="Loss weight p &gt; 0 of an estimate that is too low (sliding, slower arrival) [36]." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="1.0"/>
+      <Real start="1.0"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable name="loss_q" valueReference="32" description="Loss weight q &gt; 0 of an estimate that is too high (over-regulation, overshoot) [36]." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="1.0"/>
+      <Real start="1.0"/>
     </ScalarVariable>
     <!-- index 34 -->
     <ScalarVariable name="nu_hat_fixed" valueReference="33" description="The estimate nu_hat for rule = fixed, -1 &lt; nu_hat_fixed &lt; 1." causality="parameter" variability="fixed" initial="exact">
-      <Real min="-1.0" max="1.0" start="0.3"/>
+      <Real start="0.3"/>
     </ScalarVariable>
     <!-- index 35 -->
     <ScalarVariable name="nu_tilde_offset" valueReference="34" description="Band width nu_hat - nu_tilde &gt; 0 of the continuous structures, grows with the plant&apos;s delay (Ex. 12); needs nu_tilde &gt; -1." causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" start="0.1"/>
+      <Real start="0.1"/>
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable name="velocity_limit" valueReference="35" description="Velocity limit b (m/s), &gt;= 0: u = -1 above b, +1 below -b [56]-[59]; 0 = no limit." causality="parameter" variability="fixed" initial="exact">
@@ -232,11 +232,11 @@
     </ScalarVariable>
     <!-- index 38 -->
     <ScalarVariable name="position_tolerance" valueReference="37" description="Arrival tolerance on the position (m), &gt; 0: the target is reached within it." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="0.0" start="0.001"/>
+      <Real unit="m" start="0.001"/>
     </ScalarVariable>
     <!-- index 39 -->
     <ScalarVariable name="velocity_tolerance" valueReference="38" description="Arrival tolerance on the velocity (m/s), &gt; 0." causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0.0" start="0.001"/>
+      <Real unit="m/s" start="0.001"/>
     </ScalarVariable>
     <!-- index 40 -->
     <ScalarVariable name="start_position" valueReference="39" description="Start position x1(0) (m) for which the open-loop structures plan their control." causality="parameter" variability="fixed" initial="exact">
@@ -263,8 +263,8 @@
       <Integer min="1" start="1000"/>
     </ScalarVariable>
     <!-- index 46 -->
-    <ScalarVariable name="seed" valueReference="45" description="Seed of the random generator of the realisations (open-loop structures): the same seed gives the same control." causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1"/>
+    <ScalarVariable name="seed" valueReference="45" description="Seed (&gt;= 0) of the random generator of the realisations (open-loop structures): the same seed gives the same control." causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -106,6 +106,49 @@ pub fn in_closed(name: &str, value: f64, lo: f64, hi: f64) -> ParamResult<f64> {
     }
 }
 
+/// `a_max = force_max / mass` (m/s²), the largest acceleration of the
+/// mechanics, from `mass` and `force_max`: the one check of the three, used
+/// by the plant and by the controller's model of it. `mass` and
+/// `force_max` can each be valid while their ratio overflows to `inf` or
+/// underflows to 0 (or a subnormal) in `f64`; the error then names
+/// `force_max` and gives the mass.
+pub fn a_max(mass: f64, force_max: f64) -> ParamResult<f64> {
+    let mass = positive("mass", mass)?;
+    let force_max = positive("force_max", force_max)?;
+    let a = force_max / mass;
+    if is_a_max(a) {
+        Ok(a)
+    } else {
+        Err(ParamError::real(
+            "force_max",
+            force_max,
+            format!(
+                "force_max/mass = a_max with {:e} <= a_max < inf (mass = {mass:e} gives a_max = {a:e})",
+                f64::MIN_POSITIVE
+            ),
+        ))
+    }
+}
+
+/// Checks an `a_max` given directly (the laws' parameter) as [`a_max`] does.
+pub fn acceleration_limit(a: f64) -> ParamResult<f64> {
+    if is_a_max(a) {
+        Ok(a)
+    } else {
+        Err(ParamError::real(
+            "a_max",
+            a,
+            format!("{:e} <= a_max = force_max/mass < inf", f64::MIN_POSITIVE),
+        ))
+    }
+}
+
+/// A value the mechanics can divide by and square: positive, finite and
+/// normal (a subnormal `a_max` makes its reciprocal `inf`).
+fn is_a_max(a: f64) -> bool {
+    a.is_normal() && a > 0.0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,6 +174,23 @@ mod tests {
                 .to_string()
                 .contains("-1e300")
         );
+    }
+
+    #[test]
+    fn a_max_names_mass_and_force_max_when_their_ratio_leaves_f64() {
+        assert_eq!(a_max(2.0, 4.0).unwrap(), 2.0);
+        assert_eq!(a_max(0.0, 1.0).unwrap_err().name, "mass");
+        assert_eq!(a_max(1.0, -1.0).unwrap_err().name, "force_max");
+        for (mass, force_max) in [(1e-300, 1e300), (1e300, 1e-300), (1e300, 1e-10)] {
+            let e = a_max(mass, force_max).unwrap_err();
+            assert_eq!(e.name, "force_max");
+            assert!(e.allowed.contains("force_max/mass"), "{e}");
+            assert!(e.allowed.contains(&format!("mass = {mass:e}")), "{e}");
+        }
+        assert_eq!(acceleration_limit(2.0), Ok(2.0));
+        for a in [0.0, -1.0, 1e-310, f64::INFINITY, f64::NAN] {
+            assert_eq!(acceleration_limit(a).unwrap_err().name, "a_max", "{a}");
+        }
     }
 
     #[test]

@@ -152,7 +152,7 @@ pub struct LawValue {
 impl Law {
     /// Validates `params` and builds the curves.
     pub fn new(params: LawParams) -> ParamResult<Self> {
-        crate::error::positive("force_max / mass", params.a_max)?;
+        crate::error::acceleration_limit(params.a_max)?;
         params.shape.validate()?;
         let s = params.support;
         if !(params.nu_hat.is_finite() && params.nu_hat > -1.0 && params.nu_hat < 1.0) {

@@ -89,9 +89,9 @@ use crate::friction::FrictionShape;
 use crate::numerics::ode::{OdeError, Options};
 
 /// The least relative tolerance the integrator can honour in `f64`.
-const TOLERANCE_MIN: f64 = 1e-14;
+pub const TOLERANCE_MIN: f64 = 1e-14;
 /// The largest relative tolerance that still means something.
-const TOLERANCE_MAX: f64 = 0.1;
+pub const TOLERANCE_MAX: f64 = 0.1;
 
 /// The parameters of the plant, with their FMU names (docs/design.md section 6).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -439,28 +439,16 @@ impl Plant {
 
 impl Config {
     fn new(p: &PlantParams) -> ParamResult<Self> {
-        let mass = positive("mass", p.mass)?;
-        let force_max = positive("force_max", p.force_max)?;
+        let a_max = crate::error::a_max(p.mass, p.force_max)?;
         let stiction = non_negative("stiction", p.stiction)?;
         let actuator_time_constant =
             non_negative("actuator_time_constant", p.actuator_time_constant)?;
         let rtol = tolerance(p.tolerance)?;
         p.friction.validate()?;
-        let a_max = force_max / mass;
-        if !a_max.is_finite() {
-            return Err(crate::error::ParamError::new(
-                "force_max",
-                crate::error::show(force_max),
-                format!(
-                    "force_max / mass finite (mass = {})",
-                    crate::error::show(mass)
-                ),
-            ));
-        }
         let v_ref = a_max.min(speed_scale(&p.friction));
         Ok(Self {
-            mass,
-            force_max,
+            mass: p.mass,
+            force_max: p.force_max,
             a_max,
             shape: p.friction,
             stiction,

@@ -74,6 +74,16 @@ pub const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = fmi2_export::Defa
 };
 
 /// The variables both FMUs declare, identical in name, type, unit, start and meaning.
+///
+/// Declared ranges (`min`, `max`) are exactly what the core accepts where
+/// the bound is inclusive. FMI 2.0 has only inclusive bounds, so a bound
+/// the core excludes (`0 < mass`, `-1 < nu_min`) is not declared at all and
+/// is stated in the description instead: declaring `min="0"` would promise
+/// a value the core refuses, and the nearest accepted double
+/// (`4.9e-324`, `-0.9999999999999999`) reads as noise in a tool's dialog
+/// and says less than the description. The core's error at
+/// `fmi2ExitInitializationMode` names the variable and the exclusive
+/// bound. `crates/fmus/tests/declared_ranges.rs` checks every bound.
 pub mod shared {
     use crate::types::{Density, FrictionModel, Process};
     use fmi2_export::{Enumeration, Variable};
@@ -84,8 +94,7 @@ pub mod shared {
         1.0,
         "kg",
         "Mass m of the moving body (kg), 0 < mass. With force_max it sets the largest acceleration a_max = force_max/mass.",
-    )
-    .min(0.0);
+    );
 
     /// `force_max`.
     pub const FORCE_MAX: Variable = Variable::parameter_real(
@@ -93,8 +102,7 @@ pub mod shared {
         1.0,
         "N",
         "Actuator force limit (N), 0 < force_max: the force at u = +-1. Friction is a fraction of it: friction force = force_max V f(velocity).",
-    )
-    .min(0.0);
+    );
 
     /// `friction_model`.
     pub const FRICTION_MODEL: Variable = Variable::parameter_enumeration(
@@ -109,7 +117,7 @@ pub mod shared {
         "coulomb_ratio",
         0.5,
         "",
-        "Coulomb share c of the shape, 0 < c <= 1: the high-speed value of f for stribeck, its value at rest for coulomb_viscous. Unused by coulomb.",
+        "Coulomb share c of the shape: the high-speed value of f for stribeck (0 < c <= 1), its value at rest for coulomb_viscous (0 <= c <= 1). Unused by coulomb.",
     )
     .min(0.0)
     .max(1.0);
@@ -120,8 +128,7 @@ pub mod shared {
         0.1,
         "m/s",
         "Stribeck velocity z_s (m/s), > 0: the speed over which static friction falls to Coulomb friction (stribeck only).",
-    )
-    .min(0.0);
+    );
 
     /// `stribeck_exponent`.
     pub const STRIBECK_EXPONENT: Variable = Variable::parameter_real(
@@ -129,8 +136,7 @@ pub mod shared {
         2.0,
         "",
         "Stribeck exponent delta, > 0: f = sign(z)(c + (1 - c) exp(-(|z|/z_s)^delta)); 2 = Gaussian fall (stribeck only).",
-    )
-    .min(0.0);
+    );
 
     /// `viscous_k`.
     pub const VISCOUS_K: Variable = Variable::parameter_real(
@@ -156,9 +162,7 @@ pub mod shared {
         0.2,
         "",
         "Lower bound nu- of the friction level V (friction force / force_max at f = 1), -1 < nu_min <= nu_max.",
-    )
-    .min(-1.0)
-    .max(1.0);
+    );
 
     /// `nu_max`.
     pub const NU_MAX: Variable = Variable::parameter_real(
@@ -166,9 +170,7 @@ pub mod shared {
         0.4,
         "",
         "Upper bound nu+ of the friction level V, nu_min <= nu_max < 1.",
-    )
-    .min(-1.0)
-    .max(1.0);
+    );
 
     /// `density`.
     pub const DENSITY: Variable = Variable::parameter_enumeration(
@@ -192,8 +194,7 @@ pub mod shared {
         0.05,
         "",
         "Standard deviation of the normal before truncation, > 0 (truncated_normal only).",
-    )
-    .min(0.0);
+    );
 
     /// `beta_a`.
     pub const BETA_A: Variable = Variable::parameter_real(
@@ -201,8 +202,7 @@ pub mod shared {
         2.0,
         "",
         "Shape parameter a of the beta density, > 0 (beta only).",
-    )
-    .min(0.0);
+    );
 
     /// `beta_b`.
     pub const BETA_B: Variable = Variable::parameter_real(
@@ -210,8 +210,7 @@ pub mod shared {
         2.0,
         "",
         "Shape parameter b of the beta density, > 0 (beta only).",
-    )
-    .min(0.0);
+    );
 
     /// `triangular_mode`.
     pub const TRIANGULAR_MODE: Variable = Variable::parameter_real(

@@ -1,6 +1,7 @@
-//! Reading the parameters both FMUs share into the core's validated types:
-//! the friction shape, the density of the level, the process and the seed.
-//! Every error is the core's [`ParamError`], naming the FMU variable.
+//! Reading the parameters both FMUs share into the core's types: the
+//! friction shape, the density of the level, the process and the seed. The
+//! core's constructors validate them; every error is the core's
+//! [`ParamError`], naming the FMU variable.
 
 use crate::types::{Density, FrictionModel, Process};
 use fmi2_export::{EnumVar, Enumeration, IntegerVar, RealVar, StringVar, Values, Variable};
@@ -8,26 +9,6 @@ use rtoc::density::{DensityKind, Support};
 use rtoc::error::{ParamError, ParamResult};
 use rtoc::friction::FrictionShape;
 use rtoc::plant::process::ProcessKind;
-
-/// `a_max = force_max/mass`, the largest acceleration, which both models
-/// divide by. `mass` and `force_max` can each be valid while their ratio
-/// overflows to `inf` or underflows to 0 (or a subnormal) in `f64`; the error
-/// then names both variables instead of the internal `a_max`.
-pub fn a_max(mass: f64, force_max: f64) -> ParamResult<f64> {
-    let a = force_max / mass;
-    if a.is_normal() && a > 0.0 {
-        Ok(a)
-    } else {
-        Err(ParamError::real(
-            "force_max",
-            force_max,
-            format!(
-                "force_max/mass = a_max with {:e} <= a_max < inf (mass = {mass:e} gives a_max = {a:e})",
-                f64::MIN_POSITIVE
-            ),
-        ))
-    }
-}
 
 /// The handles of the parameters both FMUs declare (in each FMU's table at
 /// its own value reference), checked against the table when the crate is
@@ -190,17 +171,6 @@ pub fn parse_samples(text: &str) -> ParamResult<Vec<f64>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn a_max_names_mass_and_force_max_when_their_ratio_leaves_f64() {
-        assert_eq!(a_max(2.0, 4.0).unwrap(), 2.0);
-        for (mass, force_max) in [(1e-300, 1e300), (1e300, 1e-300), (1e300, 1e-10)] {
-            let e = a_max(mass, force_max).unwrap_err();
-            assert_eq!(e.name, "force_max");
-            assert!(e.allowed.contains("force_max/mass"), "{e}");
-            assert!(e.allowed.contains(&format!("mass = {mass:e}")), "{e}");
-        }
-    }
 
     #[test]
     fn samples_parse_and_name_their_errors() {

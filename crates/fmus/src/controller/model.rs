@@ -26,7 +26,7 @@ use rtoc::control::decision::Rule;
 use rtoc::control::law::{LawParams, Structure, VelocityLimit};
 use rtoc::control::openloop::{OpenLoop, OpenLoopKind, OpenLoopParams};
 use rtoc::control::oracle::Mechanics;
-use rtoc::error::{ParamError, non_negative, positive};
+use rtoc::error::{ParamError, non_negative};
 use rtoc::plant::process::FrictionProcess;
 
 /// An open-loop profile and the time it starts at.
@@ -164,10 +164,9 @@ impl Controller {
             .into());
         }
         let samples = v.integer(var::MC_SAMPLES);
+        // a negative count is no `usize`; the open loop's parameters reject 0
         let samples = usize::try_from(samples)
-            .ok()
-            .filter(|n| *n >= 1)
-            .ok_or_else(|| ParamError::new("mc_samples", samples, "1 <= mc_samples"))?;
+            .map_err(|_| ParamError::new("mc_samples", samples, "mc_samples >= 1"))?;
         let s = var::SHARED;
         let density = s.density(v)?;
         let seed = s.seed(v)?;
@@ -224,9 +223,8 @@ impl Model for Controller {
 
     fn initialize(v: &Values, experiment: &Experiment, log: &Logger) -> Result<Self, ModelError> {
         let s = var::SHARED;
-        let mass = positive("mass", v.real(s.mass))?;
-        let force_max = positive("force_max", v.real(s.force_max))?;
-        let a_max = params::a_max(mass, force_max)?;
+        let force_max = v.real(s.force_max);
+        let a_max = rtoc::error::a_max(v.real(s.mass), force_max)?;
         let shape = s.friction_shape(v)?;
         let density = s.density(v)?;
         let nu_hat = rule(v)?.estimate(&density)?;

@@ -103,30 +103,25 @@ pub const VARIABLES: &[Variable] = &[
         1.0,
         "",
         "Loss weight p > 0 of an estimate that is too low (sliding, slower arrival) [36].",
-    )
-    .min(0.0),
+    ),
     Variable::parameter_real(
         "loss_q",
         1.0,
         "",
         "Loss weight q > 0 of an estimate that is too high (over-regulation, overshoot) [36].",
-    )
-    .min(0.0),
+    ),
     Variable::parameter_real(
         "nu_hat_fixed",
         0.3,
         "",
         "The estimate nu_hat for rule = fixed, -1 < nu_hat_fixed < 1.",
-    )
-    .min(-1.0)
-    .max(1.0),
+    ),
     Variable::parameter_real(
         "nu_tilde_offset",
         0.1,
         "",
         "Band width nu_hat - nu_tilde > 0 of the continuous structures, grows with the plant's delay (Ex. 12); needs nu_tilde > -1.",
-    )
-    .min(0.0),
+    ),
     // Generalisations (paper section 5) and terminal behaviour.
     Variable::parameter_real(
         "velocity_limit",
@@ -147,15 +142,13 @@ pub const VARIABLES: &[Variable] = &[
         1e-3,
         "m",
         "Arrival tolerance on the position (m), > 0: the target is reached within it.",
-    )
-    .min(0.0),
+    ),
     Variable::parameter_real(
         "velocity_tolerance",
         1e-3,
         "m/s",
         "Arrival tolerance on the velocity (m/s), > 0.",
-    )
-    .min(0.0),
+    ),
     // Open-loop structures: the start state and the Monte Carlo realisations.
     Variable::parameter_real(
         "start_position",
@@ -181,8 +174,9 @@ pub const VARIABLES: &[Variable] = &[
     Variable::parameter_integer(
         "seed",
         1,
-        "Seed of the random generator of the realisations (open-loop structures): the same seed gives the same control.",
-    ),
+        "Seed (>= 0) of the random generator of the realisations (open-loop structures): the same seed gives the same control.",
+    )
+    .min(0.0),
 ];
 
 /// The model description of `TimeOptimalController`.

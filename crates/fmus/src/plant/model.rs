@@ -10,9 +10,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::variables::var;
-use crate::params;
 use fmi2_export::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
-use rtoc::error::{finite, non_negative, positive};
 use rtoc::plant::{Plant as Core, PlantParams};
 
 /// The integrator tolerance when neither `tolerance` nor the master sets one.
@@ -31,30 +29,27 @@ impl Model for Plant {
     }
 
     fn initialize(v: &Values, experiment: &Experiment, log: &Logger) -> Result<Self, ModelError> {
+        // The variables to the core's parameters, which `Core::new` validates.
         let s = var::SHARED;
         let mut p = PlantParams::new(s.density(v)?);
-        p.mass = positive("mass", v.real(s.mass))?;
-        p.force_max = positive("force_max", v.real(s.force_max))?;
-        // The core divides by a_max = force_max/mass without checking it.
-        params::a_max(p.mass, p.force_max)?;
-        p.position_start = finite("position_start", v.real(var::POSITION_START))?;
-        p.velocity_start = finite("velocity_start", v.real(var::VELOCITY_START))?;
+        p.mass = v.real(s.mass);
+        p.force_max = v.real(s.force_max);
+        p.position_start = v.real(var::POSITION_START);
+        p.velocity_start = v.real(var::VELOCITY_START);
         p.friction = s.friction_shape(v)?;
-        p.stiction = non_negative("stiction", v.real(s.stiction))?;
+        p.stiction = v.real(s.stiction);
         p.process = s.process(v)?;
         p.seed = s.seed(v)?;
-        p.actuator_time_constant = non_negative(
-            "actuator_time_constant",
-            v.real(var::ACTUATOR_TIME_CONSTANT),
-        )?;
-        let tolerance = non_negative("tolerance", v.real(var::TOLERANCE))?;
-        p.tolerance = if tolerance > 0.0 {
-            tolerance
-        } else {
+        p.actuator_time_constant = v.real(var::ACTUATOR_TIME_CONSTANT);
+        // 0 = the master's tolerance or the default (the table's min is 0)
+        let tolerance = v.real(var::TOLERANCE);
+        p.tolerance = if tolerance == 0.0 {
             experiment
                 .tolerance
                 .filter(|t| *t > 0.0)
                 .unwrap_or(DEFAULT_TOLERANCE)
+        } else {
+            tolerance
         };
         p.start_time = experiment.start_time;
         let core = Core::new(&p)?;

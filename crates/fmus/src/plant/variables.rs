@@ -62,8 +62,9 @@ pub const VARIABLES: &[Variable] = &[
     Variable::parameter_integer(
         "seed",
         1,
-        "Seed of the friction-level process: the same seed gives the same realisation whatever the communication step.",
-    ),
+        "Seed (>= 0) of the friction-level process: the same seed gives the same realisation whatever the communication step.",
+    )
+    .min(0.0),
     Variable::parameter_real(
         "actuator_time_constant",
         0.0,
@@ -75,9 +76,10 @@ pub const VARIABLES: &[Variable] = &[
         "tolerance",
         1e-9,
         "",
-        "Relative tolerance of the integrator and its event location, > 0; 0 = the tolerance of fmi2SetupExperiment when the master defines one, else 1e-9.",
+        "Relative tolerance of the integrator and its event location, 1e-14 <= tolerance <= 0.1; 0 = the tolerance of fmi2SetupExperiment when the master defines one, else 1e-9.",
     )
-    .min(0.0),
+    .min(0.0)
+    .max(rtoc::plant::TOLERANCE_MAX),
 ];
 
 /// The model description of `RandomFrictionPlant`.
