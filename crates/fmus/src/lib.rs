@@ -4,13 +4,14 @@
 //! source of truth of its interface, docs/design.md section 6) and its model (`model.rs`,
 //! the glue from variables to the mathematics). What both FMUs share is
 //! declared once here, so that a parameter means the same thing, with the
-//! same name, unit and start value, in both: the units, the enumerations of
-//! the friction shape, density and process, and the friction and density
-//! parameters.
+//! same name, unit and start value, in both: the units, the friction and
+//! density parameters, and (in [`types`]) the enumeration types, as Rust
+//! enums.
 
 pub mod controller;
 pub mod params;
 pub mod plant;
+pub mod types;
 
 use fmi2_export::{ModelInfo, Unit};
 
@@ -72,82 +73,20 @@ pub const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = fmi2_export::Defa
     step_size: 1e-3,
 };
 
-/// The enumeration types both FMUs use (`TypeDefinitions`).
-pub mod types {
-    use fmi2_export::{EnumItem, EnumerationType};
-
-    /// `friction_model`: the friction shape f (docs/design.md section 1).
-    pub const FRICTION_MODEL: EnumerationType = EnumerationType {
-        name: "friction_model",
-        description: "Friction shape f(velocity), |f| <= 1, scaled by the friction level V",
-        items: &[
-            EnumItem {
-                name: "coulomb",
-                description: "Coulomb: f = sign(velocity) [4]",
-            },
-            EnumItem {
-                name: "stribeck",
-                description: "Stribeck: f = sign(z)(c + (1 - c) exp(-(|z|/z_s)^delta)), peak 1 at rest, c at high speed",
-            },
-            EnumItem {
-                name: "coulomb_viscous",
-                description: "Coulomb + bounded viscous: f = sign(z) min(1, c + k|z|)",
-            },
-        ],
-    };
-
-    /// `density`: the density h of the friction level on its support (docs/design.md section 3).
-    pub const DENSITY: EnumerationType = EnumerationType {
-        name: "density",
-        description: "Density h of the friction level on [nu_min, nu_max]",
-        items: &[
-            EnumItem {
-                name: "uniform",
-                description: "Uniform on [nu_min, nu_max]",
-            },
-            EnumItem {
-                name: "truncated_normal",
-                description: "Normal (density_mean, density_std) truncated to [nu_min, nu_max]",
-            },
-            EnumItem {
-                name: "beta",
-                description: "Beta (beta_a, beta_b) stretched onto [nu_min, nu_max]",
-            },
-            EnumItem {
-                name: "triangular",
-                description: "Triangular on [nu_min, nu_max] with mode triangular_mode",
-            },
-            EnumItem {
-                name: "empirical",
-                description: "Kernel density estimate from density_samples",
-            },
-        ],
-    };
-
-    /// `process`: the friction-level process V (docs/design.md section 1).
-    pub const PROCESS: EnumerationType = EnumerationType {
-        name: "process",
-        description: "Friction-level process V(t), values in [nu_min, nu_max]",
-        items: &[
-            EnumItem {
-                name: "constant",
-                description: "V = nu, one draw from the density at initialisation",
-            },
-            EnumItem {
-                name: "ou",
-                description: "Stationary, continuous, marginal density exactly h: V = H^-1(Phi(Y)), Y Ornstein-Uhlenbeck with correlation time tau",
-            },
-            EnumItem {
-                name: "position",
-                description: "Varies along the guideway: V = H^-1(Phi(G(position))), G Gaussian with correlation length ell",
-            },
-        ],
-    };
-}
-
 /// The variables both FMUs declare, identical in name, type, unit, start and meaning.
+///
+/// Declared ranges (`min`, `max`) are exactly what the core accepts where
+/// the bound is inclusive. FMI 2.0 has only inclusive bounds, so a bound
+/// the core excludes (`0 < mass`, `-1 < nu_min`) is not declared at all and
+/// is stated in the description instead: declaring `min="0"` would promise
+/// a value the core refuses, and the nearest accepted double
+/// (`4.9e-324`, `-0.9999999999999999`) reads as noise in a tool's dialog
+/// and says less than the description. The core's error at
+/// `fmi2ExitInitializationMode` names the variable and the exclusive
+/// bound. `crates/fmus/tests/declared_ranges.rs` checks every bound.
 pub mod shared {
-    use fmi2_export::Variable;
+    use crate::types::{Density, FrictionModel, Process};
+    use fmi2_export::{Enumeration, Variable};
 
     /// `mass`.
     pub const MASS: Variable = Variable::parameter_real(
@@ -155,8 +94,7 @@ pub mod shared {
         1.0,
         "kg",
         "Mass m of the moving body (kg), 0 < mass. With force_max it sets the largest acceleration a_max = force_max/mass.",
-    )
-    .min(0.0);
+    );
 
     /// `force_max`.
     pub const FORCE_MAX: Variable = Variable::parameter_real(
@@ -164,14 +102,13 @@ pub mod shared {
         1.0,
         "N",
         "Actuator force limit (N), 0 < force_max: the force at u = +-1. Friction is a fraction of it: friction force = force_max V f(velocity).",
-    )
-    .min(0.0);
+    );
 
     /// `friction_model`.
     pub const FRICTION_MODEL: Variable = Variable::parameter_enumeration(
         "friction_model",
-        "friction_model",
-        "coulomb",
+        FrictionModel::TYPE.name,
+        FrictionModel::Coulomb.item_name(),
         "Friction shape f(velocity): coulomb (sign), stribeck (peak 1 at rest falling to coulomb_ratio) or coulomb_viscous (coulomb_ratio + viscous_k|velocity|, at most 1).",
     );
 
@@ -180,7 +117,7 @@ pub mod shared {
         "coulomb_ratio",
         0.5,
         "",
-        "Coulomb share c of the shape, 0 < c <= 1: the high-speed value of f for stribeck, its value at rest for coulomb_viscous. Unused by coulomb.",
+        "Coulomb share c of the shape: the high-speed value of f for stribeck (0 < c <= 1), its value at rest for coulomb_viscous (0 <= c <= 1). Unused by coulomb.",
     )
     .min(0.0)
     .max(1.0);
@@ -191,8 +128,7 @@ pub mod shared {
         0.1,
         "m/s",
         "Stribeck velocity z_s (m/s), > 0: the speed over which static friction falls to Coulomb friction (stribeck only).",
-    )
-    .min(0.0);
+    );
 
     /// `stribeck_exponent`.
     pub const STRIBECK_EXPONENT: Variable = Variable::parameter_real(
@@ -200,8 +136,7 @@ pub mod shared {
         2.0,
         "",
         "Stribeck exponent delta, > 0: f = sign(z)(c + (1 - c) exp(-(|z|/z_s)^delta)); 2 = Gaussian fall (stribeck only).",
-    )
-    .min(0.0);
+    );
 
     /// `viscous_k`.
     pub const VISCOUS_K: Variable = Variable::parameter_real(
@@ -227,9 +162,7 @@ pub mod shared {
         0.2,
         "",
         "Lower bound nu- of the friction level V (friction force / force_max at f = 1), -1 < nu_min <= nu_max.",
-    )
-    .min(-1.0)
-    .max(1.0);
+    );
 
     /// `nu_max`.
     pub const NU_MAX: Variable = Variable::parameter_real(
@@ -237,15 +170,13 @@ pub mod shared {
         0.4,
         "",
         "Upper bound nu+ of the friction level V, nu_min <= nu_max < 1.",
-    )
-    .min(-1.0)
-    .max(1.0);
+    );
 
     /// `density`.
     pub const DENSITY: Variable = Variable::parameter_enumeration(
         "density",
-        "density",
-        "uniform",
+        Density::TYPE.name,
+        Density::Uniform.item_name(),
         "Density h of the friction level on [nu_min, nu_max]: uniform, truncated_normal (density_mean, density_std), beta (beta_a, beta_b), triangular (triangular_mode) or empirical (density_samples).",
     );
 
@@ -263,8 +194,7 @@ pub mod shared {
         0.05,
         "",
         "Standard deviation of the normal before truncation, > 0 (truncated_normal only).",
-    )
-    .min(0.0);
+    );
 
     /// `beta_a`.
     pub const BETA_A: Variable = Variable::parameter_real(
@@ -272,8 +202,7 @@ pub mod shared {
         2.0,
         "",
         "Shape parameter a of the beta density, > 0 (beta only).",
-    )
-    .min(0.0);
+    );
 
     /// `beta_b`.
     pub const BETA_B: Variable = Variable::parameter_real(
@@ -281,8 +210,7 @@ pub mod shared {
         2.0,
         "",
         "Shape parameter b of the beta density, > 0 (beta only).",
-    )
-    .min(0.0);
+    );
 
     /// `triangular_mode`.
     pub const TRIANGULAR_MODE: Variable = Variable::parameter_real(
@@ -302,8 +230,8 @@ pub mod shared {
     /// `process`.
     pub const PROCESS: Variable = Variable::parameter_enumeration(
         "process",
-        "process",
-        "constant",
+        Process::TYPE.name,
+        Process::Constant.item_name(),
         "Friction-level process V(t): constant (one draw from the density at initialisation), ou (stationary with marginal density h, correlation time tau) or position (varies along the guideway, correlation length ell).",
     );
 
@@ -657,14 +585,14 @@ mod tests {
     fn both_models_run_with_their_defaults() {
         let c = run::<controller::Controller>(10);
         assert_eq!(
-            c.values().real("u"),
+            c.values().real(controller::variables::var::U),
             1.0,
             "from rest at 0 towards 1: accelerate"
         );
-        assert_eq!(c.values().real("force"), 1.0);
+        assert_eq!(c.values().real(controller::variables::var::FORCE), 1.0);
         let p = run::<plant::Plant>(10);
-        assert_eq!(p.values().real("position"), 0.0);
-        assert!(p.values().boolean("stuck"));
+        assert_eq!(p.values().real(plant::variables::var::POSITION), 0.0);
+        assert!(p.values().boolean(plant::variables::var::STUCK));
     }
 
     #[test]
