@@ -497,9 +497,9 @@ def start_value(c, scope, name):
 
 
 def check_closed_form(c):
-    """The closed form T* holds for Coulomb friction, a constant level, rest to rest."""
+    """The oracle's T* holds for a constant level, rest to rest, without lag
+    (in closed form for Coulomb friction, by quadrature for the other shapes)."""
     conditions = [
-        ("plant", "friction_model", lambda v: v == "coulomb", "coulomb"),
         ("plant", "process", lambda v: v == "constant", "constant"),
         ("plant", "velocity_start", lambda v: v == 0.0, "0 (a start at rest)"),
         ("controller", "target_velocity", lambda v: v == 0.0, "0 (a rest target)"),
@@ -512,7 +512,7 @@ def check_closed_form(c):
             if not ok(v):
                 where = f"vary.{key!r}" if key else f"{scope}.{name}"
                 raise ConfigError(
-                    f"oracle.kind = \"closed_form\": {where} = {v!r}, but the closed-form T* needs "
+                    f"oracle.kind = \"closed_form\": {where} = {v!r}, but the oracle's T* needs "
                     f"{name} = {wanted}; no other oracle is built in, so set oracle.kind = \"none\" "
                     "(T and the other measurements are still recorded)")
     # breakaway at |u| = 1 needs stiction nu_max < 1, and a move needs a distance

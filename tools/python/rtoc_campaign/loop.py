@@ -121,6 +121,17 @@ class Model:
             raise RunError(f"{self.md.modelName}: {said}") from None
         return s
 
+    def shape(self, s):
+        """The friction shape an initialised instance `s` simulates, as the
+        oracle takes it (item name and the shape's parameters)."""
+        var = self.var["friction_model"]
+        (number,) = s.getInteger([var.valueReference])
+        shape = {"friction_model": next(i.name for i in var.declaredType.items
+                                        if int(i.value) == number)}
+        names = ("coulomb_ratio", "stribeck_velocity", "stribeck_exponent", "viscous_k")
+        shape.update(zip(names, s.getReal(self.vr(*names))))
+        return shape
+
     def start_value(self, name, values):
         if name in values:
             return values[name]
@@ -220,7 +231,8 @@ def closed_loop(models, params, *, step, stop_time, hold, oracle_kind):
         T = entered if settled else math.nan
         mass = pm.start_value("mass", plant_p)
         force_max = pm.start_value("force_max", plant_p)
-        t_star = oracle.rest_to_rest(target - x0, mass, force_max, nu) if oracle_kind == "closed_form" else math.nan
+        t_star = (oracle.rest_to_rest(target - x0, mass, force_max, nu, pm.shape(p))
+                  if oracle_kind == "closed_form" else math.nan)
         return {
             "nu": nu, "nu_hat": nu_hat, "T": T, "T_star": t_star, "T_ratio": T / t_star,
             "overshoot": max(0.0, excursion - ptol), "sign_changes": changes,
