@@ -430,6 +430,19 @@ impl Density {
         brent(g, a, b, 1e-15 * (1.0 + lo.abs().max(hi.abs())), 200).unwrap_or(guess)
     }
 
+    /// The density's Gaussian factor on its support, `(mean, precision)`:
+    /// precision 0 for the uniform density, `1/std²` for the truncated
+    /// normal, `None` for the other families (and a point). A Gaussian
+    /// likelihood times such a density is again a normal truncated to the
+    /// support (the adaptive estimate's posterior in closed form).
+    pub fn gaussian_factor(&self) -> Option<(f64, f64)> {
+        match &self.shape {
+            Shape::Uniform => Some((0.5 * (self.support.nu_min + self.support.nu_max), 0.0)),
+            Shape::TruncatedNormal { mean, std, .. } => Some((*mean, 1.0 / (std * std))),
+            _ => None,
+        }
+    }
+
     /// The mean `E[V]` (numerical for the beta/empirical cases via the
     /// quantile function would be slow; closed forms where they exist).
     pub fn mean(&self) -> f64 {

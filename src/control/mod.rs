@@ -7,4 +7,5 @@ pub mod law;
 pub mod model;
 pub mod openloop;
 pub mod oracle;
+pub mod posterior;
 pub mod region;

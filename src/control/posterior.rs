@@ -1,0 +1,1261 @@
+//! The adaptive estimate: the posterior of the friction level during the
+//! manoeuvre (docs/design.md section 9; beyond the paper, which fixes `ν̂`
+//! before the motion and names an adaptive structure as further work).
+//!
+//! **Likelihood.** While the body moves in one direction the velocity
+//! readings of a *motion segment* follow the controller's own model,
+//!
+//! ```text
+//! y_j = v0 + A_j − ν·B_j + n_j,   A_j = a_max Σ h_i u_i,   B_j = a_max Σ h_i f̄_i
+//! ```
+//!
+//! (`u_i` the controller's own output over step `i`, `f̄_i` the mean friction
+//! shape along it by Simpson's rule on the readings, `n_j` independent
+//! reading noise of standard deviation `σ`, `v0` the unknown velocity at the
+//! segment's start). The likelihood is that of the *readings*, not of
+//! independent differences `Δy`: neighbouring differences share a reading's
+//! noise, and treating them as independent leaves the posterior about `√N`
+//! too wide. With `v0` integrated out under a flat prior, the segment's
+//! likelihood is Gaussian in `ν` with precision
+//! `(S_BB − S_B²/W)/σ²` and precision·mean `−(S_rB − S_r S_B/W)/σ²`, where
+//! `r_j = y_j − A_j` and `W, S_r, S_B, S_BB, S_rB` are running sums: a
+//! handful of numbers per segment, tens of flops per step. Closed segments
+//! add their precision and precision·mean to the evidence.
+//!
+//! **Stuck steps.** A step counts only when both its readings show motion in
+//! the same direction, beyond `3σ` from rest. A step at rest, a breakaway
+//! or a stop says nothing about `ν` through this model (sticking only says
+//! `|u| <= ν·f(0+)`, which is uninformative for a controller that pushes
+//! with more than any level of the support); it ends the segment and adds
+//! nothing, so the estimate is not biased by when the body happens to stop.
+//!
+//! **Posterior.** Prior density `h` on `[ν−, ν+]` times the Gaussian
+//! likelihood `N(m, s²)`:
+//!
+//! * uniform and truncated-normal priors: a normal truncated to the support,
+//!   in closed form (the standard normal CDF and its inverse; for a
+//!   likelihood many `s` outside the support, the truncated exponential it
+//!   tends to, relative error `O(s²/d²)`, `d` the distance to the support);
+//! * beta, triangular and empirical priors: the product on 128 cells of the
+//!   window of the support where the likelihood is within `e^{−18}` of its
+//!   largest value there (`m ± 6s` inside the support; 18 decay lengths at
+//!   the nearer end when `m` lies beyond it), midpoint rule: mean and standard
+//!   deviation within 0.5 % of a posterior standard deviation, the CDF at a
+//!   quantile within 0.005 (tested against adaptive quadrature). The same
+//!   grid serves the first steps of the normal priors, while the likelihood
+//!   is wider than the support (the closed form would cancel there).
+//!
+//! **Rules** applied to the posterior: `bayes` its quantile of order
+//! `p/(p+q)`; `minimax_no_overshoot` its lower credible bound, the quantile
+//! of order `1 − credibility`; `minimax_no_sliding` the upper bound (order
+//! `credibility`); `minimax` the finite-loss combination of the two bounds,
+//! `(p·upper + q·lower)/(p + q)` [37]; `fixed` is not adapted.
+//!
+//! **Time-varying levels.** For the `ou` process (correlation time `τ`) the
+//! evidence is multiplied by `e^{−h/τ}` every step, for the `position`
+//! process (correlation length `ℓ`) by `e^{−|Δx|/ℓ}`: it forgets toward the
+//! prior. The braking decision needs the level *while braking*, not now: the
+//! estimate is taken from the predictive distribution of the mean level over
+//! the time `T` left to stop (the distance left, for `position`): with the
+//! posterior mean `m_t` and variance `s_t²`, the prior's mean `μ` and
+//! variance `σ_p²`, and `x = T/τ`,
+//!
+//! ```text
+//! mean = μ + (m_t − μ)·g,   g = (1 − e^{−x})/x
+//! var  = g² s_t² + σ_p² (2x − 3 + 4e^{−x} − e^{−2x})/x²
+//! ```
+//!
+//! (the mean and variance of the average of an Ornstein–Uhlenbeck path
+//! started from the current level), a normal truncated to the support.
+
+use serde::{Deserialize, Serialize};
+
+use super::decision::Rule;
+use crate::density::{
+    Density, Support, std_normal_cdf, std_normal_pdf, std_normal_quantile, std_normal_sf,
+};
+use crate::error::{ParamError, ParamResult};
+use crate::friction::FrictionShape;
+
+/// How the level changes while the body moves: what the evidence forgets.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Memory {
+    /// A constant level: nothing is forgotten.
+    Constant,
+    /// A stationary process in time with correlation time `tau` (s).
+    Ou {
+        /// `tau` (s), `> 0`.
+        tau: f64,
+    },
+    /// A field along the guideway with correlation length `ell` (m).
+    Position {
+        /// `ell` (m), `> 0`.
+        ell: f64,
+    },
+}
+
+impl Memory {
+    /// `true` for the time-varying levels.
+    pub fn varies(self) -> bool {
+        !matches!(self, Self::Constant)
+    }
+
+    /// The weight that evidence keeps over a step of `dt` seconds in which
+    /// the body moved by `dx` metres.
+    fn forgetting(self, dt: f64, dx: f64) -> f64 {
+        match self {
+            Self::Constant => 1.0,
+            Self::Ou { tau } => (-dt / tau).exp(),
+            Self::Position { ell } => (-dx.abs() / ell).exp(),
+        }
+    }
+}
+
+/// The settings of the adaptive estimate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AdaptationParams {
+    /// The prior density of `ν` (the `density` parameters).
+    pub prior: Density,
+    /// The decision rule applied to the posterior.
+    pub rule: Rule,
+    /// `credibility` of the credible bounds, `0.5 < c < 1`.
+    pub credibility: f64,
+    /// The standard deviation `σ` (m/s) of a velocity reading, `> 0`.
+    pub noise: f64,
+    /// What the evidence forgets.
+    pub memory: Memory,
+    /// `a_max = force_max / mass` (m/s²).
+    pub a_max: f64,
+    /// The friction shape the controller assumes.
+    pub shape: FrictionShape,
+}
+
+/// The running sums of one motion segment (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct Segment {
+    w: f64,
+    sr: f64,
+    sb: f64,
+    sbb: f64,
+    srb: f64,
+    /// `A_j`, `B_j` of the last reading.
+    a: f64,
+    b: f64,
+}
+
+impl Segment {
+    fn add(&mut self, r: f64, b: f64) {
+        self.w += 1.0;
+        self.sr += r;
+        self.sb += b;
+        self.sbb += b * b;
+        self.srb += r * b;
+    }
+
+    fn scale(&mut self, k: f64) {
+        self.w *= k;
+        self.sr *= k;
+        self.sb *= k;
+        self.sbb *= k;
+        self.srb *= k;
+    }
+
+    /// `(S_BB − S_B²/W, −(S_rB − S_r S_B/W))`: the segment's precision and
+    /// precision·mean of `ν`, times `σ²`.
+    fn information(&self) -> (f64, f64) {
+        if self.w <= 1.0 {
+            return (0.0, 0.0);
+        }
+        let p = self.sbb - self.sb * self.sb / self.w;
+        if p <= 0.0 {
+            return (0.0, 0.0);
+        }
+        (p, -(self.srb - self.sr * self.sb / self.w))
+    }
+}
+
+/// A reading and the control applied after it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Reading {
+    time: f64,
+    velocity: f64,
+    position: f64,
+    u: f64,
+}
+
+/// The evidence about `ν` so far: the memory of the adaptive estimate
+/// (twelve numbers).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Evidence {
+    /// Precision and precision·mean of the closed segments, times `σ²`.
+    p: f64,
+    l: f64,
+    segment: Segment,
+    last: Option<Reading>,
+}
+
+/// What the posterior says, for the law and the outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// The estimate `ν̂` by the rule.
+    pub nu_hat: f64,
+    /// The posterior mean.
+    pub mean: f64,
+    /// The posterior standard deviation.
+    pub std: f64,
+    /// The lower and upper credible bounds (of the predictive distribution
+    /// for time-varying levels).
+    pub lower: f64,
+    /// The upper credible bound.
+    pub upper: f64,
+}
+
+/// The model-fitted velocity of the last reading and its standard error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fit {
+    /// The fitted velocity (m/s).
+    pub velocity: f64,
+    /// Its standard error (m/s).
+    pub se: f64,
+}
+
+/// The adaptive estimator: validated settings and the prior's constants.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Estimator {
+    params: AdaptationParams,
+    prior_mean: f64,
+    prior_std: f64,
+    /// The summary of the prior alone (constant levels, no evidence yet).
+    prior_summary: Summary,
+    /// The prior's Gaussian factor `(mean, precision)` for the uniform
+    /// (precision 0) and truncated-normal priors.
+    gaussian: Option<(f64, f64)>,
+}
+
+/// Cells of the grid posterior.
+const CELLS: usize = 128;
+
+impl Estimator {
+    /// Validates the settings.
+    pub fn new(params: AdaptationParams) -> ParamResult<Self> {
+        let c = params.credibility;
+        if !(c > 0.5 && c < 1.0) {
+            return Err(ParamError::new("credibility", c, "0.5 < credibility < 1"));
+        }
+        if !(params.noise.is_finite() && params.noise > 0.0) {
+            return Err(ParamError::new(
+                "adaptation_noise",
+                params.noise,
+                "0 < adaptation_noise < inf",
+            ));
+        }
+        match params.rule {
+            Rule::Fixed(_) => {
+                return Err(ParamError::new(
+                    "adaptation",
+                    "posterior",
+                    "none with rule = fixed (a fixed estimate is not learned)",
+                ));
+            }
+            Rule::Bayes { p, q } | Rule::Minimax { p, q } => {
+                // the losses' own check, with their names
+                params.rule.estimate(&params.prior)?;
+                debug_assert!(p > 0.0 && q > 0.0);
+            }
+            Rule::MinimaxNoOvershoot | Rule::MinimaxNoSliding => {}
+        }
+        let prior = &params.prior;
+        let s = prior.support();
+        let prior_mean = prior.mean();
+        let var = if s.is_point() {
+            0.0
+        } else {
+            crate::numerics::quad::integrate(
+                |v| (v - prior_mean).powi(2) * prior.pdf(v),
+                s.nu_min,
+                s.nu_max,
+                &[],
+                0.0,
+                1e-12,
+                4000,
+            )
+            .value
+        };
+        let prior_std = var.max(0.0).sqrt();
+        let c = params.credibility;
+        let (lower, upper) = (prior.quantile(1.0 - c), prior.quantile(c));
+        let mut est = Self {
+            gaussian: prior.gaussian_factor(),
+            prior_mean,
+            prior_std,
+            prior_summary: Summary {
+                nu_hat: lower,
+                mean: prior_mean,
+                std: prior_std,
+                lower,
+                upper,
+            },
+            params,
+        };
+        est.prior_summary.nu_hat = est.rule(|q| est.params.prior.quantile(q), lower, upper);
+        Ok(est)
+    }
+
+    /// The settings.
+    pub fn params(&self) -> &AdaptationParams {
+        &self.params
+    }
+
+    fn support(&self) -> Support {
+        self.params.prior.support()
+    }
+
+    /// Adds the step that ends with the reading `(y, x)` at `time` to the
+    /// evidence (the control applied over it was recorded by
+    /// [`applied`](Self::applied)).
+    pub fn observe(&self, e: &mut Evidence, time: f64, y: f64, x: f64) {
+        let Some(r) = e.last else {
+            return;
+        };
+        let dt = time - r.time;
+        if dt.is_nan() || dt <= 0.0 {
+            return;
+        }
+        let keep = self.params.memory.forgetting(dt, x - r.position);
+        if keep < 1.0 {
+            e.p *= keep;
+            e.l *= keep;
+            e.segment.scale(keep);
+        }
+        let floor = 3.0 * self.params.noise;
+        let moving = r.velocity * y > 0.0 && r.velocity.abs() > floor && y.abs() > floor;
+        if !moving {
+            self.close(e);
+            return;
+        }
+        let seg = &mut e.segment;
+        if seg.w == 0.0 {
+            seg.add(r.velocity, 0.0);
+        }
+        let f = &self.params.shape;
+        let mean_f = (f.f(r.velocity) + 4.0 * f.f(0.5 * (r.velocity + y)) + f.f(y)) / 6.0;
+        seg.a += self.params.a_max * dt * r.u;
+        seg.b += self.params.a_max * dt * mean_f;
+        seg.add(y - seg.a, seg.b);
+    }
+
+    /// Ends the current motion segment.
+    fn close(&self, e: &mut Evidence) {
+        let (p, l) = e.segment.information();
+        e.p += p;
+        e.l += l;
+        e.segment = Segment::default();
+    }
+
+    /// Records the reading at `time` and the control `u` applied after it.
+    pub fn applied(&self, e: &mut Evidence, time: f64, y: f64, x: f64, u: f64) {
+        e.last = Some(Reading {
+            time,
+            velocity: y,
+            position: x,
+            u,
+        });
+    }
+
+    /// The likelihood's precision and precision·mean of `ν` (in `1/σ²`).
+    fn likelihood(&self, e: &Evidence) -> (f64, f64) {
+        let (p, l) = e.segment.information();
+        let s2 = self.params.noise * self.params.noise;
+        ((e.p + p) / s2, (e.l + l) / s2)
+    }
+
+    /// The posterior of `ν` given the evidence.
+    pub fn posterior(&self, e: &Evidence) -> Posterior<'_> {
+        let (p, l) = self.likelihood(e);
+        self.posterior_of(p, l)
+    }
+
+    /// The posterior for a Gaussian likelihood of precision `p` and
+    /// precision·mean `l`.
+    fn posterior_of(&self, p: f64, l: f64) -> Posterior<'_> {
+        let s = self.support();
+        if s.is_point() || p.is_nan() || p <= 0.0 || !p.is_finite() {
+            return Posterior::Prior(&self.params.prior);
+        }
+        // A likelihood wider than the support (the first steps) leaves the
+        // truncated normal's closed form to cancellation: the grid then.
+        let wide = p * s.width() * s.width() < 1.0;
+        match self.gaussian {
+            Some((m0, p0)) if !wide || p0 * s.width() * s.width() >= 1.0 => {
+                let pt = p + p0;
+                Posterior::Normal(TruncatedNormal::new(
+                    s,
+                    (l + p0 * m0) / pt,
+                    pt.sqrt().recip(),
+                ))
+            }
+            _ => Posterior::Grid(Box::new(Grid::new(
+                &self.params.prior,
+                l / p,
+                p.sqrt().recip(),
+            ))),
+        }
+    }
+
+    /// The estimate, the posterior moments and the credible bounds.
+    /// `horizon`: for time-varying levels, the time (`ou`, s) or distance
+    /// (`position`, m) left to stop, over which the braking level is
+    /// predicted.
+    pub fn summary(&self, e: &Evidence, horizon: f64) -> Summary {
+        let post = self.posterior(e);
+        let (mean, std) = match post {
+            Posterior::Prior(_) if !self.params.memory.varies() => return self.prior_summary,
+            Posterior::Prior(_) => (self.prior_mean, self.prior_std),
+            _ => (post.mean(), post.std()),
+        };
+        let c = self.params.credibility;
+        let (nu_hat, lower, upper) = match self.params.memory {
+            Memory::Constant => {
+                let (lo, hi) = (post.quantile(1.0 - c), post.quantile(c));
+                (self.rule(|q| post.quantile(q), lo, hi), lo, hi)
+            }
+            Memory::Ou { tau: scale } | Memory::Position { ell: scale } => {
+                let pred = self.predictive(mean, std, horizon / scale);
+                let (lo, hi) = (pred.quantile(1.0 - c), pred.quantile(c));
+                (self.rule(|q| pred.quantile(q), lo, hi), lo, hi)
+            }
+        };
+        Summary {
+            nu_hat,
+            mean,
+            std,
+            lower,
+            upper,
+        }
+    }
+
+    fn rule(&self, quantile: impl Fn(f64) -> f64, lower: f64, upper: f64) -> f64 {
+        match self.params.rule {
+            Rule::Bayes { p, q } => quantile(p / (p + q)),
+            Rule::MinimaxNoOvershoot => lower,
+            Rule::MinimaxNoSliding => upper,
+            Rule::Minimax { p, q } => (p * upper + q * lower) / (p + q),
+            // refused by `new`
+            Rule::Fixed(nu) => nu,
+        }
+    }
+
+    /// The predictive distribution of the mean level over `x` correlation
+    /// times (or lengths) from now.
+    fn predictive(&self, mean: f64, std: f64, x: f64) -> TruncatedNormal {
+        let (g, own) = ou_average(x.max(0.0));
+        let mu = self.prior_mean;
+        let m = mu + (mean - mu) * g;
+        let var = g * g * std * std + self.prior_std * self.prior_std * own;
+        TruncatedNormal::new(self.support(), m, var.sqrt().max(1e-300))
+    }
+
+    /// The model-fitted velocity at the reading `(y, x)` at `time`, had it
+    /// been observed (pure: the evidence is not changed). The raw reading
+    /// while the segment has fewer than three readings.
+    pub fn fitted(&self, e: &Evidence, time: f64, y: f64, x: f64) -> Fit {
+        let mut e = *e;
+        self.observe(&mut e, time, y, x);
+        let seg = &e.segment;
+        let sigma = self.params.noise;
+        if seg.w < 3.0 - 1e-9 || e.last.is_none() {
+            return Fit {
+                velocity: y,
+                se: sigma,
+            };
+        }
+        let (p, l) = self.likelihood(&e);
+        let s = self.support();
+        let nu = if p > 0.0 {
+            (l / p).clamp(s.nu_min, s.nu_max)
+        } else {
+            self.prior_mean
+        };
+        let v0 = (seg.sr + nu * seg.sb) / seg.w;
+        let (pc, _) = seg.information();
+        let db = seg.b - seg.sb / seg.w;
+        let var = 1.0 / seg.w + if pc > 0.0 { db * db / pc } else { 0.0 };
+        Fit {
+            velocity: v0 + seg.a - nu * seg.b,
+            se: sigma * var.sqrt(),
+        }
+    }
+}
+
+/// For `x = T/τ`: `g = (1 − e^{−x})/x`, the weight of the current level in
+/// the mean level over `T`, and `(2x − 3 + 4e^{−x} − e^{−2x})/x²`, the
+/// variance of that mean given the current level, in units of the
+/// stationary variance. Series for small `x`, where both cancel.
+pub fn ou_average(x: f64) -> (f64, f64) {
+    if x < 1e-3 {
+        // g = 1 − x/2 + x²/6, own = 2x/3 − x²/2 + …
+        return (1.0 - x / 2.0 + x * x / 6.0, 2.0 * x / 3.0 - x * x / 2.0);
+    }
+    let e = (-x).exp();
+    let g = -(-x).exp_m1() / x;
+    let own = (2.0 * x - 3.0 + 4.0 * e - e * e) / (x * x);
+    (g, own.max(0.0))
+}
+
+/// The time-optimal time (s) to bring a body at distance `d` before a rest
+/// target (m, `> 0` when the target is ahead) with velocity `v` toward it
+/// (m/s) to rest there, for Coulomb friction of level `nu` and `a_max`:
+/// the horizon of the predicted braking level.
+pub fn time_to_go(d: f64, v: f64, a_max: f64, nu: f64) -> f64 {
+    let (a1, a2) = (a_max * (1.0 - nu), a_max * (1.0 + nu));
+    if v < 0.0 {
+        // stop the reverse motion first, then a move from rest
+        let t = -v / a2;
+        return t + time_to_go(d + v * v / (2.0 * a2), 0.0, a_max, nu);
+    }
+    let brake = v * v / (2.0 * a2);
+    if d <= brake {
+        return v / a2;
+    }
+    // accelerate to the peak speed, brake from it
+    let vp = ((2.0 * d + v * v / a1) / (1.0 / a1 + 1.0 / a2)).sqrt();
+    (vp - v) / a1 + vp / a2
+}
+
+/// The posterior of `ν`.
+#[derive(Debug, Clone)]
+pub enum Posterior<'a> {
+    /// No evidence yet: the prior.
+    Prior(&'a Density),
+    /// A normal truncated to the support (uniform and normal priors).
+    Normal(TruncatedNormal),
+    /// The product of the prior and the likelihood on a grid.
+    Grid(Box<Grid>),
+}
+
+impl Posterior<'_> {
+    /// The quantile of order `q`.
+    pub fn quantile(&self, q: f64) -> f64 {
+        match self {
+            Self::Prior(d) => d.quantile(q),
+            Self::Normal(n) => n.quantile(q),
+            Self::Grid(g) => g.quantile(q),
+        }
+    }
+
+    /// The mean.
+    pub fn mean(&self) -> f64 {
+        match self {
+            Self::Prior(d) => d.mean(),
+            Self::Normal(n) => n.mean(),
+            Self::Grid(g) => g.mean,
+        }
+    }
+
+    /// The standard deviation.
+    pub fn std(&self) -> f64 {
+        match self {
+            Self::Prior(d) => {
+                let s = d.support();
+                if s.is_point() {
+                    return 0.0;
+                }
+                let m = d.mean();
+                crate::numerics::quad::integrate(
+                    |v| (v - m).powi(2) * d.pdf(v),
+                    s.nu_min,
+                    s.nu_max,
+                    &[],
+                    0.0,
+                    1e-12,
+                    4000,
+                )
+                .value
+                .sqrt()
+            }
+            Self::Normal(n) => n.std(),
+            Self::Grid(g) => g.std,
+        }
+    }
+
+    /// The CDF at `nu`.
+    pub fn cdf(&self, nu: f64) -> f64 {
+        match self {
+            Self::Prior(d) => d.cdf(nu),
+            Self::Normal(n) => n.cdf(nu),
+            Self::Grid(g) => g.cdf(nu),
+        }
+    }
+}
+
+/// `N(m, s²)` truncated to a support.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TruncatedNormal {
+    lo: f64,
+    hi: f64,
+    m: f64,
+    s: f64,
+    form: Form,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Form {
+    /// `Φ(β) − Φ(α) = z` (`upper`: `Q(α) − Q(β)`, for `α > 0`).
+    Central {
+        alpha: f64,
+        beta: f64,
+        z: f64,
+        upper: bool,
+    },
+    /// The normal's mass is far outside the support, beyond its end `end`:
+    /// the truncated exponential `∝ e^{−k·t}` of the distance
+    /// `t = inward·(ν − end)` from that end (`inward` = +1 at `lo`, −1 at
+    /// `hi`), `k = |end − m|/s²`.
+    Tail { end: f64, inward: f64, k: f64 },
+}
+
+/// Beyond this many standard deviations outside the support the tail form.
+const TAIL: f64 = 8.0;
+
+impl TruncatedNormal {
+    /// `N(m, s²)` truncated to `support` (`s > 0`).
+    pub fn new(support: Support, m: f64, s: f64) -> Self {
+        let (lo, hi) = (support.nu_min, support.nu_max);
+        let (alpha, beta) = ((lo - m) / s, (hi - m) / s);
+        let form = if alpha > TAIL {
+            Form::Tail {
+                end: lo,
+                inward: 1.0,
+                k: (lo - m) / (s * s),
+            }
+        } else if beta < -TAIL {
+            Form::Tail {
+                end: hi,
+                inward: -1.0,
+                k: (m - hi) / (s * s),
+            }
+        } else if alpha > 0.0 {
+            Form::Central {
+                alpha,
+                beta,
+                z: std_normal_sf(alpha) - std_normal_sf(beta),
+                upper: true,
+            }
+        } else {
+            Form::Central {
+                alpha,
+                beta,
+                z: std_normal_cdf(beta) - std_normal_cdf(alpha),
+                upper: false,
+            }
+        };
+        Self { lo, hi, m, s, form }
+    }
+
+    /// The CDF.
+    pub fn cdf(&self, nu: f64) -> f64 {
+        if nu <= self.lo {
+            return 0.0;
+        }
+        if nu >= self.hi {
+            return 1.0;
+        }
+        match self.form {
+            Form::Central {
+                alpha, z, upper, ..
+            } => {
+                let x = (nu - self.m) / self.s;
+                let c = if upper {
+                    (std_normal_sf(alpha) - std_normal_sf(x)) / z
+                } else {
+                    (std_normal_cdf(x) - std_normal_cdf(alpha)) / z
+                };
+                c.clamp(0.0, 1.0)
+            }
+            Form::Tail { end, inward, k } => {
+                let w = self.hi - self.lo;
+                let f = (-(-k * inward * (nu - end)).exp_m1()) / (-(-k * w).exp_m1());
+                if inward > 0.0 { f } else { 1.0 - f }
+            }
+        }
+    }
+
+    /// The quantile of order `q`.
+    pub fn quantile(&self, q: f64) -> f64 {
+        let q = q.clamp(0.0, 1.0);
+        let nu = match self.form {
+            Form::Central {
+                alpha,
+                beta,
+                z,
+                upper,
+            } => {
+                let x = if upper {
+                    -std_normal_quantile(std_normal_sf(alpha) - q * z)
+                } else {
+                    std_normal_quantile(std_normal_cdf(alpha) + q * z)
+                };
+                self.m + self.s * x.clamp(alpha, beta)
+            }
+            Form::Tail { end, inward, k } => {
+                let w = self.hi - self.lo;
+                let q = if inward > 0.0 { q } else { 1.0 - q };
+                // F = (1 − e^{−k t})/(1 − e^{−k w})  ⇒  t = −ln(1 − q(1 − e^{−k w}))/k
+                let t = -(q * (-k * w).exp_m1()).ln_1p() / k;
+                end + inward * t
+            }
+        };
+        nu.clamp(self.lo, self.hi)
+    }
+
+    /// The mean.
+    pub fn mean(&self) -> f64 {
+        match self.form {
+            Form::Central { alpha, beta, z, .. } => {
+                let m = self.m + self.s * (std_normal_pdf(alpha) - std_normal_pdf(beta)) / z;
+                m.clamp(self.lo, self.hi)
+            }
+            Form::Tail { end, inward, k } => {
+                let w = self.hi - self.lo;
+                let kw = k * w;
+                // E[t] = 1/k − w e^{−kw}/(1 − e^{−kw})
+                end + inward * (1.0 / k - w * (-kw).exp() / (-(-kw).exp_m1()))
+            }
+        }
+    }
+
+    /// The standard deviation.
+    pub fn std(&self) -> f64 {
+        match self.form {
+            Form::Central { alpha, beta, z, .. } => {
+                let (pa, pb) = (std_normal_pdf(alpha), std_normal_pdf(beta));
+                let d = (pa - pb) / z;
+                // ±∞ bounds have zero pdf and contribute 0·∞: guard them
+                let ta = if alpha.is_finite() { alpha * pa } else { 0.0 };
+                let tb = if beta.is_finite() { beta * pb } else { 0.0 };
+                let v = 1.0 + (ta - tb) / z - d * d;
+                self.s * v.max(0.0).sqrt()
+            }
+            Form::Tail { k, .. } => {
+                let w = self.hi - self.lo;
+                let kw = k * w;
+                // Var[t] = 1/k² − w² e^{−kw}/(1 − e^{−kw})²
+                let (e, d) = ((-kw).exp(), -(-kw).exp_m1());
+                (1.0 / (k * k) - w * w * e / (d * d)).max(0.0).sqrt()
+            }
+        }
+    }
+}
+
+/// The prior times a Gaussian likelihood, by cells.
+#[derive(Debug, Clone)]
+pub struct Grid {
+    a: f64,
+    dx: f64,
+    /// The cumulative mass at the cells' right ends, normalised.
+    cum: [f64; CELLS],
+    mean: f64,
+    std: f64,
+}
+
+impl Grid {
+    fn new(prior: &Density, m: f64, s: f64) -> Self {
+        let sup = prior.support();
+        // The window where the likelihood is within e^{−18} of its largest
+        // value on the support (taken at `near`): `|ν − m| <= R`.
+        let near = m.clamp(sup.nu_min, sup.nu_max);
+        let r = ((near - m).powi(2) + 36.0 * s * s).sqrt();
+        let a = (m - r).max(sup.nu_min);
+        let b = (m + r).min(sup.nu_max);
+        let dx = (b - a) / CELLS as f64;
+        // the likelihood relative to its largest value in the window
+        let z0 = (near - m) / s;
+        let mut cum = [0.0; CELLS];
+        let (mut total, mut s1, mut s2) = (0.0, 0.0, 0.0);
+        for (i, c) in cum.iter_mut().enumerate() {
+            let x = a + (i as f64 + 0.5) * dx;
+            let z = (x - m) / s;
+            let w = prior.pdf(x) * (-0.5 * (z - z0) * (z + z0)).exp();
+            total += w;
+            s1 += w * x;
+            s2 += w * x * x;
+            *c = total;
+        }
+        if total.is_nan() || total <= 0.0 || !total.is_finite() {
+            // the prior vanishes where the likelihood is: the likelihood alone
+            let t = TruncatedNormal::new(sup, m, s);
+            let (mean, std) = (t.mean(), t.std());
+            let mut cum = [0.0; CELLS];
+            for (i, c) in cum.iter_mut().enumerate() {
+                *c = t.cdf(a + (i as f64 + 1.0) * dx);
+            }
+            return Self {
+                a,
+                dx,
+                cum,
+                mean,
+                std,
+            };
+        }
+        for c in cum.iter_mut() {
+            *c /= total;
+        }
+        let mean = s1 / total;
+        let var = s2 / total - mean * mean + dx * dx / 12.0;
+        Self {
+            a,
+            dx,
+            cum,
+            mean,
+            std: var.max(0.0).sqrt(),
+        }
+    }
+
+    fn cdf(&self, nu: f64) -> f64 {
+        let t = (nu - self.a) / self.dx;
+        if t <= 0.0 {
+            return 0.0;
+        }
+        if t >= CELLS as f64 {
+            return 1.0;
+        }
+        let i = t as usize;
+        let before = if i == 0 { 0.0 } else { self.cum[i - 1] };
+        before + (self.cum[i] - before) * (t - i as f64)
+    }
+
+    fn quantile(&self, q: f64) -> f64 {
+        let i = self.cum.partition_point(|&c| c < q).min(CELLS - 1);
+        let before = if i == 0 { 0.0 } else { self.cum[i - 1] };
+        let mass = self.cum[i] - before;
+        let frac = if mass > 0.0 {
+            ((q - before) / mass).clamp(0.0, 1.0)
+        } else {
+            0.5
+        };
+        self.a + (i as f64 + frac) * self.dx
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::density::DensityKind;
+    use crate::numerics::quad::integrate;
+    use proptest::prelude::*;
+
+    fn support() -> Support {
+        Support::new(0.2, 0.4).unwrap()
+    }
+
+    fn prior(kind: DensityKind) -> Density {
+        Density::new(support(), kind).unwrap()
+    }
+
+    fn kinds() -> Vec<DensityKind> {
+        vec![
+            DensityKind::Uniform,
+            DensityKind::TruncatedNormal {
+                mean: 0.28,
+                std: 0.05,
+            },
+            DensityKind::Beta { a: 2.0, b: 3.0 },
+            DensityKind::Triangular { mode: 0.33 },
+            DensityKind::Empirical {
+                samples: vec![0.22, 0.25, 0.3, 0.31, 0.36],
+            },
+        ]
+    }
+
+    fn estimator(kind: DensityKind, rule: Rule, memory: Memory) -> Estimator {
+        Estimator::new(AdaptationParams {
+            prior: prior(kind),
+            rule,
+            credibility: 0.999,
+            noise: 1e-3,
+            memory,
+            a_max: 1.0,
+            shape: FrictionShape::Coulomb,
+        })
+        .unwrap()
+    }
+
+    /// Brute force: the posterior `h(ν)·exp(−p(ν − m)²/2)` by adaptive
+    /// quadrature: (CDF at `x`, mean, std).
+    fn brute(d: &Density, m: f64, s: f64, x: f64) -> (f64, f64, f64) {
+        let sup = d.support();
+        // scaled by the likelihood's largest value on the support
+        let near = m.clamp(sup.nu_min, sup.nu_max);
+        let c = ((near - m) / s).powi(2);
+        let f = |v: f64| d.pdf(v) * (-0.5 * (((v - m) / s).powi(2) - c)).exp();
+        let q = |g: &dyn Fn(f64) -> f64, a: f64, b: f64| {
+            let breaks: Vec<f64> = [near - 3.0 * s, near, near + 3.0 * s, 0.33]
+                .into_iter()
+                .filter(|t| *t > a && *t < b)
+                .collect();
+            integrate(g, a, b, &breaks, 0.0, 1e-11, 4000).value
+        };
+        let z = q(&f, sup.nu_min, sup.nu_max);
+        let mean = q(&|v| v * f(v), sup.nu_min, sup.nu_max) / z;
+        let var = q(&|v| (v - mean).powi(2) * f(v), sup.nu_min, sup.nu_max) / z;
+        (q(&f, sup.nu_min, x) / z, mean, var.sqrt())
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        /// The posterior of every prior against brute-force quadrature of
+        /// prior × likelihood: moments and CDF, and the quantile inverts it.
+        #[test]
+        fn posterior_is_bayes_by_quadrature(
+            k in 0usize..5, m in 0.1f64..0.5, log_s in -4.0f64..-0.5, q in 0.001f64..0.999,
+        ) {
+            let kind = kinds()[k].clone();
+            let est = estimator(kind, Rule::MinimaxNoOvershoot, Memory::Constant);
+            let s = 10f64.powf(log_s);
+            let p = 1.0 / (s * s);
+            let post = est.posterior_of(p, p * m);
+            let nu = post.quantile(q);
+            let (cdf, mean, std) = brute(&est.params.prior, m, s, nu);
+            // truncated normal: to rounding (its exponential-tail form
+            // beyond 8 std: to O(1/α²)); grid: 128 cells
+            let sup = support();
+            let far = (sup.nu_min - m).max(m - sup.nu_max) / s;
+            let (tm, tc) = match post {
+                Posterior::Normal(_) if far > TAIL => (3.0 / (far * far), 3.0 / (far * far)),
+                Posterior::Normal(_) => (1e-7, 1e-7),
+                _ => (5e-3, 5e-3),
+            };
+            prop_assert!((post.mean() - mean).abs() <= tm * std + 1e-12, "mean {} vs {}", post.mean(), mean);
+            prop_assert!((post.std() - std).abs() <= 10.0 * tm * std + 1e-12, "std {} vs {}", post.std(), std);
+            prop_assert!((cdf - q).abs() <= tc, "cdf at the quantile {} vs {}", cdf, q);
+            prop_assert!(support().contains(nu));
+        }
+    }
+
+    #[test]
+    fn far_likelihoods_give_the_truncated_exponential() {
+        // N(0.1, 0.005²) on [0.2, 0.4]: 20 std below the support
+        let t = TruncatedNormal::new(support(), 0.1, 0.005);
+        let (cdf, mean, std) = brute(&prior(DensityKind::Uniform), 0.1, 0.005, t.quantile(0.5));
+        assert!((cdf - 0.5).abs() < 0.01, "{cdf}");
+        assert!(
+            (t.mean() - mean).abs() < 0.01 * std,
+            "{} vs {mean}",
+            t.mean()
+        );
+        assert!((t.std() - std).abs() < 0.02 * std);
+    }
+
+    /// Readings of one move at constant level: exact Coulomb velocities plus
+    /// optional noise; `u` from a schedule.
+    fn run(est: &Estimator, nu: f64, noise: &[f64], h: f64) -> Evidence {
+        let mut e = Evidence::default();
+        let (mut x, mut v) = (0.0, 0.3);
+        for (k, n) in noise.iter().enumerate() {
+            let t = k as f64 * h;
+            let u = if k < noise.len() / 2 { 1.0 } else { -1.0 };
+            est.observe(&mut e, t, v + n, x);
+            est.applied(&mut e, t, v + n, x, u);
+            let a = u - nu * v.signum();
+            x += v * h + 0.5 * a * h * h;
+            v += a * h;
+        }
+        e
+    }
+
+    /// A tiny generator of normal noise (Box–Muller on a LCG): the tests
+    /// need no statistics beyond the mean and spread.
+    fn noise(n: usize, sigma: f64, seed: u64) -> Vec<f64> {
+        let mut s = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let mut next = || {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((s >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        };
+        (0..n)
+            .map(|_| {
+                let (a, b) = (next(), next());
+                sigma * (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn exact_readings_identify_the_level() {
+        let est = estimator(
+            DensityKind::Uniform,
+            Rule::MinimaxNoOvershoot,
+            Memory::Constant,
+        );
+        let e = run(&est, 0.3137, &[0.0; 200], 1e-3);
+        let s = est.summary(&e, 0.0);
+        assert!((s.mean - 0.3137).abs() < 1e-9, "{}", s.mean);
+        // readings j = 0..199 with B_j = j·h: std = σ/sqrt(Σ(B − B̄)²),
+        // Σ(B − B̄)² = h² n(n² − 1)/12 (the support is 90 std away)
+        let n = 200.0f64;
+        let std = 1e-3 / (1e-6 * n * (n * n - 1.0) / 12.0).sqrt();
+        assert!((s.std - std).abs() < 1e-9 * std, "{} vs {std}", s.std);
+        assert!(s.lower < 0.3137 && s.lower > 0.3137 - 4.0 * s.std);
+        assert!((s.nu_hat - s.lower).abs() < 1e-15);
+    }
+
+    #[test]
+    fn noisy_readings_converge_and_the_std_is_honest() {
+        // 200 runs: the standardised error (mean − ν)/std is about N(0, 1)
+        let est = estimator(
+            DensityKind::Uniform,
+            Rule::Bayes { p: 1.0, q: 1.0 },
+            Memory::Constant,
+        );
+        let mut z = Vec::new();
+        let mut stds = Vec::new();
+        for seed in 0..200 {
+            let e = run(&est, 0.3, &noise(400, 1e-3, seed), 1e-3);
+            let s = est.summary(&e, 0.0);
+            z.push((s.mean - 0.3) / s.std);
+            stds.push(s.std);
+        }
+        let n = z.len() as f64;
+        let m = z.iter().sum::<f64>() / n;
+        let v = z.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n;
+        assert!(m.abs() < 0.25, "bias {m}");
+        assert!((v.sqrt() - 1.0).abs() < 0.2, "spread {}", v.sqrt());
+        // the std shrinks with more readings
+        let short = est
+            .summary(&run(&est, 0.3, &noise(100, 1e-3, 1), 1e-3), 0.0)
+            .std;
+        assert!(short > 2.0 * stds[1], "{short} vs {}", stds[1]);
+    }
+
+    #[test]
+    fn the_segment_likelihood_is_the_readings_marginal_by_quadrature() {
+        // ν ↦ ∫ exp(−Σ (r_j − v0 + ν B_j)²/2σ²) dv0 by quadrature, against
+        // the Gaussian of the running sums, for a short noisy segment
+        let est = estimator(
+            DensityKind::Uniform,
+            Rule::MinimaxNoOvershoot,
+            Memory::Constant,
+        );
+        let nz = noise(12, 1e-3, 7);
+        let e = run(&est, 0.3, &nz, 1e-2);
+        let (p, l) = est.likelihood(&e);
+        // the readings and their A, B again
+        let (mut x, mut v, h) = (0.0f64, 0.3f64, 1e-2);
+        let (mut a, mut b) = (0.0, 0.0);
+        let mut rows = Vec::new();
+        for (k, n) in nz.iter().enumerate() {
+            let u = if k < 6 { 1.0 } else { -1.0 };
+            rows.push((v + n - a, b));
+            a += h * u;
+            b += h; // Coulomb, moving forward
+            let acc = u - 0.3;
+            x += v * h;
+            v += acc * h;
+        }
+        let _ = x;
+        let s2 = 1e-6;
+        let log_marginal = |nu: f64| {
+            let f = |v0: f64| {
+                (-rows
+                    .iter()
+                    .map(|(r, bb)| (r - v0 + nu * bb).powi(2))
+                    .sum::<f64>()
+                    / (2.0 * s2)
+                    + 60.0)
+                    .exp()
+            };
+            integrate(f, 0.28, 0.34, &[0.3], 0.0, 1e-13, 20000)
+                .value
+                .ln()
+        };
+        let base = log_marginal(0.3);
+        for nu in [0.29, 0.295, 0.305, 0.31] {
+            let quad = log_marginal(nu) - base;
+            let gauss = -0.5 * p * (nu * nu - 0.09) + l * (nu - 0.3);
+            assert!(
+                (quad - gauss).abs() < 1e-6 * (1.0 + quad.abs()),
+                "{nu}: {quad} vs {gauss}"
+            );
+        }
+    }
+
+    #[test]
+    fn stuck_steps_add_nothing() {
+        let est = estimator(
+            DensityKind::Uniform,
+            Rule::MinimaxNoOvershoot,
+            Memory::Constant,
+        );
+        let mut e = Evidence::default();
+        for k in 0..50 {
+            let t = k as f64 * 1e-3;
+            est.observe(&mut e, t, 0.0, 0.0);
+            est.applied(&mut e, t, 0.0, 0.0, 0.1);
+        }
+        assert_eq!(est.likelihood(&e), (0.0, 0.0));
+        let s = est.summary(&e, 0.0);
+        assert!((s.mean - 0.3).abs() < 1e-12);
+    }
+
+    #[test]
+    fn rules_on_the_posterior() {
+        let e = run(
+            &estimator(
+                DensityKind::Uniform,
+                Rule::MinimaxNoOvershoot,
+                Memory::Constant,
+            ),
+            0.3,
+            &noise(300, 1e-3, 3),
+            1e-3,
+        );
+        let at = |rule| estimator(DensityKind::Uniform, rule, Memory::Constant).summary(&e, 0.0);
+        let lo = at(Rule::MinimaxNoOvershoot);
+        let hi = at(Rule::MinimaxNoSliding);
+        let med = at(Rule::Bayes { p: 1.0, q: 1.0 });
+        let mm = at(Rule::Minimax { p: 1.0, q: 3.0 });
+        let est = estimator(
+            DensityKind::Uniform,
+            Rule::MinimaxNoOvershoot,
+            Memory::Constant,
+        );
+        let post = est.posterior(&e);
+        assert!((post.cdf(lo.nu_hat) - 0.001).abs() < 1e-9);
+        assert!((post.cdf(hi.nu_hat) - 0.999).abs() < 1e-9);
+        assert!((post.cdf(med.nu_hat) - 0.5).abs() < 1e-9);
+        assert!((mm.nu_hat - (hi.nu_hat + 3.0 * lo.nu_hat) / 4.0).abs() < 1e-15);
+        assert!(lo.nu_hat < med.nu_hat && med.nu_hat < hi.nu_hat);
+    }
+
+    #[test]
+    fn bad_settings_are_named() {
+        let base = AdaptationParams {
+            prior: prior(DensityKind::Uniform),
+            rule: Rule::MinimaxNoOvershoot,
+            credibility: 0.999,
+            noise: 1e-4,
+            memory: Memory::Constant,
+            a_max: 1.0,
+            shape: FrictionShape::Coulomb,
+        };
+        for c in [0.5, 1.0, f64::NAN, 0.2] {
+            let p = AdaptationParams {
+                credibility: c,
+                ..base.clone()
+            };
+            assert_eq!(Estimator::new(p).unwrap_err().name, "credibility");
+        }
+        for n in [0.0, -1.0, f64::INFINITY] {
+            let p = AdaptationParams {
+                noise: n,
+                ..base.clone()
+            };
+            assert_eq!(Estimator::new(p).unwrap_err().name, "adaptation_noise");
+        }
+        let p = AdaptationParams {
+            rule: Rule::Fixed(0.3),
+            ..base.clone()
+        };
+        assert_eq!(Estimator::new(p).unwrap_err().name, "adaptation");
+        let p = AdaptationParams {
+            rule: Rule::Bayes { p: 0.0, q: 1.0 },
+            ..base
+        };
+        assert_eq!(Estimator::new(p).unwrap_err().name, "loss_p");
+    }
+
+    #[test]
+    fn forgetting_returns_to_the_prior() {
+        let est = estimator(
+            DensityKind::Uniform,
+            Rule::MinimaxNoOvershoot,
+            Memory::Ou { tau: 0.05 },
+        );
+        let mut e = run(&est, 0.35, &[0.0; 100], 1e-3);
+        let before = est.summary(&e, 0.0);
+        assert!((before.mean - 0.35).abs() < 1e-3);
+        // two seconds at rest: 40 τ
+        for k in 0..2000 {
+            let t = 0.1 + k as f64 * 1e-3;
+            est.observe(&mut e, t, 0.0, 0.0);
+            est.applied(&mut e, t, 0.0, 0.0, 0.0);
+        }
+        let after = est.summary(&e, 0.0);
+        assert!((after.mean - 0.3).abs() < 1e-6, "{}", after.mean);
+    }
+
+    #[test]
+    fn ou_average_matches_quadrature() {
+        // the mean of e^{−t} over [0, x]; the variance of the average of a
+        // unit OU given its start: (1/x²) ∫∫ (e^{−|s−t|} − e^{−s−t}) ds dt
+        for x in [1e-4, 0.01, 0.3, 2.0, 15.0] {
+            let (g, own) = ou_average(x);
+            let g_q = integrate(|t: f64| (-t).exp(), 0.0, x, &[], 0.0, 1e-14, 1000).value / x;
+            assert!((g - g_q).abs() < 1e-10, "{x}: {g} vs {g_q}");
+            let inner = |s: f64| {
+                integrate(
+                    |t: f64| (-(s - t).abs()).exp() - (-s - t).exp(),
+                    0.0,
+                    x,
+                    &[s],
+                    0.0,
+                    1e-13,
+                    1000,
+                )
+                .value
+            };
+            let own_q = integrate(inner, 0.0, x, &[], 0.0, 1e-11, 1000).value / (x * x);
+            assert!(
+                (own - own_q).abs() < 1e-8 * (1.0 + own_q),
+                "{x}: {own} vs {own_q}"
+            );
+        }
+    }
+
+    #[test]
+    fn time_to_go_is_the_coulomb_optimum() {
+        // from rest, distance d: T = sqrt(2d (1/a1 + 1/a2))·… closed form
+        let (a, nu, d): (f64, f64, f64) = (2.0, 0.3, 1.0);
+        let (a1, a2) = (a * (1.0 - nu), a * (1.0 + nu));
+        let vp = (2.0 * d / (1.0 / a1 + 1.0 / a2)).sqrt();
+        assert!((time_to_go(d, 0.0, a, nu) - (vp / a1 + vp / a2)).abs() < 1e-12);
+        // on the braking curve: the braking time
+        let v = 0.8;
+        let db = v * v / (2.0 * a2);
+        assert!((time_to_go(db, v, a, nu) - v / a2).abs() < 1e-12);
+        // moving away: first stop, then the move from rest from farther
+        let t = time_to_go(d, -0.5, a, nu);
+        let d2 = d + 0.25 / (2.0 * a2);
+        let vp2 = (2.0 * d2 / (1.0 / a1 + 1.0 / a2)).sqrt();
+        assert!((t - (0.5 / a2 + vp2 / a1 + vp2 / a2)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_fitted_velocity_filters_the_noise() {
+        let est = estimator(
+            DensityKind::Uniform,
+            Rule::MinimaxNoOvershoot,
+            Memory::Constant,
+        );
+        let nz = noise(301, 1e-3, 11);
+        let e = run(&est, 0.3, &nz[..300], 1e-3);
+        // the true velocity at k = 300 (the schedule brakes from k = 150)
+        let mut v = 0.3f64;
+        for k in 0..300 {
+            v += if k < 150 { 1.0 - 0.3 } else { -1.0 - 0.3 } * 1e-3;
+        }
+        let Some(last) = e.last else { panic!() };
+        let x = last.position;
+        let fit = est.fitted(&e, 0.3, v + nz[300], x);
+        assert!(
+            (fit.velocity - v).abs() < 4.0 * fit.se,
+            "{} vs {v}, se {}",
+            fit.velocity,
+            fit.se
+        );
+        assert!(fit.se < 0.3e-3, "{}", fit.se);
+    }
+}
