@@ -37,9 +37,11 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::adaptive::Adaptive;
 use super::geometry::Part;
 use super::law::{Law, LawParams, LawValue, Structure};
 use super::model::Model;
+use super::posterior::{Estimator, Summary};
 use super::region::Region;
 use crate::error::{ParamError, ParamResult, positive};
 use crate::numerics::root::brent_with;
@@ -161,6 +163,8 @@ pub struct ClosedLoop {
     latch: Option<Latch>,
     last_sign: f64,
     switch_count: u64,
+    /// The adaptive estimate (docs/design.md section 9), if any.
+    adaptive: Option<Box<Adaptive>>,
 }
 
 /// The state in the target frame, mirrored so that `w >= 0`.
@@ -170,6 +174,8 @@ struct Frame {
     x1: f64,
     x2: f64,
     w: f64,
+    /// The standard error of the fitted velocity `x2` (0 without adaptation).
+    se: f64,
 }
 
 impl ClosedLoop {
@@ -193,7 +199,37 @@ impl ClosedLoop {
             latch: None,
             last_sign: 0.0,
             switch_count: 0,
+            adaptive: None,
         })
+    }
+
+    /// The closed loop with the adaptive estimate (docs/design.md section
+    /// 9): `ν̂` then follows the posterior of the level. Refused where the
+    /// switching curve has no closed form to follow it with (Stribeck
+    /// exponents other than 2).
+    pub fn with_adaptation(mut self, estimator: Estimator) -> ParamResult<Self> {
+        let adaptive = Adaptive::new(estimator);
+        if !self.law.set_estimate(adaptive.summary().nu_hat) {
+            let exponent = match self.law.params().shape {
+                crate::friction::FrictionShape::Stribeck {
+                    stribeck_exponent, ..
+                } => stribeck_exponent,
+                _ => f64::NAN,
+            };
+            return Err(ParamError::new(
+                "stribeck_exponent",
+                exponent,
+                "2 with adaptation = posterior (the switching curve follows the estimate \
+                 in closed form)",
+            ));
+        }
+        self.adaptive = Some(Box::new(adaptive));
+        Ok(self)
+    }
+
+    /// The adaptive estimate's posterior summary, if adapting.
+    pub fn posterior(&self) -> Option<&Summary> {
+        self.adaptive.as_deref().map(Adaptive::summary)
     }
 
     /// The law.
@@ -260,6 +296,11 @@ impl ClosedLoop {
 
     #[inline(always)]
     fn frame(&self, inp: &Inputs) -> Result<Frame, InputError> {
+        self.frame_with(inp, 0.0)
+    }
+
+    #[inline(always)]
+    fn frame_with(&self, inp: &Inputs, se: f64) -> Result<Frame, InputError> {
         Self::check(inp)?;
         if let Some(lim) = self.law.params().velocity_limit
             && inp.target_velocity.abs() >= lim.b
@@ -276,7 +317,20 @@ impl ClosedLoop {
             x1: m * (inp.position - inp.target_position),
             x2: m * inp.velocity,
             w: m * inp.target_velocity,
+            se,
         })
+    }
+
+    /// The target frame of `inp` without the checks (for the memory).
+    fn frame_of(inp: &Inputs) -> Frame {
+        let m = if inp.target_velocity < 0.0 { -1.0 } else { 1.0 };
+        Frame {
+            m,
+            x1: m * (inp.position - inp.target_position),
+            x2: m * inp.velocity,
+            w: m * inp.target_velocity,
+            se: 0.0,
+        }
     }
 
     /// `true` when the latch belongs to this target: the same target
@@ -313,7 +367,18 @@ impl ClosedLoop {
         inputs: &Inputs,
         h: Option<f64>,
     ) -> Result<Decision, InputError> {
-        let f = self.frame(inputs)?;
+        // adapting: the law sees the model-fitted velocity
+        let fitted;
+        let (inputs, se) = match &self.adaptive {
+            None => (inputs, 0.0),
+            Some(a) => {
+                Self::check(inputs)?;
+                let (i, se) = a.fitted(time, inputs);
+                fitted = i;
+                (&fitted, se)
+            }
+        };
+        let f = self.frame_with(inputs, se)?;
         let in_box =
             f.x1.abs() <= self.position_tolerance && (f.x2 - f.w).abs() <= self.velocity_tolerance;
         let mut latched = self.latched(time, inputs);
@@ -389,6 +454,17 @@ impl ClosedLoop {
     /// Makes `decision` (evaluated at `time` for `inputs`) the memory of
     /// this communication point: the latch and the sign-change counter.
     pub fn commit(&mut self, time: f64, inputs: &Inputs, decision: &Decision) {
+        if let Some(a) = self.adaptive.as_deref_mut() {
+            let f = Self::frame_of(inputs);
+            let nu_hat = a.commit(
+                time,
+                inputs,
+                decision.u,
+                (f.x1, f.x2, f.w),
+                self.law.params().a_max,
+            );
+            self.law.set_estimate(nu_hat);
+        }
         self.switch_count = decision.switch_count;
         let sign = sign_of(decision.u);
         if sign != 0.0 {
@@ -479,7 +555,14 @@ impl ClosedLoop {
                 }
             }
         };
-        self.velocity_cap(f, &model, h, u, mode)
+        let (u, mode) = self.velocity_cap(f, &model, h, u, mode);
+        match &self.adaptive {
+            Some(a) => (
+                a.guard(&model, f.x2, f.w, f.se, h, u).clamp(-1.0, 1.0),
+                mode,
+            ),
+            None => (u, mode),
+        }
     }
 
     /// The control that makes this step end at the target velocity with the
@@ -705,7 +788,7 @@ mod tests {
             h in prop_oneof![Just(1e-3), Just(1e-2), 1e-4f64..0.05], i in 0usize..18,
         ) {
             let cl = &closed_loops()[i];
-            let f = Frame { m: 1.0, x1, x2, w };
+            let f = Frame { m: 1.0, x1, x2, w, se: 0.0 };
             let model = cl.model(w);
             let v0 = cl.law.bang(x1, x2, w);
             if v0.u != 0.0 && ClosedLoop::along_curve(&f, &v0, model.a_max, h) {
@@ -738,7 +821,7 @@ mod tests {
             u in -1.0f64..1.0,
         ) {
             let cl = &closed_loops()[i];
-            let f = Frame { m: 1.0, x1, x2, w };
+            let f = Frame { m: 1.0, x1, x2, w, se: 0.0 };
             let model = cl.model(w);
             let v0 = cl.law.bang(x1, x2, w);
             let nu = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));

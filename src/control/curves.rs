@@ -57,6 +57,9 @@ enum DistanceKind {
     },
     /// Hermite table of `R(S)` on `S = i·ds`.
     Stribeck(StribeckTable),
+    /// Stribeck with exponent 2 in closed form ([`Distance::closed_form`]):
+    /// `A = 1 + μc`, `B = μ(1 − c)`, `z_s²`.
+    StribeckSquare { a: f64, b: f64, zs2: f64 },
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -102,6 +105,41 @@ impl Distance {
             )),
         };
         Self { a_max, mu, kind }
+    }
+
+    /// The distance function without a table, where it has a closed form:
+    /// Coulomb, Coulomb + viscous, and Stribeck with exponent 2, where with
+    /// `z = w²/z_s²`, `A = 1 + μc`, `B = μ(1 − c)`:
+    ///
+    /// ```text
+    /// D(w; μ) = z_s²/(2 a_max A) · [z + ln(1 + B·(e^{−z} − 1)/(1 + μ))]
+    /// ```
+    ///
+    /// (`∫ dz/(A + B e^{−z})`, to rounding). Built in a few flops, so a
+    /// switching curve can follow an estimate that changes every step (the
+    /// adaptive estimate, docs/design.md section 9). `None` for the other
+    /// Stribeck exponents.
+    pub fn closed_form(shape: &FrictionShape, mu: f64, a_max: f64) -> Option<Self> {
+        debug_assert!(mu.abs() < 1.0 && a_max > 0.0);
+        match *shape {
+            FrictionShape::Coulomb | FrictionShape::CoulombViscous { .. } => {
+                Some(Self::new(shape, mu, a_max))
+            }
+            FrictionShape::Stribeck {
+                coulomb_ratio: c,
+                stribeck_velocity: zs,
+                stribeck_exponent: 2.0,
+            } => Some(Self {
+                a_max,
+                mu,
+                kind: DistanceKind::StribeckSquare {
+                    a: 1.0 + mu * c,
+                    b: mu * (1.0 - c),
+                    zs2: zs * zs,
+                },
+            }),
+            FrictionShape::Stribeck { .. } => None,
+        }
     }
 
     /// The effective level `μ`.
@@ -154,6 +192,10 @@ impl DistanceKind {
                 }
             }
             DistanceKind::Stribeck(t) => t.at(w),
+            DistanceKind::StribeckSquare { a, b, zs2 } => {
+                let z = w * w / zs2;
+                0.5 * zs2 / a * (z + (b * (-z).exp_m1() / (a + b)).ln_1p())
+            }
         }
     }
 }
@@ -409,6 +451,32 @@ mod tests {
         )
         .value
             / a_max
+    }
+
+    #[test]
+    fn stribeck_square_closed_form_is_the_integral() {
+        // exponent 2 in closed form against adaptive quadrature of the
+        // definition, braking (μ = ν) and driving (μ = −ν), small and large
+        // speeds (the log1p form near w = 0, the parabola's regime beyond z_s)
+        for (c, zs) in [(0.5, 0.05), (0.8, 0.2), (1.0, 0.1)] {
+            let shape = FrictionShape::stribeck(c, zs, 2.0).unwrap();
+            for nu in [-0.6, -0.1, 0.2, 0.35, 0.9] {
+                for a_max in [0.5, 3.0] {
+                    let d = Distance::closed_form(&shape, nu, a_max).unwrap();
+                    for w in [1e-6, 1e-3, 0.02, 0.1, 0.5, 2.0, 7.0] {
+                        let r = -reference_k_minus(&shape, nu, a_max, w);
+                        assert!(
+                            (d.at(w) - r).abs() <= 1e-12 * r + 1e-300,
+                            "c {c} zs {zs} nu {nu} w {w}: {} vs {r}",
+                            d.at(w)
+                        );
+                    }
+                }
+            }
+        }
+        // no closed form for other exponents
+        let shape = FrictionShape::stribeck(0.5, 0.05, 1.5).unwrap();
+        assert!(Distance::closed_form(&shape, 0.3, 1.0).is_none());
     }
 
     #[test]

@@ -75,6 +75,17 @@ impl Level {
         }
     }
 
+    /// The distance functions of level `nu` in closed form, where the shape
+    /// has one ([`Distance::closed_form`]): for a level that changes every
+    /// step.
+    pub fn closed_form(shape: &FrictionShape, nu: f64, a_max: f64) -> Option<Self> {
+        Some(Self {
+            nu,
+            brake: Distance::closed_form(shape, nu, a_max)?,
+            drive: Distance::closed_form(shape, -nu, a_max)?,
+        })
+    }
+
     /// The level `ν`.
     pub fn nu(&self) -> f64 {
         self.nu

@@ -194,6 +194,30 @@ impl Law {
         })
     }
 
+    /// Moves the estimate `ν̂` (rest targets, and `ν̂3` of moving targets)
+    /// and its band's outer level to `nu_hat`, with curves in closed form
+    /// (the adaptive estimate, docs/design.md section 9). Returns `false`,
+    /// changing nothing, where the shape has no closed form or `nu_hat` is
+    /// out of `(−1, 1)` with its band.
+    pub fn set_estimate(&mut self, nu_hat: f64) -> bool {
+        let p = &self.params;
+        let off = if p.structure.is_banded() {
+            p.nu_tilde_offset
+        } else {
+            0.0
+        };
+        if !(nu_hat.abs() < 1.0 && (nu_hat - off) > -1.0) {
+            return false;
+        }
+        let level = |nu: f64| Level::closed_form(&p.shape, nu, p.a_max);
+        let (Some(inner), Some(outer)) = (level(nu_hat), level(nu_hat - off)) else {
+            return false;
+        };
+        self.estimate = Band { inner, outer };
+        self.params.nu_hat = nu_hat;
+        true
+    }
+
     /// The settings.
     pub fn params(&self) -> &LawParams {
         &self.params

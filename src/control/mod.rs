@@ -1,4 +1,5 @@
 //! The control mathematics: switching curves and region, decision rules, laws, the oracle.
+pub mod adaptive;
 pub mod controller;
 pub mod curves;
 pub mod decision;

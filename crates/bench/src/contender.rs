@@ -6,6 +6,7 @@ use rtoc::control::decision::Rule;
 use rtoc::control::law::{LawParams, Structure};
 use rtoc::control::openloop::{OpenLoop, OpenLoopKind, OpenLoopParams};
 use rtoc::control::oracle::Mechanics;
+use rtoc::control::posterior::{AdaptationParams, Estimator, Memory};
 use rtoc::density::{Density, DensityKind, Support};
 use rtoc::plant::process::{FrictionProcess, ProcessKind};
 use serde::Serialize;
@@ -15,6 +16,9 @@ use crate::scenario::{LevelSpec, SUPPORT, Scenario};
 
 /// Position and velocity tolerances of every manoeuvre (m, m/s).
 pub const TOLERANCE: (f64, f64) = (1e-3, 1e-3);
+/// The reading noise the adaptive contenders assume (m/s): the plant's
+/// readings are exact, this is the controller's `adaptation_noise`.
+pub const ADAPTATION_NOISE: f64 = 1e-4;
 /// Realisations the open-loop structures plan over.
 pub const MC_SAMPLES: usize = 1000;
 
@@ -28,6 +32,16 @@ pub enum Kind {
         /// The actuator.
         actuator: Actuator,
         /// The decision rule for `ν̂`.
+        rule: Rule,
+        /// `ν̂ − ν̃`.
+        offset: f64,
+    },
+    /// A closed-loop structure with the adaptive estimate (proportional
+    /// actuator, `credibility` 0.999, `adaptation_noise` [`ADAPTATION_NOISE`]).
+    Adaptive {
+        /// Example 11 or the boundary layer.
+        structure: Structure,
+        /// The decision rule, applied to the posterior.
         rule: Rule,
         /// `ν̂ − ν̃`.
         offset: f64,
@@ -92,6 +106,19 @@ impl Contender {
         }
     }
 
+    /// A closed-loop structure with the adaptive estimate.
+    pub fn adaptive(name: &str, structure: Structure, rule: Rule, offset: f64) -> Self {
+        Self {
+            name: name.into(),
+            kind: Kind::Adaptive {
+                structure,
+                rule,
+                offset,
+            },
+            peer: false,
+        }
+    }
+
     /// The controller's structures and the friction-blind peers (the tuned
     /// peers are added by the caller).
     pub fn standard() -> Vec<Self> {
@@ -142,6 +169,19 @@ impl Contender {
                 Rule::MinimaxNoOvershoot,
                 0.1,
             ),
+            Self::adaptive(
+                "adaptive: bang-bang, minimax no overshoot",
+                BangBang,
+                Rule::MinimaxNoOvershoot,
+                0.0,
+            ),
+            Self::adaptive("adaptive: bang-bang, Bayes", BangBang, bayes, 0.0),
+            Self::adaptive(
+                "adaptive: boundary layer, minimax no overshoot, offset 0.1",
+                BoundaryLayer,
+                Rule::MinimaxNoOvershoot,
+                0.1,
+            ),
             Self {
                 name: "open loop, expected control (Ex. 9)".into(),
                 kind: Kind::Open(OpenLoopKind::ExpectedControl),
@@ -180,7 +220,7 @@ impl Contender {
     /// without actuator lag.
     pub fn applies(&self, sc: &Scenario) -> bool {
         match self.kind {
-            Kind::Closed { .. } => true,
+            Kind::Closed { .. } | Kind::Adaptive { .. } => true,
             Kind::Open(_) => sc.target.1 == 0.0 && sc.lag == 0.0,
             Kind::Ptos(_) | Kind::Pid(_) => sc.target.1 == 0.0,
         }
@@ -213,6 +253,34 @@ impl Contender {
                 })
                 .expect("valid controller");
                 Policy::Closed(Box::new(c))
+            }
+            Kind::Adaptive {
+                structure,
+                rule,
+                offset,
+            } => {
+                let closed = Self::closed("", structure, Actuator::Proportional, rule, offset);
+                let Policy::Closed(c) = closed.policy(sc) else {
+                    unreachable!("a closed loop")
+                };
+                let memory = match sc.level {
+                    LevelSpec::Constant(_) => Memory::Constant,
+                    LevelSpec::Ou { tau, .. } => Memory::Ou { tau },
+                    LevelSpec::Position { ell, .. } => Memory::Position { ell },
+                };
+                let estimator = Estimator::new(AdaptationParams {
+                    prior: density(),
+                    rule,
+                    credibility: 0.999,
+                    noise: ADAPTATION_NOISE,
+                    memory,
+                    a_max: 1.0,
+                    shape: sc.shape,
+                })
+                .expect("valid adaptation");
+                Policy::Closed(Box::new(
+                    c.with_adaptation(estimator).expect("a closed-form curve"),
+                ))
             }
             Kind::Open(kind) => {
                 let d = density();

@@ -194,8 +194,49 @@ fn peers(t: Tuned) -> Vec<Contender> {
     ]
 }
 
+/// `QUALITY_ONLY=<text>`: only the controller's contenders whose name
+/// contains the text, on the standard set, without the peers' tuning (for
+/// working on one contender).
+fn only(filter: &str) -> Vec<(Contender, Scenario)> {
+    let mut jobs = Vec::new();
+    for sc in standard() {
+        for c in Contender::standard() {
+            if !c.peer && c.name.contains(filter) && c.applies(&sc) {
+                jobs.push((c, sc.clone()));
+            }
+        }
+    }
+    jobs
+}
+
 fn main() {
     let started = Instant::now();
+    if let Ok(filter) = std::env::var("QUALITY_ONLY") {
+        let jobs = only(&filter);
+        let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
+        let mut order: Vec<(String, String)> = Vec::new();
+        let mut by: BTreeMap<(String, String), Vec<Outcome>> = BTreeMap::new();
+        for ((c, s), o) in jobs.iter().zip(&outcomes) {
+            let k = (s.group.to_string(), c.name.clone());
+            if !by.contains_key(&k) {
+                order.push(k.clone());
+            }
+            by.entry(k).or_default().push(o.clone());
+        }
+        let rows: Vec<Row> = order
+            .iter()
+            .map(|(g, c)| row(g, c, false, &by[&(g.clone(), c.clone())]))
+            .collect();
+        println!("{}", markdown(&rows));
+        if std::env::var("QUALITY_WORST").is_ok() {
+            for ((c, s), o) in jobs.iter().zip(&outcomes) {
+                if o.ratio().is_none_or(|r| r > 1.01) || o.overshoot > 0.0 {
+                    println!("{} | {} | {:?}", c.name, s.label(), o);
+                }
+            }
+        }
+        return;
+    }
     let tuned: BTreeMap<u64, Tuned> = [1e-3, 1e-2]
         .iter()
         .map(|&h| ((h * 1e6) as u64, tune(h)))

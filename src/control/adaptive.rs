@@ -1,0 +1,140 @@
+//! The adaptive estimate inside the sampled closed loop (docs/design.md
+//! section 9): what [`super::controller::ClosedLoop`] does with the
+//! posterior of [`super::posterior`].
+//!
+//! * Each committed step adds its readings to the evidence, and the law's
+//!   estimate `ν̂` (its switching curve, in closed form) moves to the rule's
+//!   value on the posterior: the curve follows the estimate every step.
+//! * The law is fed the model-fitted velocity of the motion segment, not the
+//!   raw reading: raw readings near the curve make it chatter and overshoot.
+//! * Near the stop (rest targets), the step before the last keeps the
+//!   velocity positive for every plausible level (up to the upper credible
+//!   bound) and velocity error (3 standard errors of the fit): else the body
+//!   stops inside the step with `|u| > ν` and creeps back.
+//! * Time-varying levels: once braking has begun in a manoeuvre the control
+//!   never pushes again (at most the friction compensation of `ν̂`) until
+//!   the body has stopped: a level that fell after the switch is met by
+//!   coasting, not by a second acceleration that the next rise of the level
+//!   would turn into an overshoot.
+
+use serde::{Deserialize, Serialize};
+
+use super::controller::Inputs;
+use super::model::Model;
+use super::posterior::{Estimator, Evidence, Summary, time_to_go};
+
+/// The adaptive estimate's settings and memory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Adaptive {
+    estimator: Estimator,
+    evidence: Evidence,
+    summary: Summary,
+    /// Braking has begun and the body has not stopped since.
+    braking: bool,
+}
+
+impl Adaptive {
+    /// The estimate before any reading: the rule on the prior.
+    pub fn new(estimator: Estimator) -> Self {
+        let evidence = Evidence::default();
+        let summary = estimator.summary(&evidence, 0.0);
+        Self {
+            estimator,
+            evidence,
+            summary,
+            braking: false,
+        }
+    }
+
+    /// The estimate, the posterior moments and the credible bounds.
+    pub fn summary(&self) -> &Summary {
+        &self.summary
+    }
+
+    /// `inputs` with the velocity replaced by the model-fitted velocity,
+    /// and the fit's standard error (pure).
+    pub fn fitted(&self, time: f64, inputs: &Inputs) -> (Inputs, f64) {
+        let fit = self
+            .estimator
+            .fitted(&self.evidence, time, inputs.velocity, inputs.position);
+        let velocity = if fit.velocity.is_finite() {
+            fit.velocity
+        } else {
+            inputs.velocity
+        };
+        (
+            Inputs {
+                velocity,
+                ..*inputs
+            },
+            fit.se,
+        )
+    }
+
+    /// Commits the reading of `inputs` at `time` and the control `u` (world
+    /// frame) applied from it: returns the new estimate `ν̂`. `frame`: the
+    /// state in the target frame `(x1, x2, w)` for the horizon of the
+    /// predicted braking level and the braking latch.
+    pub fn commit(
+        &mut self,
+        time: f64,
+        inputs: &Inputs,
+        u: f64,
+        frame: (f64, f64, f64),
+        a_max: f64,
+    ) -> f64 {
+        let est = &self.estimator;
+        let (y, x) = (inputs.velocity, inputs.position);
+        est.observe(&mut self.evidence, time, y, x);
+        let (x1, x2, w) = frame;
+        let horizon = match est.params().memory {
+            super::posterior::Memory::Constant => 0.0,
+            super::posterior::Memory::Ou { .. } => {
+                time_to_go(-x1, x2, a_max, self.summary.mean.clamp(-0.99, 0.99))
+            }
+            super::posterior::Memory::Position { .. } => x1.abs(),
+        };
+        self.summary = est.summary(&self.evidence, horizon);
+        est.applied(&mut self.evidence, time, y, x, u);
+        // u and x2 in the frame: the sign of the frame is that of w's mirror
+        let m = if inputs.target_velocity < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        if w != 0.0 || x2 <= 0.0 {
+            self.braking = false;
+        } else if m * u < 0.0 {
+            self.braking = true;
+        }
+        self.summary.nu_hat
+    }
+
+    /// The control `u` of the law (target frame, velocity `x2`, target
+    /// velocity `w`, fit standard error `se`, step `h`) with the guards near
+    /// the stop; `model` is the controller's model with the estimate.
+    pub fn guard(&self, model: &Model, x2: f64, w: f64, se: f64, h: f64, u: f64) -> f64 {
+        if w != 0.0 || x2 <= 0.0 {
+            return u;
+        }
+        let mut u = u;
+        if self.braking && self.estimator.params().memory.varies() {
+            // no push: at most what holds the velocity at the estimate
+            u = u.min(model.velocity_control(x2, x2, h));
+        }
+        if u < 0.0 {
+            let v = x2 - 3.0 * se;
+            if v > 0.0 {
+                let upper = Model {
+                    levels: [self.summary.upper; 3],
+                    ..*model
+                };
+                let floor = upper.velocity_control(v, 0.0, h);
+                if u < floor {
+                    u = floor.min(1.0);
+                }
+            }
+        }
+        u
+    }
+}
