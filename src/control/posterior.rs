@@ -51,10 +51,17 @@
 //! `credibility`); `minimax` the finite-loss combination of the two bounds,
 //! `(p·upper + q·lower)/(p + q)` [37]; `fixed` is not adapted.
 //!
-//! **Time-varying levels.** For the `ou` process (correlation time `τ`) the
-//! evidence is multiplied by `e^{−h/τ}` every step, for the `position`
-//! process (correlation length `ℓ`) by `e^{−|Δx|/ℓ}`: it forgets toward the
-//! prior. The braking decision needs the level *while braking*, not now: the
+//! **Time-varying levels.** For the `ou` process (correlation time `τ`) and
+//! the `position` process (correlation length `ℓ`) the level is tracked by a
+//! Kalman filter of `(velocity, level)`: the level an Ornstein–Uhlenbeck
+//! process with the prior's mean `μ` and variance `σ_p²`, autocorrelation
+//! `e^{−h/τ}` over a step (`e^{−|Δx|/ℓ}` along the path), the velocity the
+//! model's above, the readings with noise `σ`. It forgets toward the prior
+//! (at rest the level's estimate relaxes to `μ`, its variance to `σ_p²`);
+//! without forgetting it is the batch posterior above with the prior's
+//! moments as a normal prior (tested). Its normal, truncated to the
+//! support, is the posterior of the current level (the prior enters
+//! through its mean and variance only). The braking decision needs the level *while braking*, not now: the
 //! estimate is taken from the predictive distribution of the mean level over
 //! the time `T` left to stop (the distance left, for `position`): with the
 //! posterior mean `m_t` and variance `s_t²`, the prior's mean `μ` and
@@ -192,6 +199,25 @@ pub struct Evidence {
     l: f64,
     segment: Segment,
     last: Option<Reading>,
+    /// The filter of time-varying levels.
+    filter: Filter,
+}
+
+/// The Kalman filter of `(velocity, level)` for time-varying levels: the
+/// level an Ornstein–Uhlenbeck process with the prior's mean and variance
+/// (in time for `ou`, along the path for `position`), the velocity the
+/// model's, the readings with noise `σ`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+struct Filter {
+    /// The level's estimate has been initialised from the prior.
+    started: bool,
+    /// A motion segment is running (the velocity estimate is valid).
+    moving: bool,
+    v: f64,
+    nu: f64,
+    pvv: f64,
+    pvn: f64,
+    pnn: f64,
 }
 
 /// What the posterior says, for the law and the outputs.
@@ -322,6 +348,10 @@ impl Estimator {
             return;
         }
         let keep = self.params.memory.forgetting(dt, x - r.position);
+        if self.params.memory.varies() {
+            self.filter(e, r, dt, y, keep);
+            return;
+        }
         if keep < 1.0 {
             e.p *= keep;
             e.l *= keep;
@@ -342,6 +372,58 @@ impl Estimator {
         seg.a += self.params.a_max * dt * r.u;
         seg.b += self.params.a_max * dt * mean_f;
         seg.add(y - seg.a, seg.b);
+    }
+
+    /// The filter's step for time-varying levels (`keep`: the level's
+    /// autocorrelation over the step).
+    fn filter(&self, e: &mut Evidence, r: Reading, dt: f64, y: f64, keep: f64) {
+        let (mu, var) = (self.prior_mean, self.prior_std * self.prior_std);
+        let k = &mut e.filter;
+        if !k.started {
+            *k = Filter {
+                started: true,
+                nu: mu,
+                pnn: var,
+                ..Filter::default()
+            };
+        }
+        let s2 = self.params.noise * self.params.noise;
+        let floor = 3.0 * self.params.noise;
+        let moving = r.velocity * y > 0.0 && r.velocity.abs() > floor && y.abs() > floor;
+        if moving && !k.moving {
+            // a segment starts at the reading r
+            k.v = r.velocity;
+            k.pvv = s2;
+            k.pvn = 0.0;
+        }
+        let g = if moving {
+            let f = &self.params.shape;
+            let mean_f = (f.f(r.velocity) + 4.0 * f.f(0.5 * (r.velocity + y)) + f.f(y)) / 6.0;
+            self.params.a_max * dt * mean_f
+        } else {
+            0.0
+        };
+        // predict: v += a·dt·u − g·ν, ν ← μ + keep·(ν − μ)
+        k.v += self.params.a_max * dt * r.u - g * k.nu;
+        k.nu = mu + keep * (k.nu - mu);
+        let pvv = k.pvv - 2.0 * g * k.pvn + g * g * k.pnn;
+        let pvn = keep * (k.pvn - g * k.pnn);
+        let pnn = keep * keep * k.pnn + var * (1.0 - keep * keep);
+        k.moving = moving;
+        if !moving {
+            k.pvv = 0.0;
+            k.pvn = 0.0;
+            k.pnn = pnn;
+            return;
+        }
+        // update with the reading y
+        let sy = pvv + s2;
+        let innovation = y - k.v;
+        k.v += pvv / sy * innovation;
+        k.nu += pvn / sy * innovation;
+        k.pvv = pvv - pvv * pvv / sy;
+        k.pvn = pvn - pvv * pvn / sy;
+        k.pnn = (pnn - pvn * pvn / sy).max(0.0);
     }
 
     /// Ends the current motion segment.
@@ -371,6 +453,17 @@ impl Estimator {
 
     /// The posterior of `ν` given the evidence.
     pub fn posterior(&self, e: &Evidence) -> Posterior<'_> {
+        if self.params.memory.varies() {
+            let k = &e.filter;
+            if !k.started || self.support().is_point() {
+                return Posterior::Prior(&self.params.prior);
+            }
+            return Posterior::Normal(TruncatedNormal::new(
+                self.support(),
+                k.nu,
+                k.pnn.sqrt().max(1e-300),
+            ));
+        }
         let (p, l) = self.likelihood(e);
         self.posterior_of(p, l)
     }
@@ -463,6 +556,20 @@ impl Estimator {
         self.observe(&mut e, time, y, x);
         let seg = &e.segment;
         let sigma = self.params.noise;
+        if self.params.memory.varies() {
+            let k = &e.filter;
+            return if k.moving {
+                Fit {
+                    velocity: k.v,
+                    se: k.pvv.sqrt(),
+                }
+            } else {
+                Fit {
+                    velocity: y,
+                    se: sigma,
+                }
+            };
+        }
         if seg.w < 3.0 - 1e-9 || e.last.is_none() {
             return Fit {
                 velocity: y,
@@ -1176,7 +1283,7 @@ mod tests {
         );
         let mut e = run(&est, 0.35, &[0.0; 100], 1e-3);
         let before = est.summary(&e, 0.0);
-        assert!((before.mean - 0.35).abs() < 1e-3);
+        assert!((before.mean - 0.35).abs() < 4.0 * before.std, "{before:?}");
         // two seconds at rest: 40 τ
         for k in 0..2000 {
             let t = 0.1 + k as f64 * 1e-3;
@@ -1185,6 +1292,42 @@ mod tests {
         }
         let after = est.summary(&e, 0.0);
         assert!((after.mean - 0.3).abs() < 1e-6, "{}", after.mean);
+        let var = est.prior_std * est.prior_std;
+        assert!((e.filter.pnn - var).abs() < 1e-6 * var);
+    }
+
+    #[test]
+    fn the_filter_without_forgetting_is_the_batch_posterior() {
+        // τ → ∞: the Kalman filter of (v, ν) with the prior's moments as its
+        // initial level must give the batch regression's Gaussian times
+        // that normal prior, for noisy readings of two segments
+        let batch = estimator(
+            DensityKind::Uniform,
+            Rule::MinimaxNoOvershoot,
+            Memory::Constant,
+        );
+        let filter = estimator(
+            DensityKind::Uniform,
+            Rule::MinimaxNoOvershoot,
+            Memory::Ou { tau: 1e15 },
+        );
+        let nz = noise(300, 1e-3, 5);
+        let (eb, ef) = (run(&batch, 0.27, &nz, 1e-3), run(&filter, 0.27, &nz, 1e-3));
+        let (p, l) = batch.likelihood(&eb);
+        let p0 = 1.0 / (batch.prior_std * batch.prior_std);
+        let (prec, mean) = (p + p0, (l + p0 * batch.prior_mean) / (p + p0));
+        let k = &ef.filter;
+        assert!(
+            (k.nu - mean).abs() < 1e-6 * prec.sqrt().recip(),
+            "{} vs {mean}",
+            k.nu
+        );
+        assert!(
+            (k.pnn * prec - 1.0).abs() < 1e-6,
+            "{} vs {}",
+            k.pnn,
+            1.0 / prec
+        );
     }
 
     #[test]
