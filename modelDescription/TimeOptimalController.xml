@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{4c2166df-6139-8130-a171-ec72a9940f1c}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{b91c09b5-d502-8a96-b31f-321c27d42e4f}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TimeOptimalController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -70,6 +70,12 @@
       <Enumeration>
         <Item name="proportional" value="1" description="Any u in [-1, 1]: a switch inside a step is applied as the step-average (duty cycle), so it lands on time"/>
         <Item name="on_off" value="2" description="Only u = -1, 0, +1: the paper&apos;s +-1 actuator, with its chattering"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="adaptation" description="Adaptive estimate of the friction level (beyond the paper)">
+      <Enumeration>
+        <Item name="none" value="1" description="nu_hat from the rule and the prior density, fixed before the manoeuvre (the paper&apos;s method)"/>
+        <Item name="posterior" value="2" description="nu_hat from the rule applied to the posterior of the level given the velocity readings, updated every step (closed-loop structures, rule other than fixed)"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -266,6 +272,26 @@
     <ScalarVariable name="seed" valueReference="45" description="Seed of the random generator of the realisations (open-loop structures): the same seed gives the same control." causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>
     </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable name="adaptation" valueReference="46" description="Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper&apos;s method) or posterior (the rule applied to the posterior of the level given the velocity readings, every step; closed-loop structures, any rule but fixed, Stribeck only with stribeck_exponent = 2)." causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="adaptation" start="1"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable name="credibility" valueReference="47" description="Level of the posterior&apos;s credible bounds, 0.5 &lt; credibility &lt; 1 (adaptation = posterior): minimax_no_overshoot takes the lower bound, so the estimate stays below the true level with this probability; minimax_no_sliding the upper." causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.5" max="1.0" start="0.999"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable name="adaptation_noise" valueReference="48" description="Standard deviation (m/s), &gt; 0, of a velocity reading as the adaptive estimate assumes it: the sensor&apos;s noise, or a small model noise when the readings are exact." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" start="0.0001"/>
+    </ScalarVariable>
+    <!-- index 50 -->
+    <ScalarVariable name="nu_mean" valueReference="49" description="Posterior mean of the friction level (adaptation = posterior; with none, the prior&apos;s mean)." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <!-- index 51 -->
+    <ScalarVariable name="nu_std" valueReference="50" description="Posterior standard deviation of the friction level (adaptation = posterior; with none, the prior&apos;s)." causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -275,6 +301,8 @@
       <Unknown index="8" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="9" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="10" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="50" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="51" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -283,6 +311,8 @@
       <Unknown index="8"/>
       <Unknown index="9"/>
       <Unknown index="10"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -264,17 +264,7 @@ const CELLS: usize = 128;
 impl Estimator {
     /// Validates the settings.
     pub fn new(params: AdaptationParams) -> ParamResult<Self> {
-        let c = params.credibility;
-        if !(c > 0.5 && c < 1.0) {
-            return Err(ParamError::new("credibility", c, "0.5 < credibility < 1"));
-        }
-        if !(params.noise.is_finite() && params.noise > 0.0) {
-            return Err(ParamError::new(
-                "adaptation_noise",
-                params.noise,
-                "0 < adaptation_noise < inf",
-            ));
-        }
+        check(params.credibility, params.noise)?;
         match params.rule {
             Rule::Fixed(_) => {
                 return Err(ParamError::new(
@@ -291,23 +281,7 @@ impl Estimator {
             Rule::MinimaxNoOvershoot | Rule::MinimaxNoSliding => {}
         }
         let prior = &params.prior;
-        let s = prior.support();
-        let prior_mean = prior.mean();
-        let var = if s.is_point() {
-            0.0
-        } else {
-            crate::numerics::quad::integrate(
-                |v| (v - prior_mean).powi(2) * prior.pdf(v),
-                s.nu_min,
-                s.nu_max,
-                &[],
-                0.0,
-                1e-12,
-                4000,
-            )
-            .value
-        };
-        let prior_std = var.max(0.0).sqrt();
+        let (prior_mean, prior_std) = moments(prior);
         let c = params.credibility;
         let (lower, upper) = (prior.quantile(1.0 - c), prior.quantile(c));
         let mut est = Self {
@@ -592,6 +566,45 @@ impl Estimator {
             se: sigma * var.sqrt(),
         }
     }
+}
+
+/// Checks `credibility` (`0.5 < c < 1`) and `adaptation_noise` (`> 0`).
+pub fn check(credibility: f64, noise: f64) -> ParamResult<()> {
+    if !(credibility > 0.5 && credibility < 1.0) {
+        return Err(ParamError::new(
+            "credibility",
+            credibility,
+            "0.5 < credibility < 1",
+        ));
+    }
+    if !(noise.is_finite() && noise > 0.0) {
+        return Err(ParamError::new(
+            "adaptation_noise",
+            noise,
+            "0 < adaptation_noise < inf",
+        ));
+    }
+    Ok(())
+}
+
+/// The mean and standard deviation of a density.
+pub fn moments(d: &Density) -> (f64, f64) {
+    let s = d.support();
+    let mean = d.mean();
+    if s.is_point() {
+        return (mean, 0.0);
+    }
+    let var = crate::numerics::quad::integrate(
+        |v| (v - mean).powi(2) * d.pdf(v),
+        s.nu_min,
+        s.nu_max,
+        &[],
+        0.0,
+        1e-12,
+        4000,
+    )
+    .value;
+    (mean, var.max(0.0).sqrt())
 }
 
 /// For `x = T/τ`: `g = (1 − e^{−x})/x`, the weight of the current level in

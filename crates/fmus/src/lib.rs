@@ -456,6 +456,11 @@ mod tests {
         ("ell", "parameter", "Real", Some("m")),
         ("mc_samples", "parameter", "Integer", None),
         ("seed", "parameter", "Integer", None),
+        ("adaptation", "parameter", "Enumeration", None),
+        ("credibility", "parameter", "Real", None),
+        ("adaptation_noise", "parameter", "Real", Some("m/s")),
+        ("nu_mean", "output", "Real", None),
+        ("nu_std", "output", "Real", None),
     ];
 
     /// docs/design.md section 6: (name, causality, type, unit).
@@ -532,6 +537,7 @@ mod tests {
         ),
         ("process", &["constant", "ou", "position"]),
         ("actuator", &["proportional", "on_off"]),
+        ("adaptation", &["none", "posterior"]),
     ];
 
     #[test]

@@ -26,8 +26,9 @@ use rtoc::control::decision::Rule;
 use rtoc::control::law::{LawParams, Structure, VelocityLimit};
 use rtoc::control::openloop::{OpenLoop, OpenLoopKind, OpenLoopParams};
 use rtoc::control::oracle::Mechanics;
+use rtoc::control::posterior::{self, AdaptationParams, Estimator, Memory};
 use rtoc::error::{ParamError, non_negative, positive};
-use rtoc::plant::process::FrictionProcess;
+use rtoc::plant::process::{FrictionProcess, ProcessKind};
 
 /// The variables read or written every step, checked once for their type.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,6 +85,11 @@ const REFS: Refs = Refs {
     switch_count: IntegerVar::known(9),
 };
 
+/// The posterior's outputs (appended to the table after the adaptive
+/// estimate's parameters; the tests check them against the table).
+const NU_MEAN: RealVar = RealVar::known(49);
+const NU_STD: RealVar = RealVar::known(50);
+
 /// The number of variables [`REFS`] covers.
 const HOT: usize = 10;
 
@@ -121,6 +127,9 @@ pub struct Controller {
     actuator: Actuator,
     sample_period: Option<f64>,
     last_step: Option<f64>,
+    /// The prior's mean and standard deviation (`nu_mean`, `nu_std`
+    /// without adaptation).
+    prior_moments: (f64, f64),
     /// The last decision and what it was made from, so that `fmi2DoStep`
     /// commits the decision the master read without evaluating the law a
     /// second time: measured, the second evaluation costs 480 of 1076
@@ -201,6 +210,50 @@ fn structure(v: &Values) -> Result<Kind, ParamError> {
             ));
         }
     })
+}
+
+/// The adaptive estimate's settings for `adaptation = posterior`, or
+/// `None` for `none`. `credibility` and `adaptation_noise` are checked
+/// whatever the setting.
+fn adaptation(
+    v: &Values,
+    kind: &Kind,
+    rule: Rule,
+    prior: &rtoc::density::Density,
+    a_max: f64,
+    shape: rtoc::friction::FrictionShape,
+) -> Result<Option<Estimator>, ParamError> {
+    let (credibility, noise) = (v.real("credibility"), v.real("adaptation_noise"));
+    posterior::check(credibility, noise)?;
+    if v.enumeration("adaptation") != "posterior" {
+        return Ok(None);
+    }
+    if matches!(kind, Kind::Open(_)) {
+        return Err(ParamError::new(
+            "adaptation",
+            "posterior",
+            "none for the open-loop structures (their control is planned before the motion)",
+        ));
+    }
+    let memory = match params::process(v)? {
+        ProcessKind::Constant => Memory::Constant,
+        ProcessKind::Ou { tau } => Memory::Ou {
+            tau: positive("tau", tau)?,
+        },
+        ProcessKind::Position { ell } => Memory::Position {
+            ell: positive("ell", ell)?,
+        },
+    };
+    Estimator::new(AdaptationParams {
+        prior: prior.clone(),
+        rule,
+        credibility,
+        noise,
+        memory,
+        a_max,
+        shape,
+    })
+    .map(Some)
 }
 
 impl Controller {
@@ -347,6 +400,7 @@ impl Model for Controller {
         let density = params::density(v)?;
         let nu_hat = rule(v)?.estimate(&density)?;
         let kind = structure(v)?;
+        let estimator = adaptation(v, &kind, rule(v)?, &density, a_max, shape)?;
         let actuator = match v.enumeration("actuator") {
             "on_off" => Actuator::OnOff,
             _ => Actuator::Proportional,
@@ -380,6 +434,13 @@ impl Model for Controller {
             position_tolerance: v.real("position_tolerance"),
             velocity_tolerance: v.real("velocity_tolerance"),
         })?;
+        let closed = match estimator {
+            None => closed,
+            Some(e) => {
+                log.event("adaptation: nu_hat follows the posterior of the level");
+                closed.with_adaptation(e)?
+            }
+        };
         let plan = match kind {
             Kind::Closed(_) => None,
             Kind::Open(k) => {
@@ -402,6 +463,7 @@ impl Model for Controller {
             actuator,
             sample_period: (sample_period > 0.0).then_some(sample_period),
             last_step: None,
+            prior_moments: posterior::moments(&density),
             memo: None,
         })
     }
@@ -420,6 +482,12 @@ impl Model for Controller {
         v.set_integer_of(r.region, d.region.code());
         v.set_boolean_of(r.reached, d.reached);
         v.set_real_of(r.nu_hat, self.closed.nu_hat());
+        let (mean, std) = match self.closed.posterior() {
+            Some(s) => (s.mean, s.std),
+            None => self.prior_moments,
+        };
+        v.set_real_of(NU_MEAN, mean);
+        v.set_real_of(NU_STD, std);
         v.set_integer_of(
             r.switch_count,
             i32::try_from(d.switch_count).unwrap_or(i32::MAX),
@@ -485,6 +553,9 @@ mod tests {
     #[test]
     fn refs_are_the_tables() {
         assert_eq!(Refs::resolve(Controller::info()), REFS);
+        let info = Controller::info();
+        assert_eq!(RealVar::of(info, "nu_mean"), Some(NU_MEAN));
+        assert_eq!(RealVar::of(info, "nu_std"), Some(NU_STD));
         assert!(Controller::info().variables.len() >= HOT);
     }
 }

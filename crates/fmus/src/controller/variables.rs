@@ -82,6 +82,23 @@ pub const ACTUATOR: EnumerationType = EnumerationType {
     ],
 };
 
+/// `adaptation`: whether the estimate learns the level during the
+/// manoeuvre (docs/design.md section 9).
+pub const ADAPTATION: EnumerationType = EnumerationType {
+    name: "adaptation",
+    description: "Adaptive estimate of the friction level (beyond the paper)",
+    items: &[
+        EnumItem {
+            name: "none",
+            description: "nu_hat from the rule and the prior density, fixed before the manoeuvre (the paper's method)",
+        },
+        EnumItem {
+            name: "posterior",
+            description: "nu_hat from the rule applied to the posterior of the level given the velocity readings, updated every step (closed-loop structures, rule other than fixed)",
+        },
+    ],
+};
+
 /// The variables, value reference = position.
 pub static VARIABLES: &[Variable] = &[
     // Inputs.
@@ -254,6 +271,38 @@ pub static VARIABLES: &[Variable] = &[
         1,
         "Seed of the random generator of the realisations (open-loop structures): the same seed gives the same control.",
     ),
+    // The adaptive estimate (docs/design.md section 9).
+    Variable::parameter_enumeration(
+        "adaptation",
+        "adaptation",
+        "none",
+        "Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper's method) or posterior (the rule applied to the posterior of the level given the velocity readings, every step; closed-loop structures, any rule but fixed, Stribeck only with stribeck_exponent = 2).",
+    ),
+    Variable::parameter_real(
+        "credibility",
+        0.999,
+        "",
+        "Level of the posterior's credible bounds, 0.5 < credibility < 1 (adaptation = posterior): minimax_no_overshoot takes the lower bound, so the estimate stays below the true level with this probability; minimax_no_sliding the upper.",
+    )
+    .min(0.5)
+    .max(1.0),
+    Variable::parameter_real(
+        "adaptation_noise",
+        1e-4,
+        "m/s",
+        "Standard deviation (m/s), > 0, of a velocity reading as the adaptive estimate assumes it: the sensor's noise, or a small model noise when the readings are exact.",
+    )
+    .min(0.0),
+    Variable::output_real(
+        "nu_mean",
+        "",
+        "Posterior mean of the friction level (adaptation = posterior; with none, the prior's mean).",
+    ),
+    Variable::output_real(
+        "nu_std",
+        "",
+        "Posterior standard deviation of the friction level (adaptation = posterior; with none, the prior's).",
+    ),
 ];
 
 /// The model description of `TimeOptimalController`.
@@ -268,6 +317,7 @@ pub static INFO: ModelInfo = ModelInfo::new(
         RULE,
         types::PROCESS,
         ACTUATOR,
+        ADAPTATION,
     ],
     UNITS,
     DEFAULT_EXPERIMENT,
