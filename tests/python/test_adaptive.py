@@ -136,3 +136,30 @@ def test_a_time_varying_level_never_overshoots(controller, plant):
         over = np.max(np.sign(d) * (tr["x1"] - d))
         assert over <= TOL, (seed, over)
         assert np.all((tr["nu_hat"] >= 0.2) & (tr["nu_hat"] <= 0.4))
+
+
+
+def state_size(controller, ctrl):
+    c = start(controller, "state", 3.0, ctrl)
+    c.setReal([controller.vr["position"], controller.vr["velocity"]], [0.1, 0.3])
+    for k in range(20):
+        c.doStep(k * H, H)
+    state = c.getFMUstate()
+    n = len(c.serializeFMUstate(state))
+    c.freeFMUstate(state)
+    c.terminate()
+    c.freeInstance()
+    return n
+
+
+@pytest.mark.parametrize("shape", [dict(), dict(friction_model="stribeck", coulomb_ratio=0.5,
+                                                stribeck_velocity=0.1)])
+def test_the_posterior_adds_little_to_the_fmu_state(controller, shape):
+    """The posterior is memory: a few hundred bytes of the FMU state (the
+    state as a whole is what the FMI layer serializes; with Coulomb friction
+    it stays within 16 kB)."""
+    on = state_size(controller, dict(adaptive(1.0), **shape))
+    off = state_size(controller, dict(adaptive(1.0), adaptation="none", **shape))
+    assert on - off <= 1024, (on, off)
+    if not shape:
+        assert on <= 16384, on

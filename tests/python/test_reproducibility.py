@@ -84,6 +84,10 @@ LOOPS = {
     "boundary_layer_position": (dict(CTRL, structure="closed_loop_boundary_layer",
                                      rule="minimax_no_overshoot"),
                                 dict(PROCESSES["position"], seed=6)),
+    "adaptive_constant": (dict(CTRL, adaptation="posterior", rule="minimax_no_overshoot"),
+                          dict(SUPPORT, seed=7)),
+    "adaptive_ou": (dict(CTRL, adaptation="posterior", process="ou", tau=0.3),
+                    dict(PROCESSES["ou"], seed=5)),
     "open_loop_ou": (dict(CTRL, structure="open_loop_expected_control", process="ou", tau=0.3,
                           mc_samples=100, seed=2), dict(PROCESSES["ou"], seed=5)),
 }
