@@ -720,11 +720,13 @@ pub struct TruncatedNormal {
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum Form {
-    /// `Φ(β) − Φ(α) = z` (`upper`: `Q(α) − Q(β)`, for `α > 0`).
+    /// `Φ(β) − Φ(α) = z` (`upper`: `Q(α) − Q(β)`, for `α > 0`); `at_alpha`
+    /// is `Φ(α)` (`Q(α)`).
     Central {
         alpha: f64,
         beta: f64,
         z: f64,
+        at_alpha: f64,
         upper: bool,
     },
     /// The normal's mass is far outside the support, beyond its end `end`:
@@ -755,17 +757,21 @@ impl TruncatedNormal {
                 k: (m - hi) / (s * s),
             }
         } else if alpha > 0.0 {
+            let at_alpha = std_normal_sf(alpha);
             Form::Central {
                 alpha,
                 beta,
-                z: std_normal_sf(alpha) - std_normal_sf(beta),
+                z: at_alpha - std_normal_sf(beta),
+                at_alpha,
                 upper: true,
             }
         } else {
+            let at_alpha = std_normal_cdf(alpha);
             Form::Central {
                 alpha,
                 beta,
-                z: std_normal_cdf(beta) - std_normal_cdf(alpha),
+                z: std_normal_cdf(beta) - at_alpha,
+                at_alpha,
                 upper: false,
             }
         };
@@ -782,13 +788,13 @@ impl TruncatedNormal {
         }
         match self.form {
             Form::Central {
-                alpha, z, upper, ..
+                z, at_alpha, upper, ..
             } => {
                 let x = (nu - self.m) / self.s;
                 let c = if upper {
-                    (std_normal_sf(alpha) - std_normal_sf(x)) / z
+                    (at_alpha - std_normal_sf(x)) / z
                 } else {
-                    (std_normal_cdf(x) - std_normal_cdf(alpha)) / z
+                    (std_normal_cdf(x) - at_alpha) / z
                 };
                 c.clamp(0.0, 1.0)
             }
@@ -808,12 +814,13 @@ impl TruncatedNormal {
                 alpha,
                 beta,
                 z,
+                at_alpha,
                 upper,
             } => {
                 let x = if upper {
-                    -std_normal_quantile(std_normal_sf(alpha) - q * z)
+                    -std_normal_quantile(at_alpha - q * z)
                 } else {
-                    std_normal_quantile(std_normal_cdf(alpha) + q * z)
+                    std_normal_quantile(at_alpha + q * z)
                 };
                 self.m + self.s * x.clamp(alpha, beta)
             }

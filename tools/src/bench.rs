@@ -7,7 +7,7 @@ use std::process::Command;
 use crate::util::{Result, cargo, output, root, run, target_dir};
 
 /// The cases of the per-step cost, with their targets (instructions).
-const CASES: [(&str, &str, u64); 4] = [
+const CASES: [(&str, &str, u64); 6] = [
     (
         "controller_coulomb_bang_bang",
         "controller, Coulomb, bang-bang",
@@ -17,6 +17,16 @@ const CASES: [(&str, &str, u64); 4] = [
         "controller_stribeck_boundary_layer",
         "controller, Stribeck, boundary layer",
         1500,
+    ),
+    (
+        "controller_coulomb_bang_bang_adaptive",
+        "controller, Coulomb, bang-bang, adaptive",
+        4000,
+    ),
+    (
+        "controller_stribeck_boundary_layer_adaptive",
+        "controller, Stribeck, boundary layer, adaptive",
+        4000,
     ),
     (
         "plant_coulomb_constant",

@@ -143,7 +143,10 @@ fn main() {
     let controller = &rtoc_fmus::controller::variables::INFO;
     let plant = &rtoc_fmus::plant::variables::INFO;
     match case {
-        "controller_coulomb_bang_bang" | "controller_stribeck_boundary_layer" => {
+        "controller_coulomb_bang_bang"
+        | "controller_stribeck_boundary_layer"
+        | "controller_coulomb_bang_bang_adaptive"
+        | "controller_stribeck_boundary_layer_adaptive" => {
             let lib = format!("{dir}/libfmu_controller.so");
             let stribeck = case.contains("stribeck");
             let mut enums = vec![(
@@ -156,7 +159,12 @@ fn main() {
             )];
             if stribeck {
                 enums.push(("friction_model", "stribeck"));
+            }
+            if stribeck || case.ends_with("adaptive") {
                 enums.push(("rule", "minimax_no_overshoot"));
+            }
+            if case.ends_with("adaptive") {
+                enums.push(("adaptation", "posterior"));
             }
             let reals = [("sample_period", h), ("target_position", 1.0)];
             let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, controller, &reals, &enums) });
