@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{b91c09b5-d502-8a96-b31f-321c27d42e4f}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{188e7b52-d4ee-8b9d-8200-36fc811ea638}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TimeOptimalController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -273,7 +273,7 @@
       <Integer start="1"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="adaptation" valueReference="46" description="Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper&apos;s method) or posterior (the rule applied to the posterior of the level given the velocity readings, every step; closed-loop structures, any rule but fixed, Stribeck only with stribeck_exponent = 2)." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="adaptation" valueReference="46" description="Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper&apos;s method) or posterior (the rule applied to the posterior of the level given the velocity readings, every step; closed-loop structures, any rule but fixed)." causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="adaptation" start="1"/>
     </ScalarVariable>
     <!-- index 48 -->

@@ -3,8 +3,9 @@
 //! posterior of [`super::posterior`].
 //!
 //! * Each committed step adds its readings to the evidence, and the law's
-//!   estimate `ν̂` (its switching curve, in closed form) moves to the rule's
-//!   value on the posterior: the curve follows the estimate every step.
+//!   estimate `ν̂` (its switching curve, from a [`LevelFamily`]: closed
+//!   forms or interpolated tables) moves to the rule's value on the
+//!   posterior: the curve follows the estimate every step.
 //! * The law is fed the model-fitted velocity of the motion segment, not the
 //!   raw reading: raw readings near the curve make it chatter and overshoot.
 //! * Near the stop (rest targets), the step before the last keeps the
@@ -20,6 +21,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::controller::Inputs;
+use super::family::LevelFamily;
 use super::model::Model;
 use super::posterior::{Estimator, Evidence, Summary, time_to_go};
 
@@ -27,6 +29,8 @@ use super::posterior::{Estimator, Evidence, Summary, time_to_go};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Adaptive {
     estimator: Estimator,
+    /// The curves of the levels the estimate can take.
+    family: LevelFamily,
     evidence: Evidence,
     summary: Summary,
     /// Braking has begun and the body has not stopped since.
@@ -34,12 +38,14 @@ pub struct Adaptive {
 }
 
 impl Adaptive {
-    /// The estimate before any reading: the rule on the prior.
-    pub fn new(estimator: Estimator) -> Self {
+    /// The estimate before any reading: the rule on the prior; `family`
+    /// covers the support and the band's outer levels.
+    pub fn new(estimator: Estimator, family: LevelFamily) -> Self {
         let evidence = Evidence::default();
         let summary = estimator.summary(&evidence, 0.0);
         Self {
             estimator,
+            family,
             evidence,
             summary,
             braking: false,
@@ -49,6 +55,11 @@ impl Adaptive {
     /// The estimate, the posterior moments and the credible bounds.
     pub fn summary(&self) -> &Summary {
         &self.summary
+    }
+
+    /// The curves of the levels the estimate can take.
+    pub fn family(&self) -> &LevelFamily {
+        &self.family
     }
 
     /// `inputs` with the velocity replaced by the model-fitted velocity,

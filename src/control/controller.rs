@@ -38,6 +38,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::adaptive::Adaptive;
+use super::family::LevelFamily;
 use super::geometry::Part;
 use super::law::{Law, LawParams, LawValue, Structure};
 use super::model::Model;
@@ -204,23 +205,26 @@ impl ClosedLoop {
     }
 
     /// The closed loop with the adaptive estimate (docs/design.md section
-    /// 9): `ν̂` then follows the posterior of the level. Refused where the
-    /// switching curve has no closed form to follow it with (Stribeck
-    /// exponents other than 2).
+    /// 9): `ν̂` then follows the posterior of the level, its curves from a
+    /// [`LevelFamily`] over the support (and the band's outer levels).
     pub fn with_adaptation(mut self, estimator: Estimator) -> ParamResult<Self> {
-        let adaptive = Adaptive::new(estimator);
-        if !self.law.set_estimate(adaptive.summary().nu_hat) {
-            let exponent = match self.law.params().shape {
-                crate::friction::FrictionShape::Stribeck {
-                    stribeck_exponent, ..
-                } => stribeck_exponent,
-                _ => f64::NAN,
-            };
+        let p = self.law.params();
+        let off = if p.structure.is_banded() {
+            p.nu_tilde_offset
+        } else {
+            0.0
+        };
+        let s = p.support;
+        let family = LevelFamily::new(&p.shape, p.a_max, s.nu_min - off, s.nu_max);
+        let adaptive = Adaptive::new(estimator, family);
+        if !self
+            .law
+            .set_estimate(adaptive.family(), adaptive.summary().nu_hat)
+        {
             return Err(ParamError::new(
-                "stribeck_exponent",
-                exponent,
-                "2 with adaptation = posterior (the switching curve follows the estimate \
-                 in closed form)",
+                "adaptation",
+                "posterior",
+                "a support and band inside (-1, 1)",
             ));
         }
         self.adaptive = Some(Box::new(adaptive));
@@ -463,7 +467,7 @@ impl ClosedLoop {
                 (f.x1, f.x2, f.w),
                 self.law.params().a_max,
             );
-            self.law.set_estimate(nu_hat);
+            self.law.set_estimate(a.family(), nu_hat);
         }
         self.switch_count = decision.switch_count;
         let sign = sign_of(decision.u);

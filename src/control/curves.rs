@@ -24,6 +24,8 @@
 //!   refined until the midpoint error is below `1e-11` relative. Beyond the
 //!   table `g` equals `c` to machine precision and `D` is a parabola.
 
+use std::sync::Arc;
+
 use serde::{Deserialize, Serialize};
 
 use crate::friction::FrictionShape;
@@ -60,6 +62,14 @@ enum DistanceKind {
     /// Stribeck with exponent 2 in closed form ([`Distance::closed_form`]):
     /// `A = 1 + μc`, `B = μ(1 − c)`, `z_s²`.
     StribeckSquare { a: f64, b: f64, zs2: f64 },
+    /// Between two distance functions of the same shape at levels
+    /// `μ_lo < μ < μ_hi` ([`Distance::between`]): harmonic in `D`, weight
+    /// `lambda` of `hi`.
+    Between {
+        lo: Arc<Distance>,
+        hi: Arc<Distance>,
+        lambda: f64,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -142,6 +152,32 @@ impl Distance {
         }
     }
 
+    /// The distance function at level `mu` between two of the same shape
+    /// and `a_max` at levels `lo.mu() <= mu <= hi.mu()`, interpolated
+    /// harmonically: `1/D = (1 − λ)/D_lo + λ/D_hi`, `λ = (μ − μ_lo)/(μ_hi − μ_lo)`.
+    /// Exact where `g` is constant (`1/D` is then linear in `μ`), so its
+    /// error comes only from the variation of `g` and is second order in
+    /// the levels' spacing (for a stated and tested accuracy see
+    /// [`super::family`]). For a level that changes every step where no
+    /// closed form exists: the two tables are shared, not copied.
+    pub fn between(lo: &Arc<Distance>, hi: &Arc<Distance>, mu: f64) -> Self {
+        let span = hi.mu - lo.mu;
+        let lambda = if span > 0.0 {
+            ((mu - lo.mu) / span).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        Self {
+            a_max: lo.a_max,
+            mu,
+            kind: DistanceKind::Between {
+                lo: Arc::clone(lo),
+                hi: Arc::clone(hi),
+                lambda,
+            },
+        }
+    }
+
     /// The effective level `μ`.
     pub fn mu(&self) -> f64 {
         self.mu
@@ -192,6 +228,13 @@ impl DistanceKind {
                 }
             }
             DistanceKind::Stribeck(t) => t.at(w),
+            DistanceKind::Between { lo, hi, lambda } => {
+                if w == 0.0 {
+                    return 0.0;
+                }
+                let (dl, dh) = (lo.kind.scaled(w), hi.kind.scaled(w));
+                1.0 / ((1.0 - lambda) / dl + lambda / dh)
+            }
             DistanceKind::StribeckSquare { a, b, zs2 } => {
                 let z = w * w / zs2;
                 0.5 * zs2 / a * (z + (b * (-z).exp_m1() / (a + b)).ln_1p())

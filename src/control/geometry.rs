@@ -86,6 +86,12 @@ impl Level {
         })
     }
 
+    /// A level from its braking (`μ = ν`) and driving (`μ = −ν`) distances.
+    pub fn from_distances(nu: f64, brake: Distance, drive: Distance) -> Self {
+        debug_assert!(brake.mu() == nu && drive.mu() == -nu);
+        Self { nu, brake, drive }
+    }
+
     /// The level `ν`.
     pub fn nu(&self) -> f64 {
         self.nu

@@ -23,6 +23,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::family::LevelFamily;
 use super::geometry::{CurveLevels, Level, Part};
 use super::region::{Region, classify};
 use crate::density::Support;
@@ -195,11 +196,11 @@ impl Law {
     }
 
     /// Moves the estimate `ν̂` (rest targets, and `ν̂3` of moving targets)
-    /// and its band's outer level to `nu_hat`, with curves in closed form
+    /// and its band's outer level to `nu_hat`, with the curves of `family`
     /// (the adaptive estimate, docs/design.md section 9). Returns `false`,
-    /// changing nothing, where the shape has no closed form or `nu_hat` is
-    /// out of `(−1, 1)` with its band.
-    pub fn set_estimate(&mut self, nu_hat: f64) -> bool {
+    /// changing nothing, where the family does not cover the levels or
+    /// `nu_hat` is out of `(−1, 1)` with its band.
+    pub fn set_estimate(&mut self, family: &LevelFamily, nu_hat: f64) -> bool {
         let p = &self.params;
         let off = if p.structure.is_banded() {
             p.nu_tilde_offset
@@ -209,7 +210,7 @@ impl Law {
         if !(nu_hat.abs() < 1.0 && (nu_hat - off) > -1.0) {
             return false;
         }
-        let level = |nu: f64| Level::closed_form(&p.shape, nu, p.a_max);
+        let level = |nu: f64| family.level(nu);
         let (Some(inner), Some(outer)) = (level(nu_hat), level(nu_hat - off)) else {
             return false;
         };

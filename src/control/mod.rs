@@ -3,6 +3,7 @@ pub mod adaptive;
 pub mod controller;
 pub mod curves;
 pub mod decision;
+pub mod family;
 pub mod geometry;
 pub mod law;
 pub mod model;

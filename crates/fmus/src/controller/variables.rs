@@ -276,7 +276,7 @@ pub static VARIABLES: &[Variable] = &[
         "adaptation",
         "adaptation",
         "none",
-        "Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper's method) or posterior (the rule applied to the posterior of the level given the velocity readings, every step; closed-loop structures, any rule but fixed, Stribeck only with stribeck_exponent = 2).",
+        "Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper's method) or posterior (the rule applied to the posterior of the level given the velocity readings, every step; closed-loop structures, any rule but fixed).",
     ),
     Variable::parameter_real(
         "credibility",
