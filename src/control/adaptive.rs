@@ -33,8 +33,9 @@ pub struct Adaptive {
     family: LevelFamily,
     evidence: Evidence,
     summary: Summary,
-    /// Braking has begun and the body has not stopped since.
-    braking: bool,
+    /// The direction of motion (±1, target frame) in which braking began,
+    /// while the body has not stopped or reversed since; 0 otherwise.
+    braking: f64,
 }
 
 impl Adaptive {
@@ -48,7 +49,7 @@ impl Adaptive {
             family,
             evidence,
             summary,
-            braking: false,
+            braking: 0.0,
         }
     }
 
@@ -113,39 +114,50 @@ impl Adaptive {
         } else {
             1.0
         };
-        if w != 0.0 || x2 <= 0.0 {
-            self.braking = false;
-        } else if m * u < 0.0 {
-            self.braking = true;
+        let dir = if x2 > 0.0 {
+            1.0
+        } else if x2 < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        if w != 0.0 || dir == 0.0 || (self.braking != 0.0 && self.braking != dir) {
+            self.braking = 0.0;
+        } else if m * u * dir < 0.0 && x1 * dir < 0.0 {
+            self.braking = dir;
         }
         self.summary.nu_hat
     }
 
-    /// The control `u` of the law (target frame, velocity `x2`, target
+    /// The control `u` of the law (target frame state `(x1, x2)`, target
     /// velocity `w`, fit standard error `se`, step `h`) with the guards near
-    /// the stop; `model` is the controller's model with the estimate.
-    pub fn guard(&self, model: &Model, x2: f64, w: f64, se: f64, h: f64, u: f64) -> f64 {
-        if w != 0.0 || x2 <= 0.0 {
+    /// the stop, while the body moves toward a rest target; `model` is the
+    /// controller's model with the estimate.
+    pub fn guard(&self, model: &Model, x: (f64, f64), w: f64, se: f64, h: f64, u: f64) -> f64 {
+        let (x1, x2) = x;
+        // along the motion: speed and control in the direction of x2
+        let dir = x2.signum();
+        if w != 0.0 || x2 == 0.0 || x1 * dir >= 0.0 {
             return u;
         }
-        let mut u = u;
-        if self.braking && self.estimator.params().memory.varies() {
+        let mut along = dir * u;
+        if self.braking == dir && self.estimator.params().memory.varies() {
             // no push: at most what holds the velocity at the estimate
-            u = u.min(model.velocity_control(x2, x2, h));
+            along = along.min(dir * model.velocity_control(x2, x2, h));
         }
-        if u < 0.0 {
-            let v = x2 - 3.0 * se;
+        if along < 0.0 {
+            let v = x2.abs() - 3.0 * se;
             if v > 0.0 {
                 let upper = Model {
                     levels: [self.summary.upper; 3],
                     ..*model
                 };
-                let floor = upper.velocity_control(v, 0.0, h);
-                if u < floor {
-                    u = floor.min(1.0);
+                let floor = dir * upper.velocity_control(dir * v, 0.0, h);
+                if along < floor {
+                    along = floor.min(1.0);
                 }
             }
         }
-        u
+        dir * along
     }
 }

@@ -562,7 +562,8 @@ impl ClosedLoop {
         let (u, mode) = self.velocity_cap(f, &model, h, u, mode);
         match &self.adaptive {
             Some(a) => (
-                a.guard(&model, f.x2, f.w, f.se, h, u).clamp(-1.0, 1.0),
+                a.guard(&model, (f.x1, f.x2), f.w, f.se, h, u)
+                    .clamp(-1.0, 1.0),
                 mode,
             ),
             None => (u, mode),
