@@ -191,7 +191,7 @@ struct Reading {
 }
 
 /// The evidence about `ν` so far: the memory of the adaptive estimate
-/// (twelve numbers).
+/// (about twenty numbers).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Evidence {
     /// Precision and precision·mean of the closed segments, times `σ²`.
