@@ -523,13 +523,19 @@ impl Estimator {
     }
 
     /// The model-fitted velocity at the reading `(y, x)` at `time`, had it
-    /// been observed (pure: the evidence is not changed). The raw reading
-    /// while the segment has fewer than three readings.
+    /// been observed (pure: the evidence is not changed). Outside a motion
+    /// segment, or while it has fewer than three readings, the reading
+    /// itself, and rest for a reading within `3σ` of rest: the noise of a
+    /// body at rest is not a velocity to null.
     pub fn fitted(&self, e: &Evidence, time: f64, y: f64, x: f64) -> Fit {
         let mut e = *e;
         self.observe(&mut e, time, y, x);
         let seg = &e.segment;
         let sigma = self.params.noise;
+        let reading = Fit {
+            velocity: if y.abs() <= 3.0 * sigma { 0.0 } else { y },
+            se: sigma,
+        };
         if self.params.memory.varies() {
             let k = &e.filter;
             return if k.moving {
@@ -538,17 +544,11 @@ impl Estimator {
                     se: k.pvv.sqrt(),
                 }
             } else {
-                Fit {
-                    velocity: y,
-                    se: sigma,
-                }
+                reading
             };
         }
         if seg.w < 3.0 - 1e-9 || e.last.is_none() {
-            return Fit {
-                velocity: y,
-                se: sigma,
-            };
+            return reading;
         }
         let (p, l) = self.likelihood(&e);
         let s = self.support();
