@@ -315,17 +315,14 @@ impl ClosedLoop {
                 format!("|target_velocity| < velocity_limit = {}", lim.b),
             )));
         }
-        let m = if inp.target_velocity < 0.0 { -1.0 } else { 1.0 };
         Ok(Frame {
-            m,
-            x1: m * (inp.position - inp.target_position),
-            x2: m * inp.velocity,
-            w: m * inp.target_velocity,
             se,
+            ..Self::frame_of(inp)
         })
     }
 
-    /// The target frame of `inp` without the checks (for the memory).
+    /// The target frame of `inp` without the checks.
+    #[inline(always)]
     fn frame_of(inp: &Inputs) -> Frame {
         let m = if inp.target_velocity < 0.0 { -1.0 } else { 1.0 };
         Frame {
