@@ -163,3 +163,25 @@ def test_the_posterior_adds_little_to_the_fmu_state(controller, shape):
     assert on - off <= 1024, (on, off)
     if not shape:
         assert on <= 16384, on
+
+
+PRIORS = {
+    "truncated_normal": dict(density="truncated_normal", density_mean=0.28, density_std=0.05),
+    "beta": dict(density="beta", beta_a=2.0, beta_b=3.0),
+    "triangular": dict(density="triangular", triangular_mode=0.33),
+    "empirical": dict(density="empirical", density_samples="0.22, 0.25, 0.3, 0.31, 0.36"),
+}
+
+
+@pytest.mark.parametrize("prior", list(PRIORS))
+def test_every_prior_density_is_updated_to_the_level(controller, plant, prior):
+    nu = 0.34
+    tr = run(controller, plant, adaptive(1.0, **PRIORS[prior]), dict(nu_min=nu, nu_max=nu),
+             stop=3.0)
+    moving = np.flatnonzero(tr["x2"] > 0.01)
+    k = moving[len(moving) // 2]
+    assert abs(tr["nu_mean"][k] - nu) <= 4.0 * tr["nu_std"][k] + 1e-6
+    assert tr["nu_std"][k] < 1e-3
+    t_star = ref.rest_to_rest_time(1.0, 1.0, nu)
+    assert arrival(tr) <= t_star * 1.001 + 2 * H
+    assert np.max(tr["x1"] - 1.0) <= TOL
