@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="TimeOptimalController" instantiationToken="{dd25480e-945b-8291-b53e-79782be76ea0}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="TimeOptimalController" instantiationToken="{4f6c5b69-f143-8842-82c3-21c5f5a3582d}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="TimeOptimalController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -60,6 +60,10 @@
       <Item name="proportional" value="1" description="Any u in [-1, 1]: a switch inside a step is applied as the step-average (duty cycle), so it lands on time"/>
       <Item name="on_off" value="2" description="Only u = -1, 0, +1: the paper&apos;s +-1 actuator, with its chattering"/>
     </EnumerationType>
+    <EnumerationType name="adaptation" description="Adaptive estimate of the friction level (beyond the paper)">
+      <Item name="none" value="1" description="nu_hat from the rule and the prior density, fixed before the manoeuvre (the paper&apos;s method)"/>
+      <Item name="posterior" value="2" description="nu_hat from the rule applied to the posterior of the level given the velocity readings, updated every step (closed-loop structures, rule other than fixed)"/>
+    </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
     <Category name="logEvents" description="Events of the model: switches, arrivals, initialisation summaries."/>
@@ -70,7 +74,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="46" description="Simulation time." causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="51" description="Simulation time." causality="independent" variability="continuous" unit="s"/>
     <Float64 name="position" valueReference="0" description="Measured position x1 of the body (m); connect the plant&apos;s position." causality="input" variability="continuous" unit="m" start="0.0"/>
     <Float64 name="velocity" valueReference="1" description="Measured velocity x2 of the body (m/s); connect the plant&apos;s velocity." causality="input" variability="continuous" unit="m/s" start="0.0"/>
     <Float64 name="target_position" valueReference="2" description="Target position p_f (m). Changing it starts a new manoeuvre." causality="input" variability="continuous" unit="m" start="1.0"/>
@@ -119,6 +123,11 @@
     <Float64 name="ell" valueReference="43" description="Correlation length of the position process (m), &gt;= 1e-5 (process = position only)." causality="parameter" variability="fixed" initial="exact" unit="m" min="1e-5" start="0.5"/>
     <Int32 name="mc_samples" valueReference="44" description="Number N &gt;= 1 of friction realisations the open-loop structures average over." causality="parameter" variability="fixed" initial="exact" min="1" start="1000"/>
     <Int32 name="seed" valueReference="45" description="Seed (&gt;= 0) of the random generator of the realisations (open-loop structures): the same seed gives the same control." causality="parameter" variability="fixed" initial="exact" min="0" start="1"/>
+    <Enumeration name="adaptation" valueReference="46" description="Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper&apos;s method) or posterior (the rule applied to the posterior of the level given the velocity readings, every step; closed-loop structures, any rule but fixed)." causality="parameter" variability="fixed" initial="exact" declaredType="adaptation" start="1"/>
+    <Float64 name="credibility" valueReference="47" description="Level of the posterior&apos;s credible bounds, 0.5 &lt; credibility &lt; 1 (adaptation = posterior): minimax_no_overshoot takes the lower bound, so the estimate stays below the true level with this probability; minimax_no_sliding the upper." causality="parameter" variability="fixed" initial="exact" start="0.999"/>
+    <Float64 name="adaptation_noise" valueReference="48" description="Standard deviation (m/s), &gt; 0, of a velocity reading as the adaptive estimate assumes it: the sensor&apos;s noise, or a small model noise when the readings are exact." causality="parameter" variability="fixed" initial="exact" unit="m/s" start="0.0001"/>
+    <Float64 name="nu_mean" valueReference="49" description="Posterior mean of the friction level (adaptation = posterior; with none, the prior&apos;s mean)." causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="nu_std" valueReference="50" description="Posterior standard deviation of the friction level (adaptation = posterior; with none, the prior&apos;s)." causality="output" variability="continuous" initial="calculated"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="4" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
@@ -127,11 +136,15 @@
     <Output valueReference="7" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
     <Output valueReference="8" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
     <Output valueReference="9" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="49" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="50" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="4"/>
     <InitialUnknown valueReference="5"/>
     <InitialUnknown valueReference="6"/>
     <InitialUnknown valueReference="7"/>
     <InitialUnknown valueReference="8"/>
     <InitialUnknown valueReference="9"/>
+    <InitialUnknown valueReference="49"/>
+    <InitialUnknown valueReference="50"/>
   </ModelStructure>
 </fmiModelDescription>

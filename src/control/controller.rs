@@ -39,9 +39,12 @@ use std::sync::Arc;
 
 use serde::{Deserialize, Serialize};
 
+use super::adaptive::{Adaptive, AdaptiveMemory};
+use super::family::LevelFamily;
 use super::geometry::Part;
 use super::law::{Law, LawParams, LawValue, Structure};
 use super::model::Model;
+use super::posterior::{Estimator, Summary};
 use super::region::Region;
 use crate::error::{ParamError, ParamResult, positive};
 use crate::numerics::root::brent_with;
@@ -164,6 +167,8 @@ pub struct ClosedLoop {
     latch: Option<Latch>,
     last_sign: f64,
     switch_count: u64,
+    /// The adaptive estimate (docs/design.md section 9), if any.
+    adaptive: Option<Box<Adaptive>>,
 }
 
 /// The memory of a [`ClosedLoop`] ([`ClosedLoop::memory`]).
@@ -172,6 +177,8 @@ pub struct Memory {
     latch: Option<Latch>,
     last_sign: f64,
     switch_count: u64,
+    /// What the adaptive estimate learned, if adapting.
+    adaptive: Option<AdaptiveMemory>,
 }
 
 /// The state in the target frame, mirrored so that `w >= 0`.
@@ -181,6 +188,8 @@ struct Frame {
     x1: f64,
     x2: f64,
     w: f64,
+    /// The standard error of the fitted velocity `x2` (0 without adaptation).
+    se: f64,
 }
 
 impl ClosedLoop {
@@ -204,7 +213,38 @@ impl ClosedLoop {
             latch: None,
             last_sign: 0.0,
             switch_count: 0,
+            adaptive: None,
         })
+    }
+
+    /// The closed loop with the adaptive estimate (docs/design.md section
+    /// 9): `ν̂` then follows the posterior of the level, its curves from a
+    /// [`LevelFamily`] over the support (and the band's outer levels).
+    pub fn with_adaptation(mut self, estimator: Estimator) -> ParamResult<Self> {
+        let p = self.law.params();
+        let off = if p.structure.is_banded() {
+            p.nu_tilde_offset
+        } else {
+            0.0
+        };
+        let s = p.support;
+        let family = LevelFamily::new(&p.shape, p.a_max, s.nu_min - off, s.nu_max);
+        let adaptive = Adaptive::new(estimator, family);
+        if !Arc::make_mut(&mut self.law).set_estimate(adaptive.family(), adaptive.summary().nu_hat)
+        {
+            return Err(ParamError::new(
+                "adaptation",
+                "posterior",
+                "a support and band inside (-1, 1)",
+            ));
+        }
+        self.adaptive = Some(Box::new(adaptive));
+        Ok(self)
+    }
+
+    /// The adaptive estimate's posterior summary, if adapting.
+    pub fn posterior(&self) -> Option<&Summary> {
+        self.adaptive.as_deref().map(Adaptive::summary)
     }
 
     /// The law.
@@ -235,6 +275,7 @@ impl ClosedLoop {
             latch: self.latch,
             last_sign: self.last_sign,
             switch_count: self.switch_count,
+            adaptive: self.adaptive.as_deref().map(Adaptive::memory),
         }
     }
 
@@ -244,6 +285,11 @@ impl ClosedLoop {
         self.latch = memory.latch;
         self.last_sign = memory.last_sign;
         self.switch_count = memory.switch_count;
+        if let (Some(a), Some(m)) = (self.adaptive.as_deref_mut(), memory.adaptive) {
+            a.restore(m);
+            let nu_hat = a.summary().nu_hat;
+            Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat);
+        }
     }
 
     /// Forgets the latch and the counter (a new manoeuvre).
@@ -290,6 +336,11 @@ impl ClosedLoop {
 
     #[inline(always)]
     fn frame(&self, inp: &Inputs) -> Result<Frame, InputError> {
+        self.frame_with(inp, 0.0)
+    }
+
+    #[inline(always)]
+    fn frame_with(&self, inp: &Inputs, se: f64) -> Result<Frame, InputError> {
         Self::check(inp)?;
         if let Some(lim) = self.law.params().velocity_limit
             && inp.target_velocity.abs() >= lim.b
@@ -300,13 +351,23 @@ impl ClosedLoop {
                 format!("|target_velocity| < velocity_limit = {}", lim.b),
             )));
         }
-        let m = if inp.target_velocity < 0.0 { -1.0 } else { 1.0 };
         Ok(Frame {
+            se,
+            ..Self::frame_of(inp)
+        })
+    }
+
+    /// The target frame of `inp` without the checks.
+    #[inline(always)]
+    fn frame_of(inp: &Inputs) -> Frame {
+        let m = if inp.target_velocity < 0.0 { -1.0 } else { 1.0 };
+        Frame {
             m,
             x1: m * (inp.position - inp.target_position),
             x2: m * inp.velocity,
             w: m * inp.target_velocity,
-        })
+            se: 0.0,
+        }
     }
 
     /// `true` when the latch belongs to this target: the same target
@@ -343,7 +404,18 @@ impl ClosedLoop {
         inputs: &Inputs,
         h: Option<f64>,
     ) -> Result<Decision, InputError> {
-        let f = self.frame(inputs)?;
+        // adapting: the law sees the model-fitted velocity
+        let fitted;
+        let (inputs, se) = match &self.adaptive {
+            None => (inputs, 0.0),
+            Some(a) => {
+                Self::check(inputs)?;
+                let (i, se) = a.fitted(time, inputs);
+                fitted = i;
+                (&fitted, se)
+            }
+        };
+        let f = self.frame_with(inputs, se)?;
         let in_box =
             f.x1.abs() <= self.position_tolerance && (f.x2 - f.w).abs() <= self.velocity_tolerance;
         let mut latched = self.latched(time, inputs);
@@ -419,6 +491,18 @@ impl ClosedLoop {
     /// Makes `decision` (evaluated at `time` for `inputs`) the memory of
     /// this communication point: the latch and the sign-change counter.
     pub fn commit(&mut self, time: f64, inputs: &Inputs, decision: &Decision) {
+        if let Some(a) = self.adaptive.as_deref_mut() {
+            let f = Self::frame_of(inputs);
+            let nu_hat = a.commit(
+                time,
+                inputs,
+                decision.u,
+                (f.x1, f.x2, f.w),
+                self.law.params().a_max,
+            );
+            // copies the law only while an FMU state shares it
+            Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat);
+        }
         self.switch_count = decision.switch_count;
         let sign = sign_of(decision.u);
         if sign != 0.0 {
@@ -508,7 +592,15 @@ impl ClosedLoop {
                 }
             }
         };
-        self.velocity_cap(f, &model, h, u, mode)
+        let (u, mode) = self.velocity_cap(f, &model, h, u, mode);
+        match &self.adaptive {
+            Some(a) => (
+                a.guard(&model, (f.x1, f.x2), f.w, f.se, h, u)
+                    .clamp(-1.0, 1.0),
+                mode,
+            ),
+            None => (u, mode),
+        }
     }
 
     /// The control that makes this step end at the target velocity with the
@@ -780,7 +872,7 @@ mod tests {
             h in prop_oneof![Just(1e-3), Just(1e-2), 1e-4f64..0.05], i in 0usize..18,
         ) {
             let cl = &closed_loops()[i];
-            let f = Frame { m: 1.0, x1, x2, w };
+            let f = Frame { m: 1.0, x1, x2, w, se: 0.0 };
             let model = cl.model(w);
             let v0 = cl.law.bang(x1, x2, w);
             if v0.u != 0.0 && ClosedLoop::along_curve(&f, &v0, model.a_max, h) {
@@ -813,7 +905,7 @@ mod tests {
             u in -1.0f64..1.0,
         ) {
             let cl = &closed_loops()[i];
-            let f = Frame { m: 1.0, x1, x2, w };
+            let f = Frame { m: 1.0, x1, x2, w, se: 0.0 };
             let model = cl.model(w);
             let v0 = cl.law.bang(x1, x2, w);
             let nu = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));

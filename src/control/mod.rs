@@ -1,10 +1,13 @@
 //! The control mathematics: switching curves and region, decision rules, laws, the oracle.
+pub mod adaptive;
 pub mod controller;
 pub mod curves;
 pub mod decision;
+pub mod family;
 pub mod geometry;
 pub mod law;
 pub mod model;
 pub mod openloop;
 pub mod oracle;
+pub mod posterior;
 pub mod region;

@@ -78,6 +78,15 @@ enumeration! {
     }
 }
 
+enumeration! {
+    /// `adaptation`: whether the estimate learns the level during the
+    /// manoeuvre (docs/design.md section 9; controller).
+    pub enum Adaptation = "adaptation", "Adaptive estimate of the friction level (beyond the paper)" {
+        None = "none", "nu_hat from the rule and the prior density, fixed before the manoeuvre (the paper's method)",
+        Posterior = "posterior", "nu_hat from the rule applied to the posterior of the level given the velocity readings, updated every step (closed-loop structures, rule other than fixed)",
+    }
+}
+
 impl From<&FrictionShape> for FrictionModel {
     fn from(shape: &FrictionShape) -> Self {
         match shape {

@@ -126,6 +126,9 @@ const CONTROLLER: &[Range] = &[
     ),
     ("mc_samples", open_loop, Incl(1.0), Free),
     ("seed", none, Incl(0.0), Free),
+    // checked whatever `adaptation` is
+    ("credibility", none, Excl(0.5), Excl(1.0)),
+    ("adaptation_noise", none, Excl(0.0), Free),
 ];
 
 const PLANT: &[Range] = &[

@@ -20,7 +20,7 @@ use std::hint::black_box;
 use fmi2_export::{Enumeration, ModelInfo, RealVar};
 use rtoc_fmus::controller::variables::var as cv;
 use rtoc_fmus::plant::variables::var as pv;
-use rtoc_fmus::types::{FrictionModel, Process, Rule, Structure};
+use rtoc_fmus::types::{Adaptation, FrictionModel, Process, Rule, Structure};
 
 type Comp = *mut c_void;
 #[repr(C)]
@@ -131,7 +131,10 @@ fn main() {
     let controller = &rtoc_fmus::controller::variables::INFO;
     let plant = &rtoc_fmus::plant::variables::INFO;
     match case {
-        "controller_coulomb_bang_bang" | "controller_stribeck_boundary_layer" => {
+        "controller_coulomb_bang_bang"
+        | "controller_stribeck_boundary_layer"
+        | "controller_coulomb_bang_bang_adaptive"
+        | "controller_stribeck_boundary_layer_adaptive" => {
             let lib = format!("{dir}/libfmu_controller.so");
             let stribeck = case.contains("stribeck");
             let structure = if stribeck {
@@ -145,7 +148,12 @@ fn main() {
                     cv::SHARED.friction_model.vr(),
                     FrictionModel::Stribeck.value(),
                 ));
+            }
+            if stribeck || case.ends_with("adaptive") {
                 enums.push((cv::RULE.vr(), Rule::MinimaxNoOvershoot.value()));
+            }
+            if case.ends_with("adaptive") {
+                enums.push((cv::ADAPTATION.vr(), Adaptation::Posterior.value()));
             }
             let reals = [(cv::SAMPLE_PERIOD, h), (cv::TARGET_POSITION, 1.0)];
             let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, controller, &reals, &enums) });

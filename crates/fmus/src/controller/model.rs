@@ -28,8 +28,9 @@ use rtoc::control::decision::Rule;
 use rtoc::control::law::{LawParams, Structure, VelocityLimit};
 use rtoc::control::openloop::{OpenLoop, OpenLoopKind, OpenLoopParams};
 use rtoc::control::oracle::Mechanics;
-use rtoc::error::{ParamError, non_negative};
-use rtoc::plant::process::FrictionProcess;
+use rtoc::control::posterior::{self, AdaptationParams, Estimator, Memory as LevelMemory};
+use rtoc::error::{ParamError, non_negative, positive};
+use rtoc::plant::process::{FrictionProcess, ProcessKind};
 
 /// An open-loop profile (shared: it never changes once planned), the time
 /// it starts at and the target it was planned for.
@@ -52,6 +53,9 @@ pub struct Controller {
     actuator: Actuator,
     sample_period: Option<f64>,
     last_step: Option<f64>,
+    /// The prior's mean and standard deviation (`nu_mean`, `nu_std`
+    /// without adaptation).
+    prior_moments: (f64, f64),
     /// The last decision and what it was made from, so that `fmi2DoStep`
     /// commits the decision the master read without evaluating the law a
     /// second time. Measured (`cargo xtask bench`, instructions per step):
@@ -119,6 +123,50 @@ fn structure(v: &Values) -> Result<Kind, ParamError> {
         S::ClosedLoopContinuous => Kind::Closed(Structure::Continuous),
         S::ClosedLoopBoundaryLayer => Kind::Closed(Structure::BoundaryLayer),
     })
+}
+
+/// The adaptive estimate's settings for `adaptation = posterior`, or
+/// `None` for `none`. `credibility` and `adaptation_noise` are checked
+/// whatever the setting.
+fn adaptation(
+    v: &Values,
+    kind: &Kind,
+    rule: Rule,
+    prior: &rtoc::density::Density,
+    a_max: f64,
+    shape: rtoc::friction::FrictionShape,
+) -> Result<Option<Estimator>, ParamError> {
+    let (credibility, noise) = (v.real(var::CREDIBILITY), v.real(var::ADAPTATION_NOISE));
+    posterior::check(credibility, noise)?;
+    if params::item(v, var::ADAPTATION)? == types::Adaptation::None {
+        return Ok(None);
+    }
+    if matches!(kind, Kind::Open(_)) {
+        return Err(ParamError::new(
+            "adaptation",
+            "posterior",
+            "none for the open-loop structures (their control is planned before the motion)",
+        ));
+    }
+    let memory = match var::SHARED.process(v)? {
+        ProcessKind::Constant => LevelMemory::Constant,
+        ProcessKind::Ou { tau } => LevelMemory::Ou {
+            tau: positive("tau", tau)?,
+        },
+        ProcessKind::Position { ell } => LevelMemory::Position {
+            ell: positive("ell", ell)?,
+        },
+    };
+    Estimator::new(AdaptationParams {
+        prior: prior.clone(),
+        rule,
+        credibility,
+        noise,
+        memory,
+        a_max,
+        shape,
+    })
+    .map(Some)
 }
 
 impl Controller {
@@ -301,6 +349,7 @@ impl Model for Controller {
         let density = s.density(v)?;
         let nu_hat = rule(v)?.estimate(&density)?;
         let kind = structure(v)?;
+        let estimator = adaptation(v, &kind, rule(v)?, &density, a_max, shape)?;
         let actuator = Actuator::from(params::item(v, var::ACTUATOR)?);
         let sample_period = non_negative("sample_period", v.real(var::SAMPLE_PERIOD))?;
         // checked whatever the structure: a bad value is an error even where unused
@@ -331,6 +380,13 @@ impl Model for Controller {
             position_tolerance: v.real(var::POSITION_TOLERANCE),
             velocity_tolerance: v.real(var::VELOCITY_TOLERANCE),
         })?;
+        let closed = match estimator {
+            None => closed,
+            Some(e) => {
+                log.event("adaptation: nu_hat follows the posterior of the level");
+                closed.with_adaptation(e)?
+            }
+        };
         let plan = match kind {
             Kind::Closed(_) => None,
             Kind::Open(k) => {
@@ -353,6 +409,7 @@ impl Model for Controller {
             actuator,
             sample_period: (sample_period > 0.0).then_some(sample_period),
             last_step: None,
+            prior_moments: posterior::moments(&density),
             memo: None,
         })
     }
@@ -369,6 +426,12 @@ impl Model for Controller {
         v.set_integer(var::REGION, d.region.code());
         v.set_boolean(var::REACHED, d.reached);
         v.set_real(var::NU_HAT, self.closed.nu_hat());
+        let (mean, std) = match self.closed.posterior() {
+            Some(s) => (s.mean, s.std),
+            None => self.prior_moments,
+        };
+        v.set_real(var::NU_MEAN, mean);
+        v.set_real(var::NU_STD, std);
         v.set_integer(
             var::SWITCH_COUNT,
             i32::try_from(d.switch_count).unwrap_or(i32::MAX),

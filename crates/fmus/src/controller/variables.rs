@@ -7,7 +7,7 @@
 //! names and meanings as in `RandomFrictionPlant`, so that a user can set
 //! both FMUs from one parameter set, or deliberately mismatch them.
 
-use crate::types::{Actuator, Density, FrictionModel, Process, Rule, Structure};
+use crate::types::{Actuator, Adaptation, Density, FrictionModel, Process, Rule, Structure};
 use crate::{DEFAULT_EXPERIMENT, UNITS, shared};
 use fmi2_export::{Enumeration, ModelInfo, Variable};
 
@@ -177,6 +177,35 @@ pub const VARIABLES: &[Variable] = &[
         "Seed (>= 0) of the random generator of the realisations (open-loop structures): the same seed gives the same control.",
     )
     .min(0.0),
+    // The adaptive estimate (docs/design.md section 9).
+    Variable::parameter_enumeration(
+        "adaptation",
+        Adaptation::TYPE.name,
+        Adaptation::None.item_name(),
+        "Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper's method) or posterior (the rule applied to the posterior of the level given the velocity readings, every step; closed-loop structures, any rule but fixed).",
+    ),
+    Variable::parameter_real(
+        "credibility",
+        0.999,
+        "",
+        "Level of the posterior's credible bounds, 0.5 < credibility < 1 (adaptation = posterior): minimax_no_overshoot takes the lower bound, so the estimate stays below the true level with this probability; minimax_no_sliding the upper.",
+    ),
+    Variable::parameter_real(
+        "adaptation_noise",
+        1e-4,
+        "m/s",
+        "Standard deviation (m/s), > 0, of a velocity reading as the adaptive estimate assumes it: the sensor's noise, or a small model noise when the readings are exact.",
+    ),
+    Variable::output_real(
+        "nu_mean",
+        "",
+        "Posterior mean of the friction level (adaptation = posterior; with none, the prior's mean).",
+    ),
+    Variable::output_real(
+        "nu_std",
+        "",
+        "Posterior standard deviation of the friction level (adaptation = posterior; with none, the prior's).",
+    ),
 ];
 
 /// The model description of `TimeOptimalController`.
@@ -191,6 +220,7 @@ pub static INFO: ModelInfo = ModelInfo::new(
         Rule::TYPE,
         Process::TYPE,
         Actuator::TYPE,
+        Adaptation::TYPE,
     ],
     UNITS,
     DEFAULT_EXPERIMENT,
@@ -202,7 +232,7 @@ pub static INFO: ModelInfo = ModelInfo::new(
 pub mod var {
     use super::VARIABLES as T;
     use crate::params::Shared;
-    use crate::types::{Actuator, Rule, Structure};
+    use crate::types::{Actuator, Adaptation, Rule, Structure};
     use fmi2_export::{BooleanVar, EnumVar, IntegerVar, RealVar};
 
     pub const POSITION: RealVar = RealVar::named(T, "position");
@@ -230,6 +260,11 @@ pub mod var {
     pub const START_POSITION: RealVar = RealVar::named(T, "start_position");
     pub const START_VELOCITY: RealVar = RealVar::named(T, "start_velocity");
     pub const MC_SAMPLES: IntegerVar = IntegerVar::named(T, "mc_samples");
+    pub const ADAPTATION: EnumVar<Adaptation> = EnumVar::named(T, "adaptation");
+    pub const CREDIBILITY: RealVar = RealVar::named(T, "credibility");
+    pub const ADAPTATION_NOISE: RealVar = RealVar::named(T, "adaptation_noise");
+    pub const NU_MEAN: RealVar = RealVar::named(T, "nu_mean");
+    pub const NU_STD: RealVar = RealVar::named(T, "nu_std");
     /// The parameters shared with the plant.
     pub const SHARED: Shared = Shared::of(T);
 }
