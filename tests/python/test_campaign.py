@@ -256,12 +256,15 @@ def test_unknown_parameters_are_refused_naming_them(tmp_path):
 
 
 def test_invalid_ranges_are_refused_naming_them(tmp_path):
+    # nu_max < 1 is an exclusive bound, not declared as a max: the plant
+    # refuses it at its initialisation, before any run
     refused(CONFIG + '"plant.nu_max" = { range = [0.3, 1.5], num = 3 }\n',
-            "plant.nu_max", "invalid range", "[-1, 1]", tmp_path=tmp_path)
+            "plant.nu_max = 1.5", "invalid value 1.5 for `nu_max`", "< 1", tmp_path=tmp_path)
     refused(CONFIG.replace('range = [0.4, 0.8]', 'range = [0.8, 0.4]'),
             "controller.target_position", "invalid range", tmp_path=tmp_path)
+    # mass > 0 is an exclusive bound: the FMUs refuse the distribution's low
     refused(CONFIG.replace('low = 1.8, high = 2.2', 'low = -1.0, high = 2.2'),
-            "shared.mass", "invalid range", tmp_path=tmp_path)
+            "shared.mass", "low = -1.0", "allowed 0 < mass", tmp_path=tmp_path)
     refused(CONFIG.replace('low = 1.8, high = 2.2', 'low = 2.2, high = 1.8'),
             "shared.mass", "invalid range", tmp_path=tmp_path)
     refused(CONFIG.replace('step = 2e-3', 'step = -2e-3'), "run.step", tmp_path=tmp_path)

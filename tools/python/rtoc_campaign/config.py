@@ -521,7 +521,8 @@ def check_closed_form(c):
         pl = p["plant"]
         stiction = pl.get("stiction", start_value(c, "plant", "stiction"))
         nu_max = pl.get("nu_max", start_value(c, "plant", "nu_max"))
-        if stiction * max(nu_max, 0.0) >= 1.0:
+        # a level outside (-1, 1) is the FMU's to refuse (naming it), below
+        if stiction * max(nu_max, 0.0) >= 1.0 and nu_max < 1.0:
             raise ConfigError(f"oracle.kind = \"closed_form\": plant.stiction * plant.nu_max = "
                               f"{stiction * nu_max:g} >= 1: the body may never break away")
         x0 = pl.get("position_start", start_value(c, "plant", "position_start"))

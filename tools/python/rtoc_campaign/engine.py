@@ -99,6 +99,21 @@ def preflight(campaign, blobs):
         if said:
             varied = ", ".join(f"{k} = {row[k]!r}" for k in campaign.keys) or "the fixed values"
             raise ConfigError(f"the FMUs refuse the start values of run {row['run']} ({varied}): {said}")
+    # A distribution's bounds, with the first run's other values: a bound the
+    # model description cannot declare (mass > 0, nu_max < 1) is refused
+    # by the FMU's own check here, whatever the draws happen to be.
+    first = campaign.plan.iloc[0].to_dict()
+    for axis in campaign.axes:
+        if axis.kind != "distribution":
+            continue
+        for bound in ("low", "high"):
+            if bound not in axis.dist:
+                continue
+            row = dict(first, **{axis.key: axis.dist[bound]})
+            said = check_initialises(models, params_of(sp, row))
+            if said:
+                raise ConfigError(f"vary.{axis.key!r}: the FMUs refuse its {bound} = "
+                                  f"{axis.dist[bound]!r} (with run 0's other values): {said}")
 
 
 def fmu_blobs(campaign):
