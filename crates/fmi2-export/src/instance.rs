@@ -818,15 +818,20 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Whether a parameter is among `vrs` (all known).
+    fn any_parameter(&self, vrs: &[u32]) -> bool {
+        vrs.iter().any(|&vr| self.meta[vr as usize].parameter)
+    }
+
     /// What a successful set changes: a parameter set before the end of
     /// initialisation invalidates the model; anything invalidates the outputs.
-    #[inline]
-    fn after_set(&mut self, vrs: &[u32]) {
+    #[inline(always)]
+    fn after_set(&mut self, parameter: bool) {
         let before_step = matches!(
             self.core.state,
             MachineState::Instantiated | MachineState::InitializationMode
         );
-        if before_step && vrs.iter().any(|&vr| self.meta[vr as usize].parameter) {
+        if before_step && parameter {
             self.core.model = None;
         }
         self.core.outputs_stale = true;
@@ -940,9 +945,37 @@ impl<M: Model> Instance<M> {
         Status::OK
     }
 
-    /// `fmi2SetReal`: all values are checked (finite, in range) before any is set.
+    /// `fmi2SetReal`: all values are checked (settable, finite, in range)
+    /// before any is set, in one pass with one look-up of each variable's
+    /// [`VarMeta`]. The declared range is clipped to the finite numbers, so
+    /// being in range implies being finite.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         assert_eq!(vrs.len(), values.len());
+        let call = Call::SetReal;
+        if let Err(s) = self.enter(call) {
+            return s;
+        }
+        let (accepts, state) = (call.accepts(self.front), self.core.state.bit());
+        let mut parameter = false;
+        for (&vr, &x) in vrs.iter().zip(values) {
+            match self.meta.get(vr as usize) {
+                Some(m) if m.access & accepts != 0 && m.settable & state != 0 && m.in_range(x) => {
+                    parameter |= m.parameter
+                }
+                _ => return self.refused_reals(vrs, values),
+            }
+        }
+        self.core.values.put_reals(vrs, values);
+        self.after_set(parameter);
+        Status::OK
+    }
+
+    /// The error of [`set_real`](Self::set_real), found as the checks are
+    /// specified: the first variable that cannot be set at all, else the
+    /// first value that is not finite or out of its range.
+    #[cold]
+    #[inline(never)]
+    fn refused_reals(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         let call = Call::SetReal;
         if let Err(s) = self.prepare_set(call, call.accepts(self.front), vrs) {
             return s;
@@ -955,9 +988,7 @@ impl<M: Model> Instance<M> {
                 return s;
             }
         }
-        self.core.values.put_reals(vrs, values);
-        self.after_set(vrs);
-        Status::OK
+        unreachable!("{} passed its checks", call.name())
     }
 
     /// `fmi2SetInteger` (Integers and Enumerations: the value must be an
@@ -996,7 +1027,7 @@ impl<M: Model> Instance<M> {
         for (&vr, &x) in vrs.iter().zip(values) {
             self.core.values.put_integer(vr, x);
         }
-        self.after_set(vrs);
+        self.after_set(self.any_parameter(vrs));
         Status::OK
     }
 
@@ -1011,7 +1042,7 @@ impl<M: Model> Instance<M> {
         for (&vr, &x) in vrs.iter().zip(values) {
             self.core.values.put_boolean(vr, x);
         }
-        self.after_set(vrs);
+        self.after_set(self.any_parameter(vrs));
         Status::OK
     }
 
@@ -1025,7 +1056,7 @@ impl<M: Model> Instance<M> {
         for (&vr, &x) in vrs.iter().zip(values) {
             self.core.values.put_string(vr, x);
         }
-        self.after_set(vrs);
+        self.after_set(self.any_parameter(vrs));
         Status::OK
     }
 
