@@ -119,6 +119,11 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
 /// (the argument checks and the dispatch to the [`Instance`] method). A null
 /// or foreign `c` gives `fmi2Error` (there is nobody to log to); a contained
 /// panic `fmi2Fatal` and a logged message.
+///
+/// Inlined: each instance of it serves one C function (its closure's type
+/// is that function's), and out of line the function only moved its
+/// arguments into a closure for it.
+#[inline(always)]
 pub(crate) unsafe fn guard<M: Model>(
     c: fmi2Component,
     call: Call,
