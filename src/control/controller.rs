@@ -478,14 +478,15 @@ impl ClosedLoop {
         (u.clamp(-1.0, 1.0), mode)
     }
 
-    /// The proportional actuator's step (not yet at the target).
+    /// The proportional actuator's step (not yet at the target). The
+    /// model ([`model`](Self::model)) is built where a prediction is made:
+    /// most steps make none.
     fn proportional(&self, f: &Frame, h: f64) -> (f64, Mode) {
-        let model = self.model(f.w);
-        if let Some(u) = self.arrival(f, &model, h) {
+        if let Some(u) = self.arrival(f, h) {
             return (u, Mode::Arrive);
         }
         let (u, mode) = match self.law.params().structure {
-            Structure::BangBang => self.bang_bang_step(f, &model, h),
+            Structure::BangBang => self.bang_bang_step(f, h),
             Structure::Continuous | Structure::BoundaryLayer => {
                 // Where the band is thinner than one step's travel (near the
                 // target) the sampling cannot resolve it: the banded law then
@@ -493,7 +494,7 @@ impl ClosedLoop {
                 let (inner, outer) = self.law.band(f.x2, f.w);
                 let travel = f.x2.abs() * h + self.law.params().a_max * h * h;
                 if (outer - inner).abs() < 2.0 * travel {
-                    let (u, mode) = self.bang_bang_step(f, &model, h);
+                    let (u, mode) = self.bang_bang_step(f, h);
                     // the soft velocity limit still applies (docs/design.md section 5)
                     let u = match self.law.params().velocity_limit {
                         Some(lim) => self.law.limit(&lim, u, f.x2),
@@ -503,23 +504,24 @@ impl ClosedLoop {
                 } else {
                     // the law with its velocity ramp, averaged over the step
                     let u0 = self.law.control(f.x1, f.x2, f.w).u;
-                    let mid = model.midpoint((f.x1, f.x2), u0, 0.5 * h);
+                    let mid = self.model(f.w).midpoint((f.x1, f.x2), u0, 0.5 * h);
                     (self.law.control(mid.0, mid.1, f.w).u, Mode::Law)
                 }
             }
         };
-        self.velocity_cap(f, &model, h, u, mode)
+        self.velocity_cap(f, h, u, mode)
     }
 
     /// The control that makes this step end at the target velocity with the
     /// position within tolerance, when the actuator allows it.
-    fn arrival(&self, f: &Frame, model: &Model, h: f64) -> Option<f64> {
+    fn arrival(&self, f: &Frame, h: f64) -> Option<f64> {
         let p = self.law.params();
         let dv = (f.w - f.x2).abs();
         // cheap pre-check: the velocity change must fit in one step
         if dv > 2.0 * p.a_max * h {
             return None;
         }
+        let model = self.model(f.w);
         let u = model.velocity_control(f.x2, f.w, h);
         if u.is_nan() || u.abs() > 1.0 {
             return None;
@@ -530,7 +532,7 @@ impl ClosedLoop {
 
     /// Bang-bang with the duty cycle that lands on the switching curve.
     #[inline(always)]
-    fn bang_bang_step(&self, f: &Frame, model: &Model, h: f64) -> (f64, Mode) {
+    fn bang_bang_step(&self, f: &Frame, h: f64) -> (f64, Mode) {
         let v0 = self.law.bang(f.x1, f.x2, f.w);
         let u0 = v0.u;
         if u0 == 0.0 {
@@ -555,13 +557,16 @@ impl ClosedLoop {
             // for ever.
             return (u0, Mode::Law);
         }
-        let nu_max = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
-        if Self::along_curve(f, &v0, model.a_max, h)
-            || Self::no_switch_within(f, &v0, model.a_max, nu_max, h)
-        {
+        let a_max = self.law.params().a_max;
+        if Self::along_curve(f, &v0, a_max, h) {
             return (u0, Mode::Law);
         }
-        self.switch_within(f, model, h, &v0)
+        let model = self.model(f.w);
+        let nu_max = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
+        if Self::no_switch_within(f, &v0, a_max, nu_max, h) {
+            return (u0, Mode::Law);
+        }
+        self.switch_within(f, &model, h, &v0)
     }
 
     /// `true` when the law's control `v0.u` at `f` is the control `σ` that
@@ -657,19 +662,19 @@ impl ClosedLoop {
     /// The velocity limit for the proportional actuator: the control never
     /// drives the model's velocity past `±b` within the step; at the limit
     /// this is the friction-compensating cruise control of [57]-[58].
-    fn velocity_cap(&self, f: &Frame, model: &Model, h: f64, u: f64, mode: Mode) -> (f64, Mode) {
+    fn velocity_cap(&self, f: &Frame, h: f64, u: f64, mode: Mode) -> (f64, Mode) {
         let p = self.law.params();
         let Some(lim) = p.velocity_limit else {
             return (u, mode);
         };
         let reach = 2.0 * p.a_max * h;
         if f.x2 > lim.b - reach && f.x2 > 0.0 {
-            let cap = model.velocity_control(f.x2, lim.b, h);
+            let cap = self.model(f.w).velocity_control(f.x2, lim.b, h);
             if u > cap {
                 return (cap.max(-1.0), Mode::Law);
             }
         } else if f.x2 < -lim.b + reach && f.x2 < 0.0 {
-            let cap = model.velocity_control(f.x2, -lim.b, h);
+            let cap = self.model(f.w).velocity_control(f.x2, -lim.b, h);
             if u < cap {
                 return (cap.min(1.0), Mode::Law);
             }
