@@ -337,6 +337,20 @@ impl Values {
         self.slot(var.0, Kind::Real).as_f64()
     }
 
+    /// The Reals `vars`, in their order. One range check for all (the
+    /// handles are constants, so is their largest reference) instead of one
+    /// per handle: a model reads its inputs this way on every step.
+    #[inline(always)]
+    pub fn reals<const N: usize>(&self, vars: [RealVar; N]) -> [f64; N] {
+        let end = vars.iter().fold(0, |end, var| end.max(var.0 as usize + 1));
+        let slots = &self.slots[..end];
+        vars.map(|var| {
+            let s = slots[var.0 as usize];
+            debug_assert_eq!(s.kind, Kind::Real);
+            s.as_f64()
+        })
+    }
+
     /// Sets the Real `var` (no causality or range check: for the model's own
     /// outputs, and for tests that set parameters directly).
     #[inline(always)]
@@ -353,7 +367,7 @@ impl Values {
     /// Sets the Integer `var`.
     #[inline(always)]
     pub fn set_integer(&mut self, var: IntegerVar, x: i32) {
-        *self.slot_mut(var.0, Kind::Integer) = Slot::int(Kind::Integer, x);
+        self.slot_mut(var.0, Kind::Integer).bits = Slot::int(Kind::Integer, x).bits;
     }
 
     /// The Boolean `var`.

@@ -77,10 +77,13 @@ impl Memo {
     /// instance's clock may differ in the last bits: t + h against the next
     /// point).
     fn answers(&self, time: f64, inputs: &Inputs, period: Option<f64>) -> bool {
-        let bits = |i: &Inputs| {
-            [i.position, i.velocity, i.target_position, i.target_velocity].map(f64::to_bits)
-        };
-        bits(&self.inputs) == bits(inputs)
+        // field by field: an array of the bits each would be built on the stack
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let (m, i) = (&self.inputs, inputs);
+        same(m.position, i.position)
+            && same(m.velocity, i.velocity)
+            && same(m.target_position, i.target_position)
+            && same(m.target_velocity, i.target_velocity)
             && self.period.map(f64::to_bits) == period.map(f64::to_bits)
             && (self.time - time).abs() <= 1e-12 * time.abs().max(1.0)
     }
@@ -124,11 +127,17 @@ fn structure(v: &Values) -> Result<Kind, ParamError> {
 impl Controller {
     #[inline(always)]
     fn inputs(&self, v: &Values) -> Inputs {
+        let [position, velocity, target_position, target_velocity] = v.reals([
+            var::POSITION,
+            var::VELOCITY,
+            var::TARGET_POSITION,
+            var::TARGET_VELOCITY,
+        ]);
         Inputs {
-            position: v.real(var::POSITION),
-            velocity: v.real(var::VELOCITY),
-            target_position: v.real(var::TARGET_POSITION),
-            target_velocity: v.real(var::TARGET_VELOCITY),
+            position,
+            velocity,
+            target_position,
+            target_velocity,
         }
     }
 
