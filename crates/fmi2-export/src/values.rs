@@ -351,6 +351,19 @@ impl Values {
         })
     }
 
+    /// Sets the Reals `vars` to their values, with one range check for all
+    /// (as [`reals`](Self::reals)): a model writes its outputs this way.
+    #[inline(always)]
+    pub fn set_reals<const N: usize>(&mut self, vars: [(RealVar, f64); N]) {
+        let end = vars.iter().fold(0, |end, (var, _)| end.max(var.0 as usize + 1));
+        let slots = &mut self.slots[..end];
+        for (var, x) in vars {
+            let s = &mut slots[var.0 as usize];
+            debug_assert_eq!(s.kind, Kind::Real);
+            s.bits = x.to_bits();
+        }
+    }
+
     /// Sets the Real `var` (no causality or range check: for the model's own
     /// outputs, and for tests that set parameters directly).
     #[inline(always)]

@@ -373,11 +373,13 @@ impl Model for Controller {
         _log: &Logger,
     ) -> Result<(), ModelError> {
         let d = self.decide(&self.inputs(v), time)?;
-        v.set_real(var::U, d.u);
-        v.set_real(var::FORCE, d.u * self.force_max);
+        v.set_reals([
+            (var::U, d.u),
+            (var::FORCE, d.u * self.force_max),
+            (var::NU_HAT, self.closed.nu_hat()),
+        ]);
         v.set_integer(var::REGION, d.region.code());
         v.set_boolean(var::REACHED, d.reached);
-        v.set_real(var::NU_HAT, self.closed.nu_hat());
         v.set_integer(
             var::SWITCH_COUNT,
             i32::try_from(d.switch_count).unwrap_or(i32::MAX),
