@@ -355,7 +355,9 @@ impl Values {
     /// (as [`reals`](Self::reals)): a model writes its outputs this way.
     #[inline(always)]
     pub fn set_reals<const N: usize>(&mut self, vars: [(RealVar, f64); N]) {
-        let end = vars.iter().fold(0, |end, (var, _)| end.max(var.0 as usize + 1));
+        let end = vars
+            .iter()
+            .fold(0, |end, (var, _)| end.max(var.0 as usize + 1));
         let slots = &mut self.slots[..end];
         for (var, x) in vars {
             let s = &mut slots[var.0 as usize];
