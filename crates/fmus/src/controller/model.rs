@@ -81,10 +81,13 @@ impl Memo {
     /// instance's clock may differ in the last bits: t + h against the next
     /// point).
     fn answers(&self, time: f64, inputs: &Inputs, period: Option<f64>) -> bool {
-        let bits = |i: &Inputs| {
-            [i.position, i.velocity, i.target_position, i.target_velocity].map(f64::to_bits)
-        };
-        bits(&self.inputs) == bits(inputs)
+        // field by field: an array of the bits each would be built on the stack
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
+        let (m, i) = (&self.inputs, inputs);
+        same(m.position, i.position)
+            && same(m.velocity, i.velocity)
+            && same(m.target_position, i.target_position)
+            && same(m.target_velocity, i.target_velocity)
             && self.period.map(f64::to_bits) == period.map(f64::to_bits)
             && (self.time - time).abs() <= 1e-12 * time.abs().max(1.0)
     }
@@ -172,11 +175,17 @@ fn adaptation(
 impl Controller {
     #[inline(always)]
     fn inputs(&self, v: &Values) -> Inputs {
+        let [position, velocity, target_position, target_velocity] = v.reals([
+            var::POSITION,
+            var::VELOCITY,
+            var::TARGET_POSITION,
+            var::TARGET_VELOCITY,
+        ]);
         Inputs {
-            position: v.real(var::POSITION),
-            velocity: v.real(var::VELOCITY),
-            target_position: v.real(var::TARGET_POSITION),
-            target_velocity: v.real(var::TARGET_VELOCITY),
+            position,
+            velocity,
+            target_position,
+            target_velocity,
         }
     }
 
@@ -421,17 +430,19 @@ impl Model for Controller {
         _log: &Logger,
     ) -> Result<(), ModelError> {
         let d = self.decide(&self.inputs(v), time)?;
-        v.set_real(var::U, d.u);
-        v.set_real(var::FORCE, d.u * self.force_max);
-        v.set_integer(var::REGION, d.region.code());
-        v.set_boolean(var::REACHED, d.reached);
-        v.set_real(var::NU_HAT, self.closed.nu_hat());
         let (mean, std) = match self.closed.posterior() {
             Some(s) => (s.mean, s.std),
             None => self.prior_moments,
         };
-        v.set_real(var::NU_MEAN, mean);
-        v.set_real(var::NU_STD, std);
+        v.set_reals([
+            (var::U, d.u),
+            (var::FORCE, d.u * self.force_max),
+            (var::NU_HAT, self.closed.nu_hat()),
+            (var::NU_MEAN, mean),
+            (var::NU_STD, std),
+        ]);
+        v.set_integer(var::REGION, d.region.code());
+        v.set_boolean(var::REACHED, d.reached);
         v.set_integer(
             var::SWITCH_COUNT,
             i32::try_from(d.switch_count).unwrap_or(i32::MAX),
