@@ -409,10 +409,8 @@ impl ClosedLoop {
         let (inputs, se) = match &self.adaptive {
             None => (inputs, 0.0),
             Some(a) => {
-                Self::check(inputs)?;
-                let (i, se) = a.fitted(time, inputs);
-                fitted = i;
-                (&fitted, se)
+                fitted = Self::fit(a, time, inputs)?;
+                (&fitted.0, fitted.1)
             }
         };
         let f = self.frame_with(inputs, se)?;
@@ -490,18 +488,10 @@ impl ClosedLoop {
 
     /// Makes `decision` (evaluated at `time` for `inputs`) the memory of
     /// this communication point: the latch and the sign-change counter.
+    #[inline]
     pub fn commit(&mut self, time: f64, inputs: &Inputs, decision: &Decision) {
-        if let Some(a) = self.adaptive.as_deref_mut() {
-            let f = Self::frame_of(inputs);
-            let nu_hat = a.commit(
-                time,
-                inputs,
-                decision.u,
-                (f.x1, f.x2, f.w),
-                self.law.params().a_max,
-            );
-            // copies the law only while an FMU state shares it
-            Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat);
+        if self.adaptive.is_some() {
+            self.learn(time, inputs, decision.u);
         }
         self.switch_count = decision.switch_count;
         let sign = sign_of(decision.u);
@@ -519,6 +509,28 @@ impl ClosedLoop {
         } else {
             self.latch = None;
         }
+    }
+
+    /// The inputs with the model-fitted velocity and its standard error
+    /// (adapting; out of line, so that the loop without adaptation keeps
+    /// nothing for it).
+    #[inline(never)]
+    fn fit(a: &Adaptive, time: f64, inputs: &Inputs) -> Result<(Inputs, f64), InputError> {
+        Self::check(inputs)?;
+        Ok(a.fitted(time, inputs))
+    }
+
+    /// Adds the step's reading and control to the adaptive estimate and
+    /// moves the law's estimate to the new `ν̂` (out of line, as [`fit`](Self::fit)).
+    #[inline(never)]
+    fn learn(&mut self, time: f64, inputs: &Inputs, u: f64) {
+        let Some(a) = self.adaptive.as_deref_mut() else {
+            return;
+        };
+        let f = Self::frame_of(inputs);
+        let nu_hat = a.commit(time, inputs, u, (f.x1, f.x2, f.w), self.law.params().a_max);
+        // copies the law only while an FMU state shares it
+        Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat);
     }
 
     /// The terminal mode: hold a rest target, cruise with a moving one.
