@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use fmi2_export::{ModelInfo, docs, fmi3, model_description};
+use fmi_layer::{ModelInfo, docs, fmi3, model_description};
 
 use crate::util::{Result, cargo, output, root, run, target_dir, write_if_changed};
 
@@ -32,7 +32,7 @@ const FMI2: Standard = Standard {
     dir: "",
     package_suffix: "",
     platform: "linux64",
-    functions: &fmi2_export::ffi::EXPORTED_FUNCTIONS,
+    functions: &fmi_layer::ffi::EXPORTED_FUNCTIONS,
     description: model_description,
 };
 

@@ -13,7 +13,7 @@ pub mod params;
 pub mod plant;
 pub mod types;
 
-use fmi2_export::{ModelInfo, Unit};
+use fmi_layer::{ModelInfo, Unit};
 
 /// Both FMUs.
 pub fn all() -> [&'static ModelInfo; 2] {
@@ -67,7 +67,7 @@ pub const UNITS: &[Unit] = &[
 ];
 
 /// The simulated span and communication step both FMUs suggest.
-pub const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = fmi2_export::DefaultExperiment {
+pub const DEFAULT_EXPERIMENT: fmi_layer::DefaultExperiment = fmi_layer::DefaultExperiment {
     start_time: 0.0,
     stop_time: 5.0,
     step_size: 1e-3,
@@ -86,7 +86,7 @@ pub const DEFAULT_EXPERIMENT: fmi2_export::DefaultExperiment = fmi2_export::Defa
 /// bound. `crates/fmus/tests/declared_ranges.rs` checks every bound.
 pub mod shared {
     use crate::types::{Density, FrictionModel, Process};
-    use fmi2_export::{Enumeration, Variable};
+    use fmi_layer::{Enumeration, Variable};
 
     /// `mass`.
     pub const MASS: Variable = Variable::parameter_real(
@@ -259,8 +259,8 @@ mod tests {
     use std::collections::BTreeMap;
 
     use super::*;
-    use fmi2_export::description::Variables;
-    use fmi2_export::{Instance, Logger, Model, Status, VarType, model_description};
+    use fmi_layer::description::Variables;
+    use fmi_layer::{Instance, Logger, Model, Status, VarType, model_description};
 
     #[test]
     fn the_tables_are_valid() {
@@ -279,7 +279,7 @@ mod tests {
         type Description = fn(&ModelInfo) -> String;
         let fronts: [(&str, Description); 2] = [
             ("", model_description),
-            ("fmi3/", fmi2_export::fmi3::xml::model_description),
+            ("fmi3/", fmi_layer::fmi3::xml::model_description),
         ];
         for info in all() {
             for (dir, description) in fronts {
@@ -561,7 +561,7 @@ mod tests {
         for v in c
             .variables
             .iter()
-            .filter(|v| v.causality == fmi2_export::Causality::Parameter)
+            .filter(|v| v.causality == fmi_layer::Causality::Parameter)
         {
             let Some(w) = p.variables.iter().find(|w| w.name == v.name) else {
                 continue;
@@ -604,10 +604,7 @@ mod tests {
     #[test]
     fn the_parameter_reference_lists_every_variable() {
         for info in all() {
-            let (md, html) = (
-                fmi2_export::docs::markdown(info),
-                fmi2_export::docs::html(info),
-            );
+            let (md, html) = (fmi_layer::docs::markdown(info), fmi_layer::docs::html(info));
             for v in info.variables {
                 assert!(md.contains(&format!("`{}`", v.name)), "{}", v.name);
                 assert!(

@@ -4,7 +4,7 @@
 //! [`ParamError`], naming the FMU variable.
 
 use crate::types::{Density, FrictionModel, Process};
-use fmi2_export::{EnumVar, Enumeration, IntegerVar, RealVar, StringVar, Values, Variable};
+use fmi_layer::{EnumVar, Enumeration, IntegerVar, RealVar, StringVar, Values, Variable};
 use rtoc::density::{DensityKind, Support};
 use rtoc::error::{ParamError, ParamResult};
 use rtoc::friction::FrictionShape;

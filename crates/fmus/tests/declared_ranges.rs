@@ -9,7 +9,7 @@
 //! at it and accept one just inside. Bounds that depend on other
 //! parameters are not declared and are checked by the core's own tests.
 
-use fmi2_export::{
+use fmi_layer::{
     Causality, Experiment, IntegerVar, Logger, Model, ModelInfo, RealVar, Values, VarType,
 };
 use rtoc_fmus::controller::Controller;

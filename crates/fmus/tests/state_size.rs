@@ -3,7 +3,7 @@
 //! structure and plant process, with Coulomb and Stribeck friction, and a
 //! deserialized state continues bit for bit as the saved instance.
 
-use fmi2_export::{FmuState, Instance, Logger, Model, Status, VarType};
+use fmi_layer::{FmuState, Instance, Logger, Model, Status, VarType};
 use rtoc_fmus::controller::Controller;
 use rtoc_fmus::plant::Plant;
 

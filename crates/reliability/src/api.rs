@@ -20,8 +20,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use fmi2_export::ModelInfo;
-use fmi2_export::types::{
+use fmi_layer::ModelInfo;
+use fmi_layer::types::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
 };

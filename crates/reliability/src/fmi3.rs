@@ -8,11 +8,11 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::ptr;
 use std::sync::{Mutex, OnceLock};
 
-use fmi2_export::fmi3::types::{
+use fmi_layer::fmi3::types::{
     fmi3Boolean, fmi3Float64, fmi3Instance, fmi3InstanceEnvironment, fmi3Int32, fmi3Int64,
     fmi3String, fmi3ValueReference,
 };
-use fmi2_export::{Status, VarType};
+use fmi_layer::{Status, VarType};
 
 use crate::api::{Kind, library_dir};
 use crate::fmu::{Log, Message, Val, status};

@@ -9,11 +9,11 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::ptr;
 use std::sync::Mutex;
 
-use fmi2_export::types::{
+use fmi_layer::types::{
     fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate,
     fmi2False, fmi2String, fmi2True, fmi2Type,
 };
-use fmi2_export::{Status, VarType, Variable};
+use fmi_layer::{Status, VarType, Variable};
 
 use crate::api::{Api, Kind};
 
@@ -536,7 +536,7 @@ impl Val {
 impl Fmu {
     /// The machine state the FMU itself holds, read without changing it:
     /// `fmi2GetFMUstate` + `fmi2SerializeFMUstate`, then the first payload
-    /// byte (see `fmi2_export::state`: a 28-byte header plus the GUID, then
+    /// byte (see `fmi_layer::state`: a 28-byte header plus the GUID, then
     /// the postcard payload whose first field is the machine state, a
     /// variant index: 0 instantiated, 1 initialisation mode, 2 step
     /// complete, 3 terminated, 4 error, 5 fatal). `None` if the FMU refuses.

@@ -2,7 +2,7 @@
 //! that the same cases run against the FMI 2.0 builds ([`Fmu`]) and the
 //! FMI 3.0 builds ([`crate::fmi3::Fmu3`]).
 
-use fmi2_export::{Status, Variable};
+use fmi_layer::{Status, Variable};
 
 use crate::api::Kind;
 use crate::fmu::{Fmu, Message, Val};
@@ -106,7 +106,7 @@ impl Importer for Fmu {
     }
 
     fn bits(&self, vr: u32) -> (Status, u64) {
-        use fmi2_export::VarType;
+        use fmi_layer::VarType;
         match self.kind.info().variable(vr).expect("in table").ty {
             VarType::Real { .. } => {
                 let (s, x) = self.get_real_vr(vr);

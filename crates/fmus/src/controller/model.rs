@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use super::variables::var;
 use crate::params;
 use crate::types;
-use fmi2_export::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
+use fmi_layer::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
 use rtoc::control::controller::{
     Actuator, ClosedLoop, ControllerParams, Decision, InputError, Inputs, Memory as LoopMemory,
 };

@@ -9,7 +9,7 @@
 
 use crate::types::{Actuator, Adaptation, Density, FrictionModel, Process, Rule, Structure};
 use crate::{DEFAULT_EXPERIMENT, UNITS, shared};
-use fmi2_export::{Enumeration, ModelInfo, Variable};
+use fmi_layer::{Enumeration, ModelInfo, Variable};
 
 /// The variables, value reference = position.
 pub const VARIABLES: &[Variable] = &[
@@ -233,7 +233,7 @@ pub mod var {
     use super::VARIABLES as T;
     use crate::params::Shared;
     use crate::types::{Actuator, Adaptation, Rule, Structure};
-    use fmi2_export::{BooleanVar, EnumVar, IntegerVar, RealVar};
+    use fmi_layer::{BooleanVar, EnumVar, IntegerVar, RealVar};
 
     pub const POSITION: RealVar = RealVar::named(T, "position");
     pub const VELOCITY: RealVar = RealVar::named(T, "velocity");

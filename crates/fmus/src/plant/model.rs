@@ -10,7 +10,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::variables::var;
-use fmi2_export::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
+use fmi_layer::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
 use rtoc::plant::{Memory as CoreMemory, Plant as Core, PlantParams};
 
 /// The integrator tolerance when neither `tolerance` nor the master sets one.

@@ -4,7 +4,7 @@
 
 use crate::types::{Density, FrictionModel, Process};
 use crate::{DEFAULT_EXPERIMENT, UNITS, shared};
-use fmi2_export::{Enumeration, ModelInfo, Variable};
+use fmi_layer::{Enumeration, ModelInfo, Variable};
 
 /// The variables, value reference = position.
 pub const VARIABLES: &[Variable] = &[
@@ -98,7 +98,7 @@ pub static INFO: ModelInfo = ModelInfo::new(
 pub mod var {
     use super::VARIABLES as T;
     use crate::params::Shared;
-    use fmi2_export::{BooleanVar, RealVar};
+    use fmi_layer::{BooleanVar, RealVar};
 
     pub const FORCE: RealVar = RealVar::named(T, "force");
     pub const POSITION: RealVar = RealVar::named(T, "position");

@@ -28,7 +28,7 @@
 //! per standard:
 //!
 //! ```ignore
-//! fmi2_export::export_fmi2!(rtoc_fmus::plant::Plant); // or export_fmi3!
+//! fmi_layer::export_fmi2!(rtoc_fmus::plant::Plant); // or export_fmi3!
 //! ```
 //!
 //! Instances share nothing: there is no global mutable state, so any number

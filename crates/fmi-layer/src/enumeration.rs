@@ -51,14 +51,14 @@ pub trait Enumeration: Copy + Eq + std::fmt::Debug + 'static {
 /// [`Enumeration`] for it:
 ///
 /// ```
-/// fmi2_export::enumeration! {
+/// fmi_layer::enumeration! {
 ///     /// How y is formed.
 ///     pub enum Mode = "mode", "How y is formed" {
 ///         Add = "add", "y = gain x + offset",
 ///         Multiply = "multiply", "y = gain x offset",
 ///     }
 /// }
-/// use fmi2_export::Enumeration;
+/// use fmi_layer::Enumeration;
 /// assert_eq!(Mode::TYPE.name, "mode");
 /// assert_eq!((Mode::Multiply.value(), Mode::Multiply.name()), (2, "multiply"));
 /// assert_eq!(Mode::from_value(1), Some(Mode::Add));

@@ -466,7 +466,7 @@ impl std::error::Error for UnknownItem {}
 /// A misspelt name does not build:
 ///
 /// ```compile_fail
-/// use fmi2_export::{RealVar, Variable};
+/// use fmi_layer::{RealVar, Variable};
 /// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
 /// const MASS: RealVar = RealVar::named(VARS, "mas");
 /// let _ = MASS;
@@ -475,7 +475,7 @@ impl std::error::Error for UnknownItem {}
 /// nor does a handle of another type:
 ///
 /// ```compile_fail
-/// use fmi2_export::{IntegerVar, Variable};
+/// use fmi_layer::{IntegerVar, Variable};
 /// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
 /// const MASS: IntegerVar = IntegerVar::named(VARS, "mass");
 /// let _ = MASS;
@@ -484,7 +484,7 @@ impl std::error::Error for UnknownItem {}
 /// while the right one does:
 ///
 /// ```
-/// use fmi2_export::{RealVar, Variable};
+/// use fmi_layer::{RealVar, Variable};
 /// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
 /// const MASS: RealVar = RealVar::named(VARS, "mass");
 /// assert_eq!(MASS.vr(), 0);

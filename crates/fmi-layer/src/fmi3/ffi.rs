@@ -758,7 +758,7 @@ pub const EXPORTED_FUNCTIONS: [&str; 75] = [
 /// once, in the root of a `cdylib` crate:
 ///
 /// ```ignore
-/// fmi2_export::export_fmi3!(rtoc_fmus::controller::Controller);
+/// fmi_layer::export_fmi3!(rtoc_fmus::controller::Controller);
 /// ```
 #[macro_export]
 macro_rules! export_fmi3 {

@@ -1039,7 +1039,7 @@ pub const EXPORTED_FUNCTIONS: [&str; 34] = [
 /// their C names. Use it once, in the root of a `cdylib` crate:
 ///
 /// ```ignore
-/// fmi2_export::export_fmi2!(rtoc_fmus::controller::Controller);
+/// fmi_layer::export_fmi2!(rtoc_fmus::controller::Controller);
 /// ```
 #[macro_export]
 macro_rules! export_fmi2 {
