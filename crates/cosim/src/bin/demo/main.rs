@@ -8,8 +8,10 @@
 //! `.fmu` files, prints a table (time to target against the time-optimal
 //! oracle, overshoot, sign changes of `u`), and writes into `DIR`
 //! (`target/demo`): one CSV per run, `summary.md`, and a PNG and an SVG
-//! phase-plane figure per figure with the switching curves and regions.
+//! phase-plane figure per figure with the switching curves and regions,
+//! and the adaptive estimate's figure (`adaptive.rs`).
 
+mod adaptive;
 mod clip;
 mod figures;
 mod font;
@@ -132,6 +134,7 @@ fn run() -> Result<(), String> {
     for fig in figures::all() {
         rows.extend(figure(&fmus, &fig, &args.out)?);
     }
+    rows.extend(adaptive::run(&fmus, &args.out)?);
     print!("{}", table::text(&rows));
     write(&args.out.join("summary.md"), &table::markdown(&rows))?;
     println!(

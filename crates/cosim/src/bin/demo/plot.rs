@@ -15,12 +15,12 @@ use crate::overlay::{Overlays, Stroke};
 /// Pixels of every figure.
 pub const SIZE: (u32, u32) = (1280, 900);
 /// Width of the legend column.
-const LEGEND_WIDTH: u32 = 390;
+pub const LEGEND_WIDTH: u32 = 390;
 /// Share of the left column taken by the phase plane.
 const PHASE_SHARE: f64 = 0.7;
 
 /// Trajectory colours (Okabe-Ito, distinguishable with colour-blindness).
-const COLORS: [RGBColor; 6] = [
+pub const COLORS: [RGBColor; 6] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
     RGBColor(0, 158, 115),
@@ -33,7 +33,7 @@ const TONES: [RGBColor; 2] = [RGBColor(86, 180, 233), RGBColor(230, 159, 0)];
 const CURVE: RGBColor = RGBColor(30, 30, 30);
 /// Velocity limits.
 const LIMIT: RGBColor = RGBColor(170, 20, 40);
-const FONT: &str = "sans-serif";
+pub const FONT: &str = "sans-serif";
 
 /// One trajectory to draw.
 pub struct Series<'a> {
@@ -52,9 +52,9 @@ pub struct Plot<'a> {
     pub y: (f64, f64),
 }
 
-type Fallible<T = ()> = Result<T, String>;
+pub type Fallible<T = ()> = Result<T, String>;
 
-fn err<E: std::fmt::Display>(e: E) -> String {
+pub fn err<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
@@ -80,12 +80,12 @@ fn draw<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, plot: &Plot<'_>) -> Fa
     root.present().map_err(err)
 }
 
-fn style(color: RGBColor, width: u32) -> ShapeStyle {
+pub fn style(color: RGBColor, width: u32) -> ShapeStyle {
     color.stroke_width(width)
 }
 
 /// Tick labels without a spurious sign on zero and without float noise.
-fn tick(v: &f64) -> String {
+pub fn tick(v: &f64) -> String {
     let r = (v * 1e9).round() / 1e9;
     if r == 0.0 {
         "0".to_owned()
@@ -242,33 +242,53 @@ fn control<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, plot: &Plot<'_>) -
 }
 
 /// A legend entry's sample.
-enum Swatch {
+pub enum Swatch {
     Line(RGBColor, Stroke),
     Fill(RGBColor),
     Cross,
 }
 
-fn entries(plot: &Plot<'_>) -> Vec<(Swatch, String)> {
-    let mut v = Vec::new();
+/// A headed group of legend entries; the lines of a `bold` group (the
+/// trajectories) are drawn wider.
+pub struct Group {
+    pub heading: String,
+    pub entries: Vec<(Swatch, String)>,
+    pub bold: bool,
+}
+
+fn groups(plot: &Plot<'_>) -> [Group; 2] {
+    let mut runs = Vec::new();
     for (i, s) in plot.series.iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
-        v.push((Swatch::Line(color, Stroke::Solid), s.label.to_owned()));
+        runs.push((Swatch::Line(color, Stroke::Solid), s.label.to_owned()));
     }
-    v.push((
+    runs.push((
         Swatch::Cross,
         format!("target ({} m, {} m/s)", plot.target.0, plot.target.1),
     ));
+    let mut curves = Vec::new();
     let o = plot.overlays;
     for c in &o.curves {
-        v.push((Swatch::Line(curve_color(c.run), c.stroke), c.label.clone()));
+        curves.push((Swatch::Line(curve_color(c.run), c.stroke), c.label.clone()));
     }
     for l in &o.limits {
-        v.push((Swatch::Line(LIMIT, l.stroke), l.label.clone()));
+        curves.push((Swatch::Line(LIMIT, l.stroke), l.label.clone()));
     }
     for a in &o.areas {
-        v.push((Swatch::Fill(TONES[a.tone]), a.label.clone()));
+        curves.push((Swatch::Fill(TONES[a.tone]), a.label.clone()));
     }
-    v
+    [
+        Group {
+            heading: "Trajectories (dot = start)".to_owned(),
+            entries: runs,
+            bold: true,
+        },
+        Group {
+            heading: "Curves and regions".to_owned(),
+            entries: curves,
+            bold: false,
+        },
+    ]
 }
 
 /// Splits a legend text into lines of at most `width` characters.
@@ -289,56 +309,56 @@ fn wrap(text: &str, width: usize) -> Vec<String> {
 }
 
 fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, plot: &Plot<'_>) -> Fallible {
+    draw_legend(area, &groups(plot))
+}
+
+/// Draws the non-empty `groups` down a legend column.
+pub fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    groups: &[Group],
+) -> Fallible {
     let text = (FONT, 16).into_font().color(&BLACK);
-    let mut y = 30;
+    let mut y = 20;
     let x = 10;
-    area.draw(&Text::new(
-        "Trajectories (dot = start)",
-        (x, y),
-        (FONT, 17).into_font().style(FontStyle::Bold),
-    ))
-    .map_err(err)?;
-    y += 30;
-    let runs = plot.series.len();
-    for (i, (swatch, label)) in entries(plot).into_iter().enumerate() {
-        if i == runs + 1 {
-            y += 10;
-            area.draw(&Text::new(
-                "Curves and regions",
-                (x, y),
-                (FONT, 17).into_font().style(FontStyle::Bold),
-            ))
-            .map_err(err)?;
-            y += 30;
-        }
-        let mid = y + 9;
-        match swatch {
-            Swatch::Line(color, stroke) => {
-                let pts = [(x, mid), (x + 40, mid)];
-                let s = style(color, if i < runs { 3 } else { 2 });
-                match stroke {
-                    Stroke::Solid => area.draw(&PathElement::new(pts, s)),
-                    Stroke::Dashed => area.draw(&DashedPathElement::new(pts, 10, 6, s)),
-                    Stroke::Dotted => area.draw(&DashedPathElement::new(pts, 3, 4, s)),
+    for g in groups.iter().filter(|g| !g.entries.is_empty()) {
+        y += 10;
+        area.draw(&Text::new(
+            g.heading.as_str(),
+            (x, y),
+            (FONT, 17).into_font().style(FontStyle::Bold),
+        ))
+        .map_err(err)?;
+        y += 30;
+        for (swatch, label) in &g.entries {
+            let mid = y + 9;
+            match *swatch {
+                Swatch::Line(color, stroke) => {
+                    let pts = [(x, mid), (x + 40, mid)];
+                    let s = style(color, if g.bold { 3 } else { 2 });
+                    match stroke {
+                        Stroke::Solid => area.draw(&PathElement::new(pts, s)),
+                        Stroke::Dashed => area.draw(&DashedPathElement::new(pts, 10, 6, s)),
+                        Stroke::Dotted => area.draw(&DashedPathElement::new(pts, 3, 4, s)),
+                    }
+                    .map_err(err)?;
                 }
-                .map_err(err)?;
+                Swatch::Fill(color) => area
+                    .draw(&Rectangle::new(
+                        [(x, mid - 8), (x + 40, mid + 8)],
+                        color.mix(0.28).filled(),
+                    ))
+                    .map_err(err)?,
+                Swatch::Cross => area
+                    .draw(&Cross::new((x + 20, mid), 9, style(BLACK, 3)))
+                    .map_err(err)?,
             }
-            Swatch::Fill(color) => area
-                .draw(&Rectangle::new(
-                    [(x, mid - 8), (x + 40, mid + 8)],
-                    color.mix(0.28).filled(),
-                ))
-                .map_err(err)?,
-            Swatch::Cross => area
-                .draw(&Cross::new((x + 20, mid), 9, style(BLACK, 3)))
-                .map_err(err)?,
+            for line in wrap(label, 34) {
+                area.draw(&Text::new(line, (x + 52, y), text.clone()))
+                    .map_err(err)?;
+                y += 21;
+            }
+            y += 8;
         }
-        for line in wrap(&label, 34) {
-            area.draw(&Text::new(line, (x + 52, y), text.clone()))
-                .map_err(err)?;
-            y += 21;
-        }
-        y += 8;
     }
     Ok(())
 }

@@ -46,6 +46,9 @@ pub struct Setup {
     pub start: (f64, f64),
     /// `(p_f, w_f)`.
     pub target: (f64, f64),
+    /// `adaptation = posterior` (the rule applied to the posterior of the
+    /// level; beyond the paper) instead of `none`.
+    pub adaptive: bool,
 }
 
 impl Setup {
@@ -62,6 +65,7 @@ impl Setup {
             plant: Level::Known(0.3),
             start,
             target: (0.0, 0.0),
+            adaptive: false,
         }
     }
 
@@ -113,6 +117,11 @@ impl Setup {
             .target(self.target.0, self.target.1)
             .stop_after_arrival(AFTER_ARRIVAL)
             .rule(self.rule);
+        let s = if self.adaptive {
+            s.controller("adaptation", "posterior")
+        } else {
+            s
+        };
         match self.plant {
             Level::Known(nu) => s.plant("nu_min", nu).plant("nu_max", nu),
             Level::Drawn { seed } => s
