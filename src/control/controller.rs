@@ -586,7 +586,7 @@ impl ClosedLoop {
                     (u, mode)
                 } else {
                     // the law with its velocity ramp, averaged over the step
-                    let u0 = self.law.control(f.x1, f.x2, f.w).u;
+                    let u0 = self.law.control_on(f.x1, f.x2, f.w, (inner, outer)).u;
                     let mid = model.midpoint((f.x1, f.x2), u0, 0.5 * h);
                     (self.law.control(mid.0, mid.1, f.w).u, Mode::Law)
                 }

@@ -136,6 +136,11 @@ pub struct Law {
     /// The support's extremes, for the region output.
     lowest: Level,
     highest: Level,
+    /// The `ν̂` whose curves from a family [`set_estimate`](Self::set_estimate)
+    /// put in `estimate` (`None`: the curves built with the law): an
+    /// estimate that did not move needs no new curves.
+    #[serde(default)]
+    followed: Option<f64>,
 }
 
 /// What the law says at one state.
@@ -192,6 +197,7 @@ impl Law {
             lowest: level(s.nu_min),
             highest: level(s.nu_max),
             params,
+            followed: None,
         })
     }
 
@@ -210,12 +216,16 @@ impl Law {
         if !(nu_hat.abs() < 1.0 && (nu_hat - off) > -1.0) {
             return false;
         }
+        if self.followed == Some(nu_hat) {
+            return true;
+        }
         let level = |nu: f64| family.level(nu);
         let (Some(inner), Some(outer)) = (level(nu_hat), level(nu_hat - off)) else {
             return false;
         };
         self.estimate = Band { inner, outer };
         self.params.nu_hat = nu_hat;
+        self.followed = Some(nu_hat);
         true
     }
 
@@ -271,8 +281,15 @@ impl Law {
     /// it is `0` for a rest target and the curve's `σ` otherwise.
     #[inline]
     pub fn unlimited(&self, x1: f64, x2: f64, w: f64) -> LawValue {
+        self.unlimited_on(x1, x2, w, self.band(x2, w))
+    }
+
+    /// [`unlimited`](Self::unlimited) with the [`band`](Self::band) at
+    /// `(x2, w)` given (a caller that has it already: the curves then cost
+    /// nothing more).
+    #[inline]
+    pub fn unlimited_on(&self, x1: f64, x2: f64, w: f64, band: (f64, f64)) -> LawValue {
         let part = Part::of(x2, w);
-        let band = self.band(x2, w);
         let LawValue {
             u: bang,
             part,
@@ -349,7 +366,14 @@ impl Law {
     /// ramp `r` for the banded laws).
     #[inline]
     pub fn control(&self, x1: f64, x2: f64, w: f64) -> LawValue {
-        let mut v = self.unlimited(x1, x2, w);
+        self.control_on(x1, x2, w, self.band(x2, w))
+    }
+
+    /// [`control`](Self::control) with the [`band`](Self::band) at
+    /// `(x2, w)` given.
+    #[inline]
+    pub fn control_on(&self, x1: f64, x2: f64, w: f64, band: (f64, f64)) -> LawValue {
+        let mut v = self.unlimited_on(x1, x2, w, band);
         if let Some(lim) = self.params.velocity_limit {
             v.u = self.limit(&lim, v.u, x2);
         }
