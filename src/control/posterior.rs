@@ -478,7 +478,7 @@ impl Estimator {
         let (mean, std) = match post {
             Posterior::Prior(_) if !self.params.memory.varies() => return self.prior_summary,
             Posterior::Prior(_) => (self.prior_mean, self.prior_std),
-            _ => (post.mean(), post.std()),
+            _ => post.moments(),
         };
         let c = self.params.credibility;
         let (nu_hat, lower, upper) = match self.params.memory {
@@ -698,6 +698,15 @@ impl Posterior<'_> {
         }
     }
 
+    /// The mean and the standard deviation together (a truncated normal's
+    /// two end densities once for both).
+    pub fn moments(&self) -> (f64, f64) {
+        match self {
+            Self::Normal(n) => n.moments(),
+            _ => (self.mean(), self.std()),
+        }
+    }
+
     /// The CDF at `nu`.
     pub fn cdf(&self, nu: f64) -> f64 {
         match self {
@@ -839,8 +848,7 @@ impl TruncatedNormal {
     pub fn mean(&self) -> f64 {
         match self.form {
             Form::Central { alpha, beta, z, .. } => {
-                let m = self.m + self.s * (std_normal_pdf(alpha) - std_normal_pdf(beta)) / z;
-                m.clamp(self.lo, self.hi)
+                self.central_mean(std_normal_pdf(alpha), std_normal_pdf(beta), z)
             }
             Form::Tail { end, inward, k } => {
                 let w = self.hi - self.lo;
@@ -856,12 +864,7 @@ impl TruncatedNormal {
         match self.form {
             Form::Central { alpha, beta, z, .. } => {
                 let (pa, pb) = (std_normal_pdf(alpha), std_normal_pdf(beta));
-                let d = (pa - pb) / z;
-                // ±∞ bounds have zero pdf and contribute 0·∞: guard them
-                let ta = if alpha.is_finite() { alpha * pa } else { 0.0 };
-                let tb = if beta.is_finite() { beta * pb } else { 0.0 };
-                let v = 1.0 + (ta - tb) / z - d * d;
-                self.s * v.max(0.0).sqrt()
+                self.central_std(alpha, beta, pa, pb, z)
             }
             Form::Tail { k, .. } => {
                 let w = self.hi - self.lo;
@@ -871,6 +874,40 @@ impl TruncatedNormal {
                 (1.0 / (k * k) - w * w * e / (d * d)).max(0.0).sqrt()
             }
         }
+    }
+}
+
+impl TruncatedNormal {
+    /// [`mean`](Self::mean) and [`std`](Self::std) with the end densities
+    /// `φ(α)`, `φ(β)` evaluated once.
+    pub fn moments(&self) -> (f64, f64) {
+        match self.form {
+            Form::Central { alpha, beta, z, .. } => {
+                let (pa, pb) = (std_normal_pdf(alpha), std_normal_pdf(beta));
+                (
+                    self.central_mean(pa, pb, z),
+                    self.central_std(alpha, beta, pa, pb, z),
+                )
+            }
+            Form::Tail { .. } => (self.mean(), self.std()),
+        }
+    }
+
+    /// The central form's mean from `φ(α)`, `φ(β)` and the mass `z`.
+    fn central_mean(&self, pa: f64, pb: f64, z: f64) -> f64 {
+        let m = self.m + self.s * (pa - pb) / z;
+        m.clamp(self.lo, self.hi)
+    }
+
+    /// The central form's standard deviation from `α`, `β`, `φ(α)`, `φ(β)`
+    /// and the mass `z`.
+    fn central_std(&self, alpha: f64, beta: f64, pa: f64, pb: f64, z: f64) -> f64 {
+        let d = (pa - pb) / z;
+        // ±∞ bounds have zero pdf and contribute 0·∞: guard them
+        let ta = if alpha.is_finite() { alpha * pa } else { 0.0 };
+        let tb = if beta.is_finite() { beta * pb } else { 0.0 };
+        let v = 1.0 + (ta - tb) / z - d * d;
+        self.s * v.max(0.0).sqrt()
     }
 }
 
