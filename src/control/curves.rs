@@ -237,7 +237,10 @@ impl DistanceKind {
             }
             DistanceKind::StribeckSquare { a, b, zs2 } => {
                 let z = w * w / zs2;
-                0.5 * zs2 / a * (z + (b * (-z).exp_m1() / (a + b)).ln_1p())
+                // beyond z = 40, e^{−z} < 5e-18 and `exp_m1(−z)` is −1
+                // exactly (the bound of `expm1_is_minus_one_beyond_40`)
+                let e = if z > 40.0 { -1.0 } else { (-z).exp_m1() };
+                0.5 * zs2 / a * (z + (b * e / (a + b)).ln_1p())
             }
         }
     }
@@ -520,6 +523,14 @@ mod tests {
         // no closed form for other exponents
         let shape = FrictionShape::stribeck(0.5, 0.05, 1.5).unwrap();
         assert!(Distance::closed_form(&shape, 0.3, 1.0).is_none());
+    }
+
+    #[test]
+    fn expm1_is_minus_one_beyond_40() {
+        // the closed form's shortcut for speeds beyond √40·z_s
+        for z in [40.0f64, 40.5, 45.0, 60.0, 200.0, 800.0, 1e6] {
+            assert_eq!((-z).exp_m1(), -1.0, "z = {z}");
+        }
     }
 
     #[test]
