@@ -131,6 +131,36 @@ fn controller_states_hold_memory_only() {
     }
 }
 
+/// The adaptive estimate's memory (its evidence and summary) is part of
+/// the state, and small: the posterior is a handful of sums, not a density.
+#[test]
+fn adaptive_controller_states_hold_memory_only() {
+    for structure in ["closed_loop_bang_bang", "closed_loop_boundary_layer"] {
+        for (friction, process) in [
+            ("coulomb", "constant"),
+            ("stribeck", "constant"),
+            ("coulomb", "ou"),
+        ] {
+            let label = format!("adaptive controller {structure}, {friction}, {process}");
+            let inst = initialised::<Controller>(|i| {
+                set_item(i, "structure", structure);
+                set_item(i, "friction_model", friction);
+                set_item(i, "process", process);
+                set_item(i, "rule", "minimax_no_overshoot");
+                set_item(i, "adaptation", "posterior");
+            });
+            // a body accelerating with friction of level 0.3 under u = +1:
+            // the evidence grows every step
+            let size = check(&label, inst, 300, 300, |i, k| {
+                let t = f64::from(k) * H;
+                set_real(i, "position", 0.35 * t * t);
+                set_real(i, "velocity", 0.7 * t);
+            });
+            println!("{label}: {size} bytes");
+        }
+    }
+}
+
 #[test]
 fn plant_states_hold_memory_only() {
     for process in ["constant", "ou", "position"] {
