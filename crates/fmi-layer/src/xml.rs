@@ -74,12 +74,7 @@ fn write_document(w: &mut W, info: &ModelInfo, guid: &str) -> io::Result<()> {
             write_units(w, info)?;
             write_type_definitions(w, info)?;
             write_log_categories(w)?;
-            let d = &info.default_experiment;
-            w.create_element("DefaultExperiment")
-                .with_attribute(("startTime", real(d.start_time).as_str()))
-                .with_attribute(("stopTime", real(d.stop_time).as_str()))
-                .with_attribute(("stepSize", real(d.step_size).as_str()))
-                .write_empty()?;
+            write_default_experiment(w, info)?;
             write_variables(w, info)?;
             write_model_structure(w, info)
         })?;
@@ -152,6 +147,17 @@ fn write_type_definitions(w: &mut W, info: &ModelInfo) -> io::Result<()> {
             }
             Ok(())
         })?;
+    Ok(())
+}
+
+/// `<DefaultExperiment>`: the same element in FMI 2.0 and 3.0.
+pub(crate) fn write_default_experiment(w: &mut W, info: &ModelInfo) -> io::Result<()> {
+    let d = &info.default_experiment;
+    w.create_element("DefaultExperiment")
+        .with_attribute(("startTime", real(d.start_time).as_str()))
+        .with_attribute(("stopTime", real(d.stop_time).as_str()))
+        .with_attribute(("stepSize", real(d.step_size).as_str()))
+        .write_empty()?;
     Ok(())
 }
 

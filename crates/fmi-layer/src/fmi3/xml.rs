@@ -11,7 +11,7 @@ use quick_xml::events::{BytesDecl, Event};
 use super::{for_fmi3, time_vr, type_name};
 use crate::model::LOG_CATEGORIES;
 use crate::table::{Causality, Dependencies, Initial, ModelInfo, VarType, Variable};
-use crate::xml::{GENERATION_TOOL, W, real, write_units};
+use crate::xml::{GENERATION_TOOL, W, real, write_default_experiment, write_units};
 
 /// The FMI 3.0 model description of `info`. Its `instantiationToken` is the
 /// 2.0 GUID ([`ModelInfo::guid`]): one derivation, so that a change of the
@@ -40,12 +40,7 @@ fn write_document(w: &mut W, info: &ModelInfo) -> io::Result<()> {
             write_units(w, info)?;
             write_type_definitions(w, info)?;
             write_log_categories(w)?;
-            let d = &info.default_experiment;
-            w.create_element("DefaultExperiment")
-                .with_attribute(("startTime", real(d.start_time).as_str()))
-                .with_attribute(("stopTime", real(d.stop_time).as_str()))
-                .with_attribute(("stepSize", real(d.step_size).as_str()))
-                .write_empty()?;
+            write_default_experiment(w, info)?;
             write_variables(w, info)?;
             write_model_structure(w, info)
         })?;
