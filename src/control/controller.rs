@@ -97,6 +97,9 @@ pub enum Mode {
     Hold,
     /// Cruising after a reached moving target.
     Cruise,
+    /// No force while a lagged drive's force decays and the body stops
+    /// (the drive chain, docs/design.md section 10).
+    Release,
 }
 
 /// The controller's answer at one communication point.
@@ -255,6 +258,11 @@ impl ClosedLoop {
     /// The estimate `ν̂` in use.
     pub fn nu_hat(&self) -> f64 {
         self.law.params().nu_hat
+    }
+
+    /// `(position_tolerance, velocity_tolerance)`.
+    pub fn tolerances(&self) -> (f64, f64) {
+        (self.position_tolerance, self.velocity_tolerance)
     }
 
     /// The number of committed sign changes of `u`.

@@ -1,5 +1,6 @@
 //! The control mathematics: switching curves and region, decision rules, laws, the oracle.
 pub mod adaptive;
+pub mod chain;
 pub mod controller;
 pub mod curves;
 pub mod decision;

@@ -1,0 +1,388 @@
+//! The drive chain between the controller and the body, and its
+//! compensation (docs/design.md section 10).
+//!
+//! In a drive the command reaches the body after a dead time `d`
+//! (fieldbus, computation) and through the current loop, a first-order lag
+//! `T_a`; the position comes from an encoder and the velocity from a noisy
+//! sensor or not at all. A law that acts on the readings as if they were
+//! the state at the instant its output takes effect limit-cycles. A
+//! [`Chain`] stands between the readings and the [`ClosedLoop`]:
+//!
+//! 1. **Estimate** ([`filter`]): when the readings are noisy or there is no
+//!    velocity sensor, a Kalman filter on position, velocity and a level
+//!    correction, predicting with the chain's model under the commands
+//!    already issued; with exact readings the readings are the state.
+//! 2. **Predict** over the dead time ([`axis`]): the estimate is run
+//!    forward with the commands issued during the last `d` seconds, which
+//!    are still on their way, to the instant `t + d` where the new command
+//!    takes effect; the lagged force is part of the state.
+//! 3. **Lead state** (lag): with Coulomb friction and a constant direction
+//!    of motion, `y = x + T_a·v` obeys `y'' = a_max·(u − ν·sign v)`
+//!    exactly — the lag-free double integrator under the *command* — so the
+//!    law acts on `(y, y')`, `y' = v + T_a·v'`, and its switch lands where
+//!    the lagged force has to switch. The target becomes `p_f + T_a·w_f`.
+//! 4. **Release** (lag, rest targets): when `y` has arrived the body still
+//!    moves (`v = T_a·|v'|`); the command goes to zero and the force decays
+//!    while the body stops, then the law takes over again on the resting
+//!    state (which holds it, or corrects what is left).
+//!
+//! With no dead time, no lag and exact readings the chain is not used at
+//! all: the closed loop is exactly the ideal one.
+
+pub mod axis;
+pub mod filter;
+
+use std::collections::VecDeque;
+
+use serde::{Deserialize, Serialize};
+
+use self::axis::{Axis, AxisState};
+use self::filter::{Estimate, Noise, Readings};
+use super::controller::{ClosedLoop, Decision, InputError, Inputs, Mode};
+use super::region::Region;
+use crate::error::{ParamError, ParamResult, non_negative};
+
+/// The longest dead time and lag the chain model accepts (s).
+pub const CHAIN_TIME_MAX: f64 = 1.0;
+/// The most communication steps a dead time may span.
+pub const DEAD_TIME_STEPS_MAX: f64 = 1000.0;
+
+/// What the controller is told about the chain (docs/design.md section 10).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ChainParams {
+    /// `dead_time` `d` (s), `0 <= d <= 1`.
+    pub dead_time: f64,
+    /// `actuator_time_constant` `T_a` (s), `0 <= T_a <= 1`.
+    pub actuator_time_constant: f64,
+    /// `position_noise`: the standard deviation of a position reading (m), `>= 0`.
+    pub position_noise: f64,
+    /// `velocity_noise`: the standard deviation of a velocity reading (m/s), `>= 0`.
+    pub velocity_noise: f64,
+    /// `velocity_input`: `false` = no velocity sensor (the input is ignored).
+    pub velocity_input: bool,
+}
+
+impl ChainParams {
+    /// The ideal chain: no dead time, no lag, exact readings of both.
+    pub const IDEAL: Self = Self {
+        dead_time: 0.0,
+        actuator_time_constant: 0.0,
+        position_noise: 0.0,
+        velocity_noise: 0.0,
+        velocity_input: true,
+    };
+
+    /// `true` for the ideal chain (nothing to compensate).
+    pub fn is_ideal(&self) -> bool {
+        *self == Self::IDEAL
+    }
+
+    /// `true` when the readings need a filter.
+    pub fn needs_filter(&self) -> bool {
+        self.position_noise > 0.0 || self.velocity_noise > 0.0 || !self.velocity_input
+    }
+
+    /// Checks the ranges.
+    pub fn validate(&self) -> ParamResult<()> {
+        for (name, value) in [
+            ("dead_time", self.dead_time),
+            ("actuator_time_constant", self.actuator_time_constant),
+        ] {
+            non_negative(name, value)?;
+            if value > CHAIN_TIME_MAX {
+                return Err(ParamError::real(
+                    name,
+                    value,
+                    format!(
+                        "0 <= {name} <= {CHAIN_TIME_MAX} s (the controller predicts the chain \
+                         with its own model, open loop over this time)"
+                    ),
+                ));
+            }
+        }
+        non_negative("position_noise", self.position_noise)?;
+        non_negative("velocity_noise", self.velocity_noise)?;
+        if !self.velocity_input && self.position_noise == 0.0 {
+            return Err(ParamError::new(
+                "position_noise",
+                0.0,
+                "position_noise > 0 with velocity_input = false: the velocity is estimated from \
+                 the positions, and the filter needs their noise (for an encoder of resolution r, \
+                 r/sqrt(12))",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// What the chain remembers between communication points.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChainMemory {
+    /// The commands issued, `(time, u)`, each held until the next; the
+    /// oldest is the one in effect `d` before the last estimate.
+    issued: VecDeque<(f64, f64)>,
+    /// The estimate at the last communication point.
+    estimate: Option<Estimate>,
+    /// Releasing the force after the lead state arrived (lag, rest target).
+    releasing: bool,
+}
+
+/// The chain between the readings and the closed loop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chain {
+    params: ChainParams,
+    noise: Noise,
+    /// The variance of the level correction at the start: the support's.
+    level_variance: f64,
+    memory: ChainMemory,
+}
+
+/// One evaluation: the decision and what [`Chain::commit`] keeps of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Step {
+    /// The decision (its `u` is the command issued now).
+    pub decision: Decision,
+    /// The state the law used at the instant the command takes effect:
+    /// the estimate, predicted over the dead time.
+    pub predicted: AxisState,
+    /// The inputs the closed loop was given (the lead state with a lag).
+    fed: Inputs,
+    /// The time the closed loop was given (`t + d`).
+    fed_time: f64,
+    estimate: Estimate,
+    releasing: bool,
+}
+
+impl Chain {
+    /// A chain for the closed loop `closed` (its `a_max` gives the filter's
+    /// scales).
+    pub fn new(params: ChainParams, closed: &ClosedLoop) -> ParamResult<Self> {
+        params.validate()?;
+        let law = closed.law().params();
+        let width = law.support.nu_max - law.support.nu_min;
+        let a = law.a_max;
+        let (tol_x, _) = closed.tolerances();
+        // The model errs by the level's uncertainty, `a·Δν`, mostly as a
+        // constant the level correction absorbs; the white part is what
+        // the shape and the readings' rounding leave.
+        let noise = Noise {
+            position: params.position_noise.powi(2).max((1e-3 * tol_x).powi(2)),
+            velocity: params
+                .velocity_input
+                .then(|| params.velocity_noise.powi(2).max(1e-18)),
+            acceleration: (0.01 * a).powi(2) * 1e-2,
+            level: (0.02 * width.max(0.01)).powi(2),
+        };
+        Ok(Self {
+            params,
+            noise,
+            level_variance: (width.max(0.01)).powi(2) / 12.0,
+            memory: ChainMemory {
+                issued: VecDeque::new(),
+                estimate: None,
+                releasing: false,
+            },
+        })
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &ChainParams {
+        &self.params
+    }
+
+    /// The memory (part of an FMU state).
+    pub fn memory(&self) -> ChainMemory {
+        self.memory.clone()
+    }
+
+    /// Puts back a [`memory`](Self::memory).
+    pub fn restore(&mut self, memory: ChainMemory) {
+        self.memory = memory;
+    }
+
+    /// The chain's model at the closed loop's estimate `ν̂ + δν`.
+    fn axis(&self, closed: &ClosedLoop, correction: f64) -> Axis {
+        let law = closed.law().params();
+        Axis {
+            a_max: law.a_max,
+            shape: law.shape,
+            nu: closed.nu_hat() + correction,
+            lag: self.params.actuator_time_constant,
+        }
+    }
+
+    /// Runs `s` from `t0` to `t1` under the commands in effect there (each
+    /// issued command acts `d` later); returns the state and the velocity
+    /// at the start of the longest piece (for the covariance).
+    fn run(&self, axis: &Axis, mut s: AxisState, t0: f64, t1: f64) -> AxisState {
+        let d = self.params.dead_time;
+        let issued = &self.memory.issued;
+        let mut t = t0;
+        // the command in effect at t: the last issued at or before t − d
+        let mut i = issued.partition_point(|&(ti, _)| ti <= t - d);
+        while t < t1 {
+            let u = if i == 0 { 0.0 } else { issued[i - 1].1 };
+            let until = issued.get(i).map_or(t1, |&(ti, _)| (ti + d).min(t1));
+            if until > t {
+                s = axis.advance(s, u, until - t);
+                t = until;
+            }
+            i += 1;
+            if i > issued.len() {
+                break;
+            }
+        }
+        s
+    }
+
+    /// The estimate at `time` from the readings `inputs`.
+    fn estimate(&self, closed: &ClosedLoop, time: f64, inputs: &Inputs) -> Estimate {
+        let readings = Readings {
+            position: inputs.position,
+            velocity: self.params.velocity_input.then_some(inputs.velocity),
+        };
+        let Some(last) = self.memory.estimate.filter(|e| e.time <= time) else {
+            let mut first = Estimate::first(time, readings, &self.noise, self.level_variance);
+            if !self.params.needs_filter() {
+                first.state.v = inputs.velocity;
+            }
+            return first;
+        };
+        let axis = self.axis(closed, last.level_correction);
+        let state = self.run(&axis, last.state, last.time, time);
+        if !self.params.needs_filter() {
+            // exact readings: they are the state; the force is the model's
+            return Estimate {
+                time,
+                state: AxisState {
+                    x: inputs.position,
+                    v: inputs.velocity,
+                    force: state.force,
+                },
+                ..last
+            };
+        }
+        let prior = Estimate {
+            time,
+            state,
+            covariance: filter::predict_covariance(
+                &last.covariance,
+                &axis,
+                last.state.v,
+                time - last.time,
+                &self.noise,
+            ),
+            ..last
+        };
+        filter::update(&prior, readings, &self.noise)
+    }
+
+    /// The decision at `time` for the readings `inputs` (pure).
+    pub fn evaluate(
+        &self,
+        closed: &ClosedLoop,
+        time: f64,
+        inputs: &Inputs,
+        h: Option<f64>,
+    ) -> Result<Step, InputError> {
+        for (name, v) in [
+            ("position", inputs.position),
+            ("velocity", inputs.velocity),
+            ("target_position", inputs.target_position),
+            ("target_velocity", inputs.target_velocity),
+        ] {
+            if !v.is_finite() && (name != "velocity" || self.params.velocity_input) {
+                return Err(InputError(ParamError::new(name, v, "a finite number")));
+            }
+        }
+        if let Some(h) = h
+            && self.params.dead_time > DEAD_TIME_STEPS_MAX * h
+        {
+            return Err(InputError(ParamError::real(
+                "dead_time",
+                self.params.dead_time,
+                format!("at most {DEAD_TIME_STEPS_MAX} communication steps of {h} s"),
+            )));
+        }
+        let inputs = Inputs {
+            velocity: if self.params.velocity_input {
+                inputs.velocity
+            } else {
+                0.0
+            },
+            ..*inputs
+        };
+        let estimate = self.estimate(closed, time, &inputs);
+        let d = self.params.dead_time;
+        let axis = self.axis(closed, estimate.level_correction);
+        let predicted = self.run(&axis, estimate.state, time, time + d);
+        let w = inputs.target_velocity;
+        let target = inputs.target_position + w * d;
+        let lag = self.params.actuator_time_constant;
+        let fed = if lag > 0.0 {
+            Inputs {
+                position: predicted.x + lag * predicted.v,
+                velocity: predicted.v + lag * axis.acceleration(predicted.v, predicted.force),
+                target_position: target + lag * w,
+                target_velocity: w,
+            }
+        } else {
+            Inputs {
+                position: predicted.x,
+                velocity: predicted.v,
+                target_position: target,
+                target_velocity: w,
+            }
+        };
+        let fed_time = time + d;
+        let mut releasing = self.memory.releasing && predicted.v != 0.0;
+        let decision = if releasing {
+            self.release(closed)
+        } else {
+            let decision = closed.evaluate(fed_time, &fed, h)?;
+            if lag > 0.0 && w == 0.0 && decision.reached && predicted.v != 0.0 {
+                releasing = true;
+                self.release(closed)
+            } else {
+                decision
+            }
+        };
+        Ok(Step {
+            decision,
+            predicted,
+            fed,
+            fed_time,
+            estimate,
+            releasing,
+        })
+    }
+
+    /// The decision of a release step: no force while the body stops.
+    fn release(&self, closed: &ClosedLoop) -> Decision {
+        Decision {
+            u: 0.0,
+            region: Region::Target,
+            reached: false,
+            switch_count: closed.switch_count(),
+            mode: Mode::Release,
+        }
+    }
+
+    /// Makes `step` (evaluated at `time`) the memory of this communication
+    /// point, and the closed loop's.
+    pub fn commit(&mut self, closed: &mut ClosedLoop, time: f64, step: &Step) {
+        closed.commit(step.fed_time, &step.fed, &step.decision);
+        let m = &mut self.memory;
+        m.estimate = Some(step.estimate);
+        m.releasing = step.releasing;
+        if m.issued.back().is_some_and(|&(t, _)| t >= time) {
+            // the same instant again (a repeated step): the newest decision
+            m.issued.retain(|&(t, _)| t < time);
+        }
+        m.issued.push_back((time, step.decision.u));
+        let horizon = time - self.params.dead_time;
+        while m.issued.len() >= 2 && m.issued[1].0 <= horizon {
+            m.issued.pop_front();
+        }
+    }
+}
