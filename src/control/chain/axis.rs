@@ -170,7 +170,14 @@ impl Axis {
         }
         let Some(mut hi) = stop_before else {
             let force = self.force_after(s.force, u, left);
-            return (AxisState { x: x1, v: v1, force }, left);
+            return (
+                AxisState {
+                    x: x1,
+                    v: v1,
+                    force,
+                },
+                left,
+            );
         };
         // the first stop: bisection on [0, hi]
         let mut lo = 0.0;
@@ -277,7 +284,11 @@ mod tests {
         ] {
             for (lag, v, f, u, dt) in cases {
                 let a = axis(lag, shape);
-                let s = AxisState { x: 0.1, v, force: f };
+                let s = AxisState {
+                    x: 0.1,
+                    v,
+                    force: f,
+                };
                 let exact = a.advance(s, u, dt);
                 let brute = euler(&a, s, u, dt);
                 let tol = if shape.is_coulomb() { 2e-6 } else { 2e-5 };
@@ -294,7 +305,11 @@ mod tests {
     fn splitting_an_interval_changes_nothing() {
         for lag in [0.0, 0.03] {
             let a = axis(lag, FrictionShape::Coulomb);
-            let s = AxisState { x: 0.0, v: 0.15, force: 1.0 };
+            let s = AxisState {
+                x: 0.0,
+                v: 0.15,
+                force: 1.0,
+            };
             let whole = a.advance(s, -1.0, 0.3);
             let mut parts = s;
             for _ in 0..30 {
@@ -307,7 +322,11 @@ mod tests {
     #[test]
     fn a_held_body_stays_and_breaks_away_when_the_force_exceeds_the_level() {
         let a = axis(0.05, FrictionShape::Coulomb);
-        let rest = AxisState { x: 0.0, v: 0.0, force: 0.0 };
+        let rest = AxisState {
+            x: 0.0,
+            v: 0.0,
+            force: 0.0,
+        };
         assert_eq!(a.advance(rest, 0.25, 1.0).v, 0.0);
         // F reaches 0.3 at T·ln(1/(1 − 0.3)) = 17.8 ms under u = 1
         let tb = 0.05 * (1.0f64 / 0.7).ln();

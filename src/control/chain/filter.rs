@@ -86,7 +86,13 @@ impl Estimate {
 
 /// Propagates the covariance over `dt` at velocity `v` (the mean is the
 /// model's): `P ← Φ·P·Φᵀ + Q`.
-pub fn predict_covariance(p: &Covariance, axis: &Axis, v: f64, dt: f64, noise: &Noise) -> Covariance {
+pub fn predict_covariance(
+    p: &Covariance,
+    axis: &Axis,
+    v: f64,
+    dt: f64,
+    noise: &Noise,
+) -> Covariance {
     let g = if v == 0.0 { 0.0 } else { axis.shape.f(v) };
     let b = -axis.a_max * g;
     let phi = [
@@ -224,13 +230,28 @@ mod tests {
             };
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
             let h = 1e-3;
-            let mut body = AxisState { x: 0.0, v: 0.0, force: 0.0 };
-            let mut est = Estimate::first(0.0, Readings { position: 0.0, velocity: Some(0.0) }, &nz, 0.01);
+            let mut body = AxisState {
+                x: 0.0,
+                v: 0.0,
+                force: 0.0,
+            };
+            let mut est = Estimate::first(
+                0.0,
+                Readings {
+                    position: 0.0,
+                    velocity: Some(0.0),
+                },
+                &nz,
+                0.01,
+            );
             let mut worst: f64 = 0.0;
             for k in 1..=1500 {
                 let u = 1.0;
                 body = truth.advance(body, u, h);
-                let m = Axis { nu: model.nu + est.level_correction, ..model };
+                let m = Axis {
+                    nu: model.nu + est.level_correction,
+                    ..model
+                };
                 let mut prior = est;
                 prior.state = m.advance(est.state, u, h);
                 prior.time = k as f64 * h;
@@ -244,9 +265,15 @@ mod tests {
                     worst = worst.max((est.state.v - body.v).abs());
                 }
             }
-            assert!(worst < 3e-4, "velocity error {worst} (sensor {velocity_sensor})");
+            assert!(
+                worst < 3e-4,
+                "velocity error {worst} (sensor {velocity_sensor})"
+            );
             let level = model.nu + est.level_correction;
-            assert!((level - 0.3).abs() < 0.01, "level {level} (sensor {velocity_sensor})");
+            assert!(
+                (level - 0.3).abs() < 0.01,
+                "level {level} (sensor {velocity_sensor})"
+            );
         }
     }
 
@@ -260,7 +287,15 @@ mod tests {
             lag: 0.0,
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        let mut est = Estimate::first(0.0, Readings { position: 0.5, velocity: Some(0.0) }, &nz, 0.01);
+        let mut est = Estimate::first(
+            0.0,
+            Readings {
+                position: 0.5,
+                velocity: Some(0.0),
+            },
+            &nz,
+            0.01,
+        );
         for k in 1..=1000 {
             let mut prior = est;
             prior.state = axis.advance(est.state, 0.0, 1e-3);

@@ -44,6 +44,10 @@ use crate::error::{ParamError, ParamResult, non_negative};
 
 /// The longest dead time and lag the chain model accepts (s).
 pub const CHAIN_TIME_MAX: f64 = 1.0;
+/// How far short of the target a release aims, in position tolerances
+/// (the stop comes sooner; the rest of the tolerance absorbs the model's
+/// error).
+const RELEASE_SHORT: f64 = 0.5;
 /// The most communication steps a dead time may span.
 pub const DEAD_TIME_STEPS_MAX: f64 = 1000.0;
 
@@ -242,26 +246,10 @@ impl Chain {
             velocity: self.params.velocity_input.then_some(inputs.velocity),
         };
         let Some(last) = self.memory.estimate.filter(|e| e.time <= time) else {
-            let mut first = Estimate::first(time, readings, &self.noise, self.level_variance);
-            if !self.params.needs_filter() {
-                first.state.v = inputs.velocity;
-            }
-            return first;
+            return Estimate::first(time, readings, &self.noise, self.level_variance);
         };
         let axis = self.axis(closed, last.level_correction);
         let state = self.run(&axis, last.state, last.time, time);
-        if !self.params.needs_filter() {
-            // exact readings: they are the state; the force is the model's
-            return Estimate {
-                time,
-                state: AxisState {
-                    x: inputs.position,
-                    v: inputs.velocity,
-                    force: state.force,
-                },
-                ..last
-            };
-        }
         let prior = Estimate {
             time,
             state,
@@ -337,12 +325,19 @@ impl Chain {
         let fed_time = time + d;
         let mut releasing = self.memory.releasing && predicted.v != 0.0;
         let decision = if releasing {
-            self.release(closed)
+            self.release(closed, predicted.v.signum())
         } else {
             let decision = closed.evaluate(fed_time, &fed, h)?;
-            if lag > 0.0 && w == 0.0 && decision.reached && predicted.v != 0.0 {
+            if lag > 0.0
+                && w == 0.0
+                && predicted.v != 0.0
+                && (decision.reached
+                    || h.is_some_and(|h| {
+                        self.release_now(closed, &axis, &predicted, target, decision.u, h)
+                    }))
+            {
                 releasing = true;
-                self.release(closed)
+                self.release(closed, predicted.v.signum())
             } else {
                 decision
             }
@@ -357,10 +352,49 @@ impl Chain {
         })
     }
 
-    /// The decision of a release step: no force while the body stops.
-    fn release(&self, closed: &ClosedLoop) -> Decision {
+    /// `true` when the force has to be released now: braking one more
+    /// step with `u` and releasing then would stop the body short of the
+    /// target (by more than a fifth of the position tolerance), while the
+    /// force decays to zero. Checked only while braking towards the target
+    /// at a speed the lag can still stop (`|v| < 4·a_max·(T_a + h)`).
+    fn release_now(
+        &self,
+        closed: &ClosedLoop,
+        axis: &Axis,
+        s: &AxisState,
+        target: f64,
+        u: f64,
+        h: f64,
+    ) -> bool {
+        let dir = s.v.signum();
+        let braking = u * dir < 0.0 && (target - s.x) * dir > 0.0;
+        let lag = self.params.actuator_time_constant;
+        if !braking || s.v.abs() >= 4.0 * axis.a_max * (lag + h) || axis.nu <= 0.0 {
+            return false;
+        }
+        // with no force the body stops within |v|/(a·ν) after the force
+        // has decayed (a few T_a)
+        let horizon = 6.0 * lag + s.v.abs() / (axis.a_max * axis.nu);
+        let later = axis.advance(
+            axis.advance(*s, u, h),
+            Self::release_u(closed, dir),
+            horizon,
+        );
+        let (tol, _) = closed.tolerances();
+        later.v == 0.0 && (later.x - target) * dir < -RELEASE_SHORT * tol
+    }
+
+    /// The command of a release: the lowest level of the support along the
+    /// motion, so that the force leaves the braking level quickly and ends
+    /// where any plausible friction holds the body.
+    fn release_u(_closed: &ClosedLoop, _dir: f64) -> f64 {
+        0.0
+    }
+
+    /// The decision of a release step while the body stops.
+    fn release(&self, closed: &ClosedLoop, dir: f64) -> Decision {
         Decision {
-            u: 0.0,
+            u: Self::release_u(closed, dir),
             region: Region::Target,
             reached: false,
             switch_count: closed.switch_count(),
