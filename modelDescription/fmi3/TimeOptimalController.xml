@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="TimeOptimalController" instantiationToken="{4f6c5b69-f143-8842-82c3-21c5f5a3582d}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="TimeOptimalController" instantiationToken="{0e78f8f7-30af-8dd0-971f-9199c476aec1}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="TimeOptimalController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -74,7 +74,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="51" description="Simulation time." causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="58" description="Simulation time." causality="independent" variability="continuous" unit="s"/>
     <Float64 name="position" valueReference="0" description="Measured position x1 of the body (m); connect the plant&apos;s position." causality="input" variability="continuous" unit="m" start="0.0"/>
     <Float64 name="velocity" valueReference="1" description="Measured velocity x2 of the body (m/s); connect the plant&apos;s velocity." causality="input" variability="continuous" unit="m/s" start="0.0"/>
     <Float64 name="target_position" valueReference="2" description="Target position p_f (m). Changing it starts a new manoeuvre." causality="input" variability="continuous" unit="m" start="1.0"/>
@@ -128,6 +128,13 @@
     <Float64 name="adaptation_noise" valueReference="48" description="Standard deviation (m/s), &gt; 0, of a velocity reading as the adaptive estimate assumes it: the sensor&apos;s noise, or a small model noise when the readings are exact." causality="parameter" variability="fixed" initial="exact" unit="m/s" start="0.0001"/>
     <Float64 name="nu_mean" valueReference="49" description="Posterior mean of the friction level (adaptation = posterior; with none, the prior&apos;s mean)." causality="output" variability="continuous" initial="calculated"/>
     <Float64 name="nu_std" valueReference="50" description="Posterior standard deviation of the friction level (adaptation = posterior; with none, the prior&apos;s)." causality="output" variability="continuous" initial="calculated"/>
+    <Float64 name="dead_time" valueReference="51" description="Dead time d (s), 0 &lt;= d &lt;= 1 and at most 1000 communication steps, between the force output and the force on the body (fieldbus cycle, computation): the controller predicts the state at the instant its output takes effect; 0 = none." causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="actuator_time_constant" valueReference="52" description="Time constant T_a (s), 0 &lt;= T_a &lt;= 1, of the drive&apos;s first-order force lag (current loop) T_a F&apos; = force - F: the controller switches so that the lagged force switches where the law wants; 0 = none." causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="position_noise" valueReference="53" description="Standard deviation (m), &gt;= 0, of the position input as a reading (sensor noise; for an encoder of resolution r include r/sqrt(12)): &gt; 0 turns on the state estimator; 0 = exact." causality="parameter" variability="fixed" initial="exact" unit="m" min="0.0" start="0.0"/>
+    <Float64 name="velocity_noise" valueReference="54" description="Standard deviation (m/s), &gt;= 0, of the velocity input as a reading: &gt; 0 turns on the state estimator; 0 = exact." causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.0" start="0.0"/>
+    <Boolean name="velocity_input" valueReference="55" description="True: the velocity input is a velocity reading. False: the axis has no velocity sensor, the velocity input is ignored and the velocity is estimated from the positions (needs position_noise &gt; 0)." causality="parameter" variability="fixed" initial="exact" start="true"/>
+    <Float64 name="position_estimate" valueReference="56" description="The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop)." causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="velocity_estimate" valueReference="57" description="The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop)." causality="output" variability="continuous" initial="calculated" unit="m/s"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="4" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
@@ -138,6 +145,8 @@
     <Output valueReference="9" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
     <Output valueReference="49" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
     <Output valueReference="50" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="56" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="57" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="4"/>
     <InitialUnknown valueReference="5"/>
     <InitialUnknown valueReference="6"/>
@@ -146,5 +155,7 @@
     <InitialUnknown valueReference="9"/>
     <InitialUnknown valueReference="49"/>
     <InitialUnknown valueReference="50"/>
+    <InitialUnknown valueReference="56"/>
+    <InitialUnknown valueReference="57"/>
   </ModelStructure>
 </fmiModelDescription>

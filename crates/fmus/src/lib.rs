@@ -554,6 +554,15 @@ mod tests {
         }
     }
 
+    /// The drive chain's parameters: the plant's chain and what the
+    /// controller is told about it.
+    const DRIVE_CHAIN: [&str; 4] = [
+        "dead_time",
+        "actuator_time_constant",
+        "position_noise",
+        "velocity_noise",
+    ];
+
     #[test]
     fn shared_names_mean_the_same_in_both_fmus() {
         let (c, p) = (&controller::variables::INFO, &plant::variables::INFO);
@@ -569,6 +578,17 @@ mod tests {
             shared += 1;
             if v.name == "seed" {
                 assert_eq!(v.ty, w.ty);
+                continue;
+            }
+            if DRIVE_CHAIN.contains(&v.name) {
+                // the plant has the chain, the controller is told it: the
+                // same quantity, unit and default, described for each side
+                assert_eq!(
+                    (v.ty, v.unit, v.min, v.causality),
+                    (w.ty, w.unit, w.min, w.causality),
+                    "`{}` differs between the FMUs",
+                    v.name
+                );
                 continue;
             }
             assert_eq!(v, w, "`{}` differs between the FMUs", v.name);

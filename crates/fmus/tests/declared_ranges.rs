@@ -129,6 +129,11 @@ const CONTROLLER: &[Range] = &[
     // checked whatever `adaptation` is
     ("credibility", none, Excl(0.5), Excl(1.0)),
     ("adaptation_noise", none, Excl(0.0), Free),
+    // the drive chain the controller is told
+    ("dead_time", none, Incl(0.0), Incl(1.0)),
+    ("actuator_time_constant", none, Incl(0.0), Incl(1.0)),
+    ("position_noise", none, Incl(0.0), Free),
+    ("velocity_noise", none, Incl(0.0), Free),
 ];
 
 const PLANT: &[Range] = &[

@@ -142,7 +142,7 @@ pub struct Chain {
 }
 
 /// One evaluation: the decision and what [`Chain::commit`] keeps of it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Step {
     /// The decision (its `u` is the command issued now).
     pub decision: Decision,

@@ -21,6 +21,7 @@ use super::variables::var;
 use crate::params;
 use crate::types;
 use fmi_layer::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
+use rtoc::control::chain::{Chain, ChainMemory, ChainParams, Step};
 use rtoc::control::controller::{
     Actuator, ClosedLoop, ControllerParams, Decision, InputError, Inputs, Memory as LoopMemory,
 };
@@ -50,6 +51,9 @@ pub struct Controller {
     /// state (region, reached) and counts the sign changes.
     closed: ClosedLoop,
     plan: Option<Plan>,
+    /// The drive chain's compensation (docs/design.md section 10), when
+    /// the chain is not ideal.
+    chain: Option<Chain>,
     actuator: Actuator,
     sample_period: Option<f64>,
     last_step: Option<f64>,
@@ -73,6 +77,8 @@ struct Memo {
     inputs: Inputs,
     period: Option<f64>,
     decision: Decision,
+    /// The drive chain's evaluation, if there is a chain.
+    step: Option<Step>,
 }
 
 impl Memo {
@@ -204,9 +210,13 @@ impl Controller {
         {
             return Ok(m.decision);
         }
-        let d = match &self.plan {
-            None => self.closed.evaluate(time, &inputs, period),
-            Some(plan) => self.planned(plan, time, &inputs, period),
+        let (d, step) = match (&self.plan, &self.chain) {
+            (None, None) => (self.closed.evaluate(time, &inputs, period), None),
+            (None, Some(chain)) => match chain.evaluate(&self.closed, time, &inputs, period) {
+                Ok(step) => (Ok(step.decision), Some(step)),
+                Err(e) => (Err(e), None),
+            },
+            (Some(plan), _) => (self.planned(plan, time, &inputs, period), None),
         };
         let decision = d.map_err(input_failed)?;
         self.memo = Some(Memo {
@@ -214,6 +224,7 @@ impl Controller {
             inputs,
             period,
             decision,
+            step,
         });
         Ok(decision)
     }
@@ -235,6 +246,53 @@ impl Controller {
             (_, None) => plan.profile.control_at(t),
         };
         self.closed.observe(time, inputs, u)
+    }
+
+    /// The drive chain the parameters describe: `None` for the ideal one.
+    fn chain(v: &Values, kind: &Kind, closed: &ClosedLoop) -> Result<Option<Chain>, ParamError> {
+        let params = ChainParams {
+            dead_time: v.real(var::DEAD_TIME),
+            actuator_time_constant: v.real(var::ACTUATOR_TIME_CONSTANT),
+            position_noise: v.real(var::POSITION_NOISE),
+            velocity_noise: v.real(var::VELOCITY_NOISE),
+            velocity_input: v.boolean(var::VELOCITY_INPUT),
+        };
+        params.validate()?;
+        if params.is_ideal() {
+            return Ok(None);
+        }
+        let named = [
+            ("dead_time", params.dead_time),
+            ("actuator_time_constant", params.actuator_time_constant),
+            ("position_noise", params.position_noise),
+            ("velocity_noise", params.velocity_noise),
+        ];
+        let (name, value) = named
+            .into_iter()
+            .find(|(_, x)| *x != 0.0)
+            .unwrap_or(("velocity_input", 0.0));
+        let value = if name == "velocity_input" {
+            "false".to_string()
+        } else {
+            value.to_string()
+        };
+        if matches!(kind, Kind::Open(_)) {
+            return Err(ParamError::new(
+                name,
+                value,
+                "0 (true for velocity_input) with an open-loop structure: only the closed-loop \
+                 structures compensate the drive chain",
+            ));
+        }
+        if closed.posterior().is_some() {
+            return Err(ParamError::new(
+                name,
+                value,
+                "0 (true for velocity_input) with adaptation = posterior: the adaptive estimate \
+                 assumes exact readings and no dead time or lag",
+            ));
+        }
+        Chain::new(params, closed).map(Some)
     }
 
     fn open_loop(
@@ -311,11 +369,13 @@ impl Controller {
 /// The memory of the controller: the closed loop's, the last step size
 /// and, for an open loop, the target it was planned for (the profile is
 /// planned again from it, the parameters and the seed).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ControllerMemory {
     closed: LoopMemory,
     last_step: Option<f64>,
     planned_target: Option<(f64, f64)>,
+    /// The drive chain's memory (issued commands, the estimate), if any.
+    chain: Option<ChainMemory>,
 }
 
 impl Model for Controller {
@@ -330,6 +390,7 @@ impl Model for Controller {
             closed: self.closed.memory(),
             last_step: self.last_step,
             planned_target: self.plan.as_ref().map(|p| p.target),
+            chain: self.chain.as_ref().map(Chain::memory),
         }
     }
 
@@ -346,6 +407,9 @@ impl Model for Controller {
         }
         let mut controller = Self::initialize(&planned, experiment, log)?;
         controller.closed.restore(memory.closed);
+        if let (Some(chain), Some(m)) = (controller.chain.as_mut(), memory.chain) {
+            chain.restore(m);
+        }
         controller.last_step = memory.last_step;
         Ok(controller)
     }
@@ -410,11 +474,13 @@ impl Model for Controller {
                 )?)
             }
         };
+        let chain = Self::chain(v, &kind, &closed)?;
         log.event(&format!("nu_hat = {nu_hat}"));
         Ok(Self {
             force_max,
             closed,
             plan,
+            chain,
             actuator,
             sample_period: (sample_period > 0.0).then_some(sample_period),
             last_step: None,
@@ -429,7 +495,12 @@ impl Model for Controller {
         time: f64,
         _log: &Logger,
     ) -> Result<(), ModelError> {
-        let d = self.decide(&self.inputs(v), time)?;
+        let inputs = self.inputs(v);
+        let d = self.decide(&inputs, time)?;
+        let (x, x2) = match self.memo.and_then(|m| m.step) {
+            Some(step) => (step.predicted.x, step.predicted.v),
+            None => (inputs.position, inputs.velocity),
+        };
         let (mean, std) = match self.closed.posterior() {
             Some(s) => (s.mean, s.std),
             None => self.prior_moments,
@@ -440,6 +511,8 @@ impl Model for Controller {
             (var::NU_HAT, self.closed.nu_hat()),
             (var::NU_MEAN, mean),
             (var::NU_STD, std),
+            (var::POSITION_ESTIMATE, x),
+            (var::VELOCITY_ESTIMATE, x2),
         ]);
         v.set_integer(var::REGION, d.region.code());
         v.set_boolean(var::REACHED, d.reached);
@@ -473,7 +546,11 @@ impl Controller {
             Self::log_switch(log, time, d);
         }
         let was_reached = closed.has_reached();
-        closed.commit(time, inputs, d);
+        // decide() has just evaluated the chain's step for these inputs
+        match (&mut self.chain, self.memo.and_then(|m| m.step)) {
+            (Some(chain), Some(s)) => chain.commit(closed, time, &s),
+            _ => closed.commit(time, inputs, d),
+        }
         if closed.has_reached() && !was_reached {
             Self::log_reached(log, time, inputs.target_position, inputs.target_velocity);
         }

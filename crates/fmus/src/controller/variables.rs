@@ -206,6 +206,52 @@ pub const VARIABLES: &[Variable] = &[
         "",
         "Posterior standard deviation of the friction level (adaptation = posterior; with none, the prior's).",
     ),
+    // The drive chain (docs/design.md section 10).
+    Variable::parameter_real(
+        "dead_time",
+        0.0,
+        "s",
+        "Dead time d (s), 0 <= d <= 1 and at most 1000 communication steps, between the force output and the force on the body (fieldbus cycle, computation): the controller predicts the state at the instant its output takes effect; 0 = none.",
+    )
+    .min(0.0)
+    .max(rtoc::control::chain::CHAIN_TIME_MAX),
+    Variable::parameter_real(
+        "actuator_time_constant",
+        0.0,
+        "s",
+        "Time constant T_a (s), 0 <= T_a <= 1, of the drive's first-order force lag (current loop) T_a F' = force - F: the controller switches so that the lagged force switches where the law wants; 0 = none.",
+    )
+    .min(0.0)
+    .max(rtoc::control::chain::CHAIN_TIME_MAX),
+    Variable::parameter_real(
+        "position_noise",
+        0.0,
+        "m",
+        "Standard deviation (m), >= 0, of the position input as a reading (sensor noise; for an encoder of resolution r include r/sqrt(12)): > 0 turns on the state estimator; 0 = exact.",
+    )
+    .min(0.0),
+    Variable::parameter_real(
+        "velocity_noise",
+        0.0,
+        "m/s",
+        "Standard deviation (m/s), >= 0, of the velocity input as a reading: > 0 turns on the state estimator; 0 = exact.",
+    )
+    .min(0.0),
+    Variable::parameter_boolean(
+        "velocity_input",
+        true,
+        "True: the velocity input is a velocity reading. False: the axis has no velocity sensor, the velocity input is ignored and the velocity is estimated from the positions (needs position_noise > 0).",
+    ),
+    Variable::output_real(
+        "position_estimate",
+        "m",
+        "The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop).",
+    ),
+    Variable::output_real(
+        "velocity_estimate",
+        "m/s",
+        "The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop).",
+    ),
 ];
 
 /// The model description of `TimeOptimalController`.
@@ -265,6 +311,13 @@ pub mod var {
     pub const ADAPTATION_NOISE: RealVar = RealVar::named(T, "adaptation_noise");
     pub const NU_MEAN: RealVar = RealVar::named(T, "nu_mean");
     pub const NU_STD: RealVar = RealVar::named(T, "nu_std");
+    pub const DEAD_TIME: RealVar = RealVar::named(T, "dead_time");
+    pub const ACTUATOR_TIME_CONSTANT: RealVar = RealVar::named(T, "actuator_time_constant");
+    pub const POSITION_NOISE: RealVar = RealVar::named(T, "position_noise");
+    pub const VELOCITY_NOISE: RealVar = RealVar::named(T, "velocity_noise");
+    pub const VELOCITY_INPUT: BooleanVar = BooleanVar::named(T, "velocity_input");
+    pub const POSITION_ESTIMATE: RealVar = RealVar::named(T, "position_estimate");
+    pub const VELOCITY_ESTIMATE: RealVar = RealVar::named(T, "velocity_estimate");
     /// The parameters shared with the plant.
     pub const SHARED: Shared = Shared::of(T);
 }
