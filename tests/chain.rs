@@ -1,0 +1,321 @@
+//! The drive chain's compensation against the exact plant (docs/design.md
+//! section 10): a dead time (a delay line of whole communication steps,
+//! exact), the plant's own first-order lag, noisy and quantised readings.
+//! Each compensated case is checked against the oracle's `T*` of the true
+//! level, and the same case uncompensated must fail, so that the tests can
+//! tell the difference.
+
+use std::collections::VecDeque;
+
+use rand_core::{Rng, SeedableRng};
+use rtoc::control::chain::axis::{Axis, AxisState};
+use rtoc::control::chain::{Chain, ChainParams};
+use rtoc::control::controller::{Actuator, ClosedLoop, ControllerParams, Inputs};
+use rtoc::control::law::{LawParams, Structure};
+use rtoc::control::oracle::{Mechanics, coulomb_constant};
+use rtoc::density::{Density, DensityKind, Support};
+use rtoc::friction::FrictionShape;
+use rtoc::plant::{Plant, PlantParams};
+
+const H: f64 = 1e-3;
+const TOL: f64 = 1e-3;
+
+/// What the plant does between the controller and the body.
+#[derive(Clone, Copy, Debug)]
+struct Drive {
+    dead_time: f64,
+    lag: f64,
+    position_noise: f64,
+    velocity_noise: f64,
+    encoder: f64,
+}
+
+const IDEAL: Drive = Drive {
+    dead_time: 0.0,
+    lag: 0.0,
+    position_noise: 0.0,
+    velocity_noise: 0.0,
+    encoder: 0.0,
+};
+
+/// A standard normal draw (Box–Muller).
+fn normal(rng: &mut impl Rng) -> f64 {
+    let mut uniform = || ((rng.next_u64() >> 11) as f64 + 0.5) * 2f64.powi(-53);
+    let (u1, u2) = (uniform(), uniform());
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+fn closed_loop(structure: Structure, offset: f64) -> ClosedLoop {
+    ClosedLoop::new(ControllerParams {
+        law: LawParams {
+            structure,
+            shape: FrictionShape::Coulomb,
+            a_max: 1.0,
+            support: Support::new(0.2, 0.4).unwrap(),
+            // the minimax estimate without overshoot
+            nu_hat: 0.2,
+            nu_tilde_offset: offset,
+            velocity_limit: None,
+        },
+        actuator: Actuator::Proportional,
+        position_tolerance: TOL,
+        velocity_tolerance: TOL,
+    })
+    .unwrap()
+}
+
+/// What a run gave.
+#[derive(Debug)]
+struct Run {
+    /// Settling time over `T*`, if it settled and stayed.
+    ratio: Option<f64>,
+    /// Sign changes of `u` before the body first entered the tolerances.
+    sign_changes: u32,
+    /// Nonzero commands issued 0.1 s or more after settling.
+    kicks: u32,
+}
+
+/// A rest-to-rest move of `distance` at level `nu` through `drive`, the
+/// controller told `told` (`None`: the ideal closed loop on the raw readings).
+fn run(
+    structure: Structure,
+    nu: f64,
+    distance: f64,
+    drive: Drive,
+    told: Option<ChainParams>,
+) -> Run {
+    let mut params = PlantParams::new(
+        Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap(),
+    );
+    params.actuator_time_constant = drive.lag;
+    let mut plant = Plant::new(&params).unwrap();
+    let mech = Mechanics {
+        a_max: 1.0,
+        shape: FrictionShape::Coulomb,
+        stiction: 1.0,
+    };
+    let t_star = coulomb_constant(&mech, nu, (0.0, 0.0), (distance, 0.0))
+        .unwrap()
+        .t_arrival;
+    let offset = if structure == Structure::BoundaryLayer { 0.1 } else { 0.0 };
+    let mut closed = closed_loop(structure, offset);
+    let mut chain = told.map(|p| Chain::new(p, &closed).unwrap());
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(distance.to_bits() ^ nu.to_bits());
+    let mut line: VecDeque<f64> = vec![0.0; (drive.dead_time / H).round() as usize].into();
+    let n = ((4.0 * t_star + 2.0) / H) as usize;
+    let (mut settled_at, mut arrived, mut signs, mut last, mut kicks) = (None, false, 0, 0.0, 0);
+    for k in 0..=n {
+        let t = k as f64 * H;
+        let (x, v) = (plant.position(), plant.velocity());
+        let inside = (x - distance).abs() <= TOL && v.abs() <= TOL;
+        match (inside, settled_at) {
+            (true, None) => settled_at = Some(t),
+            (false, _) => settled_at = None,
+            _ => {}
+        }
+        arrived |= inside;
+        if k == n {
+            break;
+        }
+        let mut reading = x + drive.position_noise * normal(&mut rng);
+        if drive.encoder > 0.0 {
+            reading = (reading / drive.encoder).round() * drive.encoder;
+        }
+        let inputs = Inputs {
+            position: reading,
+            velocity: v + drive.velocity_noise * normal(&mut rng),
+            target_position: distance,
+            target_velocity: 0.0,
+        };
+        let u = match chain.as_mut() {
+            Some(chain) => {
+                let step = chain.evaluate(&closed, t, &inputs, Some(H)).unwrap();
+                chain.commit(&mut closed, t, &step);
+                step.decision.u
+            }
+            None => {
+                let d = closed.evaluate(t, &inputs, Some(H)).unwrap();
+                closed.commit(t, &inputs, &d);
+                d.u
+            }
+        };
+        let sign = if u.abs() <= 1e-12 { 0.0 } else { u.signum() };
+        if !arrived && sign != 0.0 {
+            signs += u32::from(last != 0.0 && sign != last);
+            last = sign;
+        }
+        // a push once the body has rested inside the tolerances for 0.1 s
+        if settled_at.is_some_and(|s| t > s + 0.1) && sign != 0.0 {
+            kicks += 1;
+        }
+        line.push_back(u);
+        plant
+            .step_to(line.pop_front().unwrap(), (k + 1) as f64 * H)
+            .unwrap();
+    }
+    Run {
+        ratio: settled_at.map(|t| t / t_star),
+        sign_changes: signs,
+        kicks,
+    }
+}
+
+fn told(drive: Drive) -> ChainParams {
+    ChainParams {
+        dead_time: drive.dead_time,
+        actuator_time_constant: drive.lag,
+        position_noise: (drive.position_noise.powi(2) + drive.encoder.powi(2) / 12.0).sqrt(),
+        velocity_noise: drive.velocity_noise,
+        velocity_input: true,
+    }
+}
+
+/// Compensated, every case settles near the time-optimal time with few
+/// switches; uncompensated, the same case does not settle in the window or
+/// chatters.
+fn compensated_and_not(drive: Drive, told: ChainParams, ratio_max: f64) {
+    for structure in [Structure::BoundaryLayer, Structure::BangBang] {
+        for (nu, distance) in [(0.2, 1.0), (0.4, 0.2), (0.3, -1.0)] {
+            let good = run(structure, nu, distance, drive, Some(told));
+            let r = good.ratio.unwrap_or(f64::INFINITY);
+            assert!(
+                r <= ratio_max && good.sign_changes <= 3 && good.kicks == 0,
+                "{structure:?} nu {nu} {distance} m, {drive:?}: {good:?}"
+            );
+            if (nu, distance) == (0.2, 1.0) {
+                let bad = run(structure, nu, distance, drive, None);
+                assert!(
+                    bad.ratio.is_none_or(|r| r > ratio_max) || bad.sign_changes > 3,
+                    "uncompensated {structure:?}, {drive:?}: {bad:?}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_dead_time_is_predicted_over() {
+    let drive = Drive {
+        dead_time: 0.01,
+        ..IDEAL
+    };
+    compensated_and_not(drive, told(drive), 1.07);
+}
+
+#[test]
+fn a_lag_switches_through_the_lead_state() {
+    let drive = Drive { lag: 0.05, ..IDEAL };
+    compensated_and_not(drive, told(drive), 1.17);
+}
+
+#[test]
+fn noisy_readings_neither_chatter_nor_kick_a_held_body() {
+    let drive = Drive {
+        velocity_noise: 1e-3,
+        position_noise: 1e-6,
+        ..IDEAL
+    };
+    compensated_and_not(drive, told(drive), 1.05);
+}
+
+#[test]
+fn an_encoder_only_axis_estimates_its_velocity() {
+    let drive = Drive {
+        encoder: 1e-5,
+        velocity_noise: 1.0, // the ignored input carries rubbish
+        ..IDEAL
+    };
+    let told = ChainParams {
+        velocity_input: false,
+        velocity_noise: 0.0,
+        ..told(drive)
+    };
+    compensated_and_not(drive, told, 1.05);
+}
+
+#[test]
+fn the_whole_chain_at_once() {
+    let drive = Drive {
+        dead_time: 0.01,
+        lag: 0.02,
+        position_noise: 1e-6,
+        velocity_noise: 1e-3,
+        encoder: 1e-6,
+    };
+    compensated_and_not(drive, told(drive), 1.11);
+}
+
+/// The lead state `y = x + T_a·v` of a body sliding under Coulomb friction
+/// obeys the lag-free double integrator under the command: `y'' = a·(u − ν)`.
+#[test]
+fn the_lead_state_is_a_double_integrator_under_the_command() {
+    let axis = Axis {
+        a_max: 2.0,
+        shape: FrictionShape::Coulomb,
+        nu: 0.3,
+        lag: 0.04,
+    };
+    let lead = |s: AxisState| {
+        let acc = axis.a_max * (s.force - axis.nu);
+        (s.x + axis.lag * s.v, s.v + axis.lag * acc)
+    };
+    let s0 = AxisState {
+        x: 0.0,
+        v: 0.5,
+        force: 0.7,
+    };
+    for u in [-1.0, 0.2, 1.0] {
+        let (y0, dy0) = lead(s0);
+        for t in [0.01, 0.05, 0.1] {
+            let s = axis.advance(s0, u, t);
+            assert!(s.v > 0.0);
+            let (y, dy) = lead(s);
+            let acc = axis.a_max * (u - axis.nu);
+            assert!((dy - (dy0 + acc * t)).abs() < 1e-12, "u {u} t {t}");
+            assert!((y - (y0 + dy0 * t + 0.5 * acc * t * t)).abs() < 1e-12);
+        }
+    }
+}
+
+/// The chain's model under the issued commands is the plant: with the
+/// level known, the prediction over the dead time lands on the plant's
+/// state `d` later.
+#[test]
+fn the_prediction_over_the_dead_time_is_the_plant_later() {
+    let (nu, lag, d) = (0.3, 0.03, 0.01);
+    let mut params = PlantParams::new(
+        Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap(),
+    );
+    params.actuator_time_constant = lag;
+    let mut plant = Plant::new(&params).unwrap();
+    let axis = Axis {
+        a_max: 1.0,
+        shape: FrictionShape::Coulomb,
+        nu,
+        lag,
+    };
+    // commands on a 1 ms grid, delayed by 10 steps; the model from the
+    // plant's state at t (force tracked) with the commands in flight
+    let commands: Vec<f64> = (0..400).map(|k| if k < 250 { 1.0 } else { -0.6 }).collect();
+    let delayed = |k: usize| if k >= 10 { commands[k - 10] } else { 0.0 };
+    let mut force = 0.0;
+    for k in 0..300 {
+        if k == 240 {
+            let mut s = AxisState {
+                x: plant.position(),
+                v: plant.velocity(),
+                force,
+            };
+            let mut probe = plant.clone();
+            for j in 0..10 {
+                s = axis.advance(s, delayed(k + j), H);
+                probe.step_to(delayed(k + j), (k + j + 1) as f64 * H).unwrap();
+            }
+            assert!((s.x - probe.position()).abs() < 1e-9, "{} vs {}", s.x, probe.position());
+            assert!((s.v - probe.velocity()).abs() < 1e-8);
+            assert!(d == 10.0 * H);
+        }
+        force = axis.force_after(force, delayed(k), H);
+        plant.step_to(delayed(k), (k + 1) as f64 * H).unwrap();
+    }
+}
