@@ -161,6 +161,34 @@ fn adaptive_controller_states_hold_memory_only() {
     }
 }
 
+/// The drive chain's memory (the commands in flight over the dead time,
+/// the filter's estimate) is part of the state: 10 ms of dead time at
+/// 1 ms steps, a lag and noisy readings.
+#[test]
+fn drive_chain_controller_states_hold_memory_only() {
+    for structure in ["closed_loop_bang_bang", "closed_loop_boundary_layer"] {
+        for friction in ["coulomb", "stribeck"] {
+            let label = format!("drive-chain controller {structure}, {friction}");
+            let inst = initialised::<Controller>(|i| {
+                set_item(i, "structure", structure);
+                set_item(i, "friction_model", friction);
+                set_real(i, "dead_time", 0.01);
+                set_real(i, "actuator_time_constant", 0.02);
+                set_real(i, "position_noise", 1e-6);
+                set_real(i, "velocity_noise", 1e-3);
+                set_real(i, "target_position", 1.0);
+            });
+            let size = check(&label, inst, 300, 300, |i, k| {
+                let t = f64::from(k) * H;
+                // readings with a deterministic ripple as noise
+                set_real(i, "position", 0.35 * t * t + 1e-6 * (7.0 * t).sin());
+                set_real(i, "velocity", 0.7 * t + 1e-3 * (13.0 * t).cos());
+            });
+            println!("{label}: {size} bytes");
+        }
+    }
+}
+
 #[test]
 fn plant_states_hold_memory_only() {
     for process in ["constant", "ou", "position"] {
