@@ -7,7 +7,7 @@ use std::process::Command;
 use crate::util::{Result, cargo, output, root, run, target_dir};
 
 /// The cases of the per-step cost, with their targets (instructions).
-const CASES: [(&str, &str, u64); 6] = [
+const CASES: [(&str, &str, u64); 8] = [
     (
         "controller_coulomb_bang_bang",
         "controller, Coulomb, bang-bang",
@@ -26,6 +26,16 @@ const CASES: [(&str, &str, u64); 6] = [
     (
         "controller_stribeck_boundary_layer_adaptive",
         "controller, Stribeck, boundary layer, adaptive",
+        4000,
+    ),
+    (
+        "controller_coulomb_bang_bang_drive_chain",
+        "controller, Coulomb, bang-bang, drive chain (10 ms dead time, 20 ms lag, filter)",
+        4000,
+    ),
+    (
+        "controller_coulomb_boundary_layer_drive_chain",
+        "controller, Coulomb, boundary layer, drive chain (10 ms dead time, 20 ms lag, filter)",
         4000,
     ),
     (

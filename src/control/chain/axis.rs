@@ -135,30 +135,33 @@ impl Axis {
         }
     }
 
-    /// Velocity and position after `t` of a Coulomb slide in direction `dir`.
+    /// Velocity, position and force after `t` of a Coulomb slide in
+    /// direction `dir` (one exponential for the lag's three terms).
     #[inline]
-    fn coulomb_at(&self, s: &AxisState, u: f64, dir: f64, t: f64) -> (f64, f64) {
+    fn coulomb_at(&self, s: &AxisState, u: f64, dir: f64, t: f64) -> (f64, f64, f64) {
         let c = u - self.nu * dir;
-        let (lagv, lagx) = if self.lag == 0.0 || s.force == u {
-            (0.0, 0.0)
+        let (lagv, lagx, force) = if self.lag == 0.0 || s.force == u {
+            (0.0, 0.0, u)
         } else {
             let tl = self.lag;
             let e = -(-t / tl).exp_m1(); // 1 − e^(−t/T)
             let d = s.force - u;
-            (d * tl * e, d * tl * (t - tl * e))
+            (d * tl * e, d * tl * (t - tl * e), s.force - d * e)
         };
         let v = s.v + self.a_max * (c * t + lagv);
         let x = s.x + s.v * t + self.a_max * (0.5 * c * t * t + lagx);
-        (v, x)
+        (v, x, force)
     }
 
     fn slide_coulomb(&self, s: AxisState, u: f64, left: f64) -> (AxisState, f64) {
         let dir = s.v.signum();
-        let (v1, x1) = self.coulomb_at(&s, u, dir, left);
-        // v is convex or concave (F monotone): a stop shows at the end or
-        // at the extremum of v, where the acceleration vanishes
+        let (v1, x1, f1) = self.coulomb_at(&s, u, dir, left);
+        // v is convex or concave (F monotone): a stop shows at the end, or
+        // inside where the motion decelerates first and accelerates at the
+        // end, at the extremum of v (where the acceleration vanishes)
         let mut stop_before = if v1 * dir <= 0.0 { Some(left) } else { None };
-        if stop_before.is_none() && self.lag > 0.0 && s.force != u {
+        let slows_then_speeds = (s.force - self.nu * dir) * dir < 0.0 && (f1 - self.nu * dir) * dir > 0.0;
+        if stop_before.is_none() && slows_then_speeds {
             // u − ν·dir + (F0 − u)·e^(−t/T) = 0
             let r = -(u - self.nu * dir) / (s.force - u);
             if r > 0.0 && r < 1.0 {
@@ -169,12 +172,11 @@ impl Axis {
             }
         }
         let Some(mut hi) = stop_before else {
-            let force = self.force_after(s.force, u, left);
             return (
                 AxisState {
                     x: x1,
                     v: v1,
-                    force,
+                    force: f1,
                 },
                 left,
             );
@@ -189,8 +191,7 @@ impl Axis {
                 hi = mid;
             }
         }
-        let (_, x) = self.coulomb_at(&s, u, dir, hi);
-        let force = self.force_after(s.force, u, hi);
+        let (_, x, force) = self.coulomb_at(&s, u, dir, hi);
         (AxisState { x, v: 0.0, force }, hi.max(f64::MIN_POSITIVE))
     }
 

@@ -413,7 +413,11 @@ impl Chain {
             // the same instant again (a repeated step): the newest decision
             m.issued.retain(|&(t, _)| t < time);
         }
-        m.issued.push_back((time, step.decision.u));
+        // a run of equal commands is one entry: the prediction advances
+        // over it in one piece
+        if m.issued.back().is_none_or(|&(_, u)| u.to_bits() != step.decision.u.to_bits()) {
+            m.issued.push_back((time, step.decision.u));
+        }
         let horizon = time - self.params.dead_time;
         while m.issued.len() >= 2 && m.issued[1].0 <= horizon {
             m.issued.pop_front();

@@ -134,10 +134,12 @@ fn main() {
         "controller_coulomb_bang_bang"
         | "controller_stribeck_boundary_layer"
         | "controller_coulomb_bang_bang_adaptive"
-        | "controller_stribeck_boundary_layer_adaptive" => {
+        | "controller_stribeck_boundary_layer_adaptive"
+        | "controller_coulomb_bang_bang_drive_chain"
+        | "controller_coulomb_boundary_layer_drive_chain" => {
             let lib = format!("{dir}/libfmu_controller.so");
             let stribeck = case.contains("stribeck");
-            let structure = if stribeck {
+            let structure = if stribeck || case.contains("boundary_layer") {
                 Structure::ClosedLoopBoundaryLayer
             } else {
                 Structure::ClosedLoopBangBang
@@ -155,7 +157,20 @@ fn main() {
             if case.ends_with("adaptive") {
                 enums.push((cv::ADAPTATION.vr(), Adaptation::Posterior.value()));
             }
-            let reals = [(cv::SAMPLE_PERIOD, h), (cv::TARGET_POSITION, 1.0)];
+            let chain = case.ends_with("drive_chain");
+            if chain {
+                enums.push((cv::RULE.vr(), Rule::MinimaxNoOvershoot.value()));
+            }
+            let mut reals = vec![(cv::SAMPLE_PERIOD, h), (cv::TARGET_POSITION, 1.0)];
+            if chain {
+                // 10 ms dead time, 20 ms lag, noisy readings: every part on
+                reals.extend([
+                    (cv::DEAD_TIME, 0.01),
+                    (cv::ACTUATOR_TIME_CONSTANT, 0.02),
+                    (cv::POSITION_NOISE, 1e-6),
+                    (cv::VELOCITY_NOISE, 1e-3),
+                ]);
+            }
             let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, controller, &reals, &enums) });
             let ins = [cv::POSITION.vr(), cv::VELOCITY.vr()];
             let outs = [cv::FORCE.vr()];
@@ -163,6 +178,10 @@ fn main() {
             // restarted every 2.5 s so that every step is part of a manoeuvre
             // or of holding the target
             let (mut x1, mut x2, mut force) = (0.0f64, 0.0f64, 0.0f64);
+            // with the drive chain, the chain the controller is told: the
+            // force 10 steps late and through a 20 ms lag (exact over a step)
+            let mut line = std::collections::VecDeque::from(vec![0.0; if chain { 10 } else { 0 }]);
+            let mut applied = 0.0f64;
             for k in 0..steps {
                 let t = k as f64 * h;
                 if let Some(f) = &fmu {
@@ -175,6 +194,13 @@ fn main() {
                     force = out[0];
                 } else {
                     force = black_box(if x1 < 0.5 { 1.0 } else { -1.0 });
+                }
+                if chain {
+                    line.push_back(force);
+                    let command = line.pop_front().unwrap_or(force);
+                    let start = applied;
+                    applied = command + (applied - command) * (-h / 0.02f64).exp();
+                    force = 0.5 * (start + applied);
                 }
                 // Coulomb friction of 0.3 (force_max = mass = 1): stiction
                 // holds the body at rest while |force| <= 0.3, and a step

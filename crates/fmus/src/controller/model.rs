@@ -68,6 +68,9 @@ pub struct Controller {
     /// the same inputs (bit for bit), period and time; derived, so not part
     /// of the FMU state.
     memo: Option<Memo>,
+    /// The drive chain's evaluation behind the memo's decision, if there
+    /// is a chain (what `fmi2DoStep` commits, and the estimates shown).
+    chain_step: Option<Box<Step>>,
 }
 
 /// A decision and what it was made from.
@@ -77,8 +80,6 @@ struct Memo {
     inputs: Inputs,
     period: Option<f64>,
     decision: Decision,
-    /// The drive chain's evaluation, if there is a chain.
-    step: Option<Step>,
 }
 
 impl Memo {
@@ -210,13 +211,10 @@ impl Controller {
         {
             return Ok(m.decision);
         }
-        let (d, step) = match (&self.plan, &self.chain) {
-            (None, None) => (self.closed.evaluate(time, &inputs, period), None),
-            (None, Some(chain)) => match chain.evaluate(&self.closed, time, &inputs, period) {
-                Ok(step) => (Ok(step.decision), Some(step)),
-                Err(e) => (Err(e), None),
-            },
-            (Some(plan), _) => (self.planned(plan, time, &inputs, period), None),
+        let d = match &self.plan {
+            None if self.chain.is_some() => self.chained(time, &inputs, period),
+            None => self.closed.evaluate(time, &inputs, period),
+            Some(plan) => self.planned(plan, time, &inputs, period),
         };
         let decision = d.map_err(input_failed)?;
         self.memo = Some(Memo {
@@ -224,8 +222,27 @@ impl Controller {
             inputs,
             period,
             decision,
-            step,
         });
+        Ok(decision)
+    }
+
+    /// The decision through the drive chain, its step kept for the commit.
+    #[inline(never)]
+    fn chained(
+        &mut self,
+        time: f64,
+        inputs: &Inputs,
+        h: Option<f64>,
+    ) -> Result<Decision, InputError> {
+        let Some(chain) = &self.chain else {
+            return self.closed.evaluate(time, inputs, h);
+        };
+        let step = chain.evaluate(&self.closed, time, inputs, h)?;
+        let decision = step.decision;
+        match &mut self.chain_step {
+            Some(kept) => **kept = step,
+            None => self.chain_step = Some(Box::new(step)),
+        }
         Ok(decision)
     }
 
@@ -486,6 +503,7 @@ impl Model for Controller {
             last_step: None,
             prior_moments: posterior::moments(&density),
             memo: None,
+            chain_step: None,
         })
     }
 
@@ -497,7 +515,7 @@ impl Model for Controller {
     ) -> Result<(), ModelError> {
         let inputs = self.inputs(v);
         let d = self.decide(&inputs, time)?;
-        let (x, x2) = match self.memo.and_then(|m| m.step) {
+        let (x, x2) = match &self.chain_step {
             Some(step) => (step.predicted.x, step.predicted.v),
             None => (inputs.position, inputs.velocity),
         };
@@ -547,8 +565,8 @@ impl Controller {
         }
         let was_reached = closed.has_reached();
         // decide() has just evaluated the chain's step for these inputs
-        match (&mut self.chain, self.memo.and_then(|m| m.step)) {
-            (Some(chain), Some(s)) => chain.commit(closed, time, &s),
+        match (&mut self.chain, &self.chain_step) {
+            (Some(chain), Some(s)) => chain.commit(closed, time, s),
             _ => closed.commit(time, inputs, d),
         }
         if closed.has_reached() && !was_reached {
