@@ -47,14 +47,29 @@ const FMI3: Standard = Standard {
 
 const STANDARDS: [Standard; 2] = [FMI2, FMI3];
 
-/// Each FMU with the package name of its cdylib crate for `standard`.
-fn fmus(standard: Standard) -> [(&'static ModelInfo, String); 2] {
+/// Each FMU with the package name of its cdylib crate for `standard`: the
+/// two FMUs, and for FMI 2.0 their rotational twins.
+fn fmus(standard: Standard) -> Vec<(&'static ModelInfo, String)> {
     let [controller, plant] = rtoc_fmus::all();
     let suffix = standard.package_suffix;
-    [
+    let mut out = vec![
         (controller, format!("fmu-controller{suffix}")),
         (plant, format!("fmu-plant{suffix}")),
-    ]
+    ];
+    if standard.version == FMI2.version {
+        let [controller, plant] = rtoc_fmus::rotational::all();
+        out.push((controller, "fmu-controller-rotational".to_string()));
+        out.push((plant, "fmu-plant-rotational".to_string()));
+    }
+    out
+}
+
+/// The tables the generated files are made from: each with whether it has
+/// an FMI 3.0 build (the rotational twins are FMI 2.0 only).
+fn tables() -> Vec<(&'static ModelInfo, bool)> {
+    let translational = rtoc_fmus::all().into_iter().map(|i| (i, true));
+    let rotational = rtoc_fmus::rotational::all().into_iter().map(|i| (i, false));
+    translational.chain(rotational).collect()
 }
 
 /// The shared libraries an FMU may depend on: the C runtime only.
@@ -66,6 +81,13 @@ const ALLOWED_NEEDED: [&str; 6] = [
     "libgcc_s.so",
     "ld-linux",
 ];
+
+/// The heading of the rotational twins' part of `docs/parameters.md`.
+const ROTATIONAL_REFERENCE: &str = "# Rotational twins\n\n`TimeOptimalControllerRotational` and \
+`RandomFrictionPlantRotational` (FMI 2.0) are the two FMUs above for a rotary axis: the same \
+variables at the same value references, the same start values, ranges and enumerations, with the \
+rotational names, units and descriptions of `crates/fmus/src/rotational.rs` (the guide's \
+section on the rotational twins has the table of names and units).\n\n";
 
 /// The generated files, path and content: `modelDescription/*.xml`,
 /// `modelDescription/fmi3/*.xml` and `docs/parameters.md`, from the
@@ -81,7 +103,12 @@ fn generated() -> Result<Vec<(PathBuf, String)>> {
          value reference is one past the last below.\n\n",
     );
     let mut files = Vec::new();
-    for (info, _) in fmus(FMI2) {
+    let mut rotational = false;
+    for (info, fmi3) in tables() {
+        if !fmi3 && !rotational {
+            rotational = true;
+            reference.push_str(ROTATIONAL_REFERENCE);
+        }
         let problems = info.check();
         if !problems.is_empty() {
             return Err(format!(
@@ -94,11 +121,13 @@ fn generated() -> Result<Vec<(PathBuf, String)>> {
             .join("modelDescription")
             .join(format!("{}.xml", info.model_identifier));
         files.push((path, model_description(info)));
-        let path = root()
-            .join("modelDescription")
-            .join(FMI3.dir)
-            .join(format!("{}.xml", info.model_identifier));
-        files.push((path, fmi3::xml::model_description(info)));
+        if fmi3 {
+            let path = root()
+                .join("modelDescription")
+                .join(FMI3.dir)
+                .join(format!("{}.xml", info.model_identifier));
+            files.push((path, fmi3::xml::model_description(info)));
+        }
         reference.push_str(&docs::markdown(info));
     }
     files.push((root().join("docs").join("parameters.md"), reference));

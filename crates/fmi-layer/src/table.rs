@@ -383,7 +383,9 @@ impl EnumerationType {
     }
 }
 
-/// A unit and its exponents of the SI base units kg, m, s (`UnitDefinitions`).
+/// A unit and its exponents of the SI base units kg, m, s and of the
+/// radian (`UnitDefinitions`; FMI 2.0 section 2.2.2 counts `rad` among the
+/// base units, so that an angle and a length are told apart).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Unit {
     /// The unit name, as used in `unit="..."`.
@@ -394,6 +396,8 @@ pub struct Unit {
     pub m: i32,
     /// Exponent of s.
     pub s: i32,
+    /// Exponent of rad.
+    pub rad: i32,
 }
 
 /// `DefaultExperiment`.

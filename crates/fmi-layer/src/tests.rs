@@ -50,6 +50,7 @@ pub(crate) static INFO: ModelInfo = ModelInfo::new(
         kg: 0,
         m: 1,
         s: 0,
+        rad: 0,
     }],
     DefaultExperiment {
         start_time: 0.0,
@@ -180,6 +181,7 @@ static OTHER_INFO: ModelInfo = ModelInfo::new(
         kg: 0,
         m: 1,
         s: 0,
+        rad: 0,
     }],
     DefaultExperiment {
         start_time: 0.0,
@@ -1187,6 +1189,7 @@ fn the_guid_is_a_stable_uuid_of_the_interface() {
             kg: 0,
             m: 1,
             s: 0,
+            rad: 0,
         }],
         DefaultExperiment {
             start_time: 0.0,

@@ -107,7 +107,7 @@ pub(crate) fn write_units(w: &mut W, info: &ModelInfo) -> io::Result<()> {
                     .with_attribute(("name", u.name))
                     .write_inner_content(|w| {
                         let mut base = w.create_element("BaseUnit");
-                        for (name, exp) in [("kg", u.kg), ("m", u.m), ("s", u.s)] {
+                        for (name, exp) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
                             if exp != 0 {
                                 base = base.with_attribute((name, exp.to_string().as_str()));
                             }

@@ -6,11 +6,13 @@
 //! declared once here, so that a parameter means the same thing, with the
 //! same name, unit and start value, in both: the units, the friction and
 //! density parameters, and (in [`types`]) the enumeration types, as Rust
-//! enums.
+//! enums. [`rotational`] makes the rotational twins of both FMUs from the
+//! same tables and glue, by a mapping of names, units and descriptions.
 
 pub mod controller;
 pub mod params;
 pub mod plant;
+pub mod rotational;
 pub mod types;
 
 use fmi_layer::{ModelInfo, Unit};
@@ -27,42 +29,49 @@ pub const UNITS: &[Unit] = &[
         kg: 0,
         m: 1,
         s: 0,
+        rad: 0,
     },
     Unit {
         name: "m/s",
         kg: 0,
         m: 1,
         s: -1,
+        rad: 0,
     },
     Unit {
         name: "m/s2",
         kg: 0,
         m: 1,
         s: -2,
+        rad: 0,
     },
     Unit {
         name: "N",
         kg: 1,
         m: 1,
         s: -2,
+        rad: 0,
     },
     Unit {
         name: "kg",
         kg: 1,
         m: 0,
         s: 0,
+        rad: 0,
     },
     Unit {
         name: "s",
         kg: 0,
         m: 0,
         s: 1,
+        rad: 0,
     },
     Unit {
         name: "s/m",
         kg: 0,
         m: -1,
         s: 1,
+        rad: 0,
     },
 ];
 
@@ -276,6 +285,19 @@ mod tests {
 
     #[test]
     fn the_committed_model_descriptions_are_current() {
+        for info in rotational::all() {
+            let path = format!(
+                "{}/../../modelDescription/{}.xml",
+                env!("CARGO_MANIFEST_DIR"),
+                info.model_identifier
+            );
+            let committed = std::fs::read_to_string(&path).unwrap_or_default();
+            assert!(
+                committed == model_description(info),
+                "{path} differs from the variable table of {}: run `cargo xtask gen` (or `cargo xtask build`) and commit the result",
+                info.model_identifier
+            );
+        }
         type Description = fn(&ModelInfo) -> String;
         let fronts: [(&str, Description); 2] = [
             ("", model_description),

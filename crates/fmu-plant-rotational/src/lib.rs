@@ -1,0 +1,8 @@
+//! The `RandomFrictionPlantRotational` FMU: the rotational twin of `RandomFrictionPlant`, the
+//! shared library importers load.
+//!
+//! The FMI 2.0 layer (`fmi-layer`) instantiated for the plant model behind
+//! its rotational table (`rtoc_fmus::rotational`); `cargo xtask build`
+//! packages it as `RandomFrictionPlantRotational.fmu`.
+
+fmi_layer::export_fmi2!(rtoc_fmus::rotational::PlantRotational);
