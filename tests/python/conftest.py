@@ -6,11 +6,21 @@ $RTOC_FMU_DIR; nothing is built here: `cargo xtask test` builds them first,
 FMU2Slave, the FMI 3.0 builds by fmpy's FMU3Slave through `Fmu3`, which
 gives it the FMI 2.0 names the suite uses (and nothing else), so that a test
 written once runs against both builds.
+
+The rotational twins (`TimeOptimalControllerRotational`,
+`RandomFrictionPlantRotational`, FMI 2.0) run the same tests through the
+same `Slaves`: a twin's `Slaves` takes the translational names the suite
+uses (`slaves.vr["position"]`, `slaves.set(s, mass=2.0)`) and reaches the
+twin's variable at the same value reference (`angle`, `inertia`); the
+mapping is read from the two model descriptions, joined by value
+reference, so the suite holds no copy of it. `slaves.say(text)` puts a
+text the suite expects (a message fragment) in the twin's names.
 """
 
 import functools
 import os
 import pathlib
+import re
 from ctypes import byref
 
 import pytest
@@ -23,6 +33,14 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = pathlib.Path(os.environ.get("RTOC_FMU_DIR", ROOT / "target" / "fmu"))
 NAMES = ["TimeOptimalController", "RandomFrictionPlant"]
 VERSIONS = ["2.0", "3.0"]
+# The rotational twin of each FMU (FMI 2.0 only).
+TWINS = {name: f"{name}Rotational" for name in NAMES}
+AXES = ["translational", "rotational"]
+
+
+def model_name(name, axis="translational"):
+    """The model identifier of FMU `name` (translational) on `axis`."""
+    return TWINS[name] if axis == "rotational" else name
 
 
 def fmu_path(name, version="2.0"):
@@ -32,15 +50,19 @@ def fmu_path(name, version="2.0"):
     return str(path)
 
 
-@pytest.fixture(params=NAMES)
+@pytest.fixture(params=NAMES + list(TWINS.values()))
 def any_fmu(request):
-    """The path of each FMU in turn."""
+    """The path of each FMI 2.0 FMU in turn, the rotational twins included."""
     return fmu_path(request.param)
 
 
-@pytest.fixture(params=[(n, v) for v in VERSIONS for n in NAMES], ids=lambda p: f"{p[0]}-{p[1]}")
+BUILDS = [(n, v) for v in VERSIONS for n in NAMES] + [(n, "2.0") for n in TWINS.values()]
+
+
+@pytest.fixture(params=BUILDS, ids=lambda p: f"{p[0]}-{p[1]}")
 def any_build(request):
-    """The path of each FMU of each build (FMI 2.0 and 3.0) in turn."""
+    """The path of each FMU of each build (FMI 2.0 and 3.0, the rotational
+    twins) in turn."""
     return fmu_path(*request.param)
 
 
@@ -156,15 +178,32 @@ class Fmu3(FMU3Slave):
 
 
 class Slaves:
-    """Extracts an FMU once and makes instances of it."""
+    """Extracts an FMU once and makes instances of it. `name` is the
+    translational FMU; on the rotational `axis`, its twin, reached by the
+    translational names (`vr`, `variable`, `set`, `real`)."""
 
-    def __init__(self, name, tmp, version="2.0"):
-        self.version = version
-        self.path = fmu_path(name, version)
+    def __init__(self, name, tmp, version="2.0", axis="translational"):
+        self.name, self.version, self.axis = name, version, axis
+        ident = model_name(name, axis)
+        self.path = fmu_path(ident, version)
         self.md = read_model_description(self.path)
-        self.dir = extract(self.path, unzipdir=str(tmp / f"{name}-{version}"))
-        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.dir = extract(self.path, unzipdir=str(tmp / f"{ident}-{version}"))
+        own = {v.valueReference: v for v in self.md.modelVariables}
+        base = self.md if axis == "translational" else read_model_description(fmu_path(name, version))
+        # translational name -> this build's variable (the same value reference)
+        self.variables = {v.name: own[v.valueReference] for v in base.modelVariables}
+        self.variables.update({v.name: v for v in self.md.modelVariables})
+        self.names = {n: v.name for n, v in self.variables.items()}
+        self.vr = {n: v.valueReference for n, v in self.variables.items()}
         self.made = []
+
+    def variable(self, name):
+        """The model variable of this build that the translational `name` means."""
+        return self.variables[name]
+
+    def say(self, text):
+        """`text` with every translational variable name in this build's names."""
+        return re.sub(r"[A-Za-z0-9_]+", lambda m: self.names.get(m.group(0), m.group(0)), text)
 
     def new(self, name="instance", guid=None, logging=False, logged=None):
         common = dict(
@@ -193,7 +232,7 @@ class Slaves:
 
     def set(self, slave, **values):
         for name, value in values.items():
-            v = next(x for x in self.md.modelVariables if x.name == name)
+            v = self.variable(name)
             if v.type in ("Real", "Float64"):
                 slave.setReal([v.valueReference], [float(value)])
             elif v.type in ("Integer", "Int32", "Enumeration"):
@@ -225,6 +264,36 @@ def controller3(tmp_path_factory):
 @pytest.fixture(scope="session")
 def plant3(tmp_path_factory):
     return Slaves("RandomFrictionPlant", tmp_path_factory.mktemp("fmus3"), "3.0")
+
+
+@pytest.fixture(scope="session")
+def controller_rot(tmp_path_factory):
+    return Slaves("TimeOptimalController", tmp_path_factory.mktemp("fmus_rot"), axis="rotational")
+
+
+@pytest.fixture(scope="session")
+def plant_rot(tmp_path_factory):
+    return Slaves("RandomFrictionPlant", tmp_path_factory.mktemp("fmus_rot"), axis="rotational")
+
+
+@pytest.fixture(params=AXES)
+def axis(request):
+    """Each axis the FMUs are built for (translational, rotational), in turn."""
+    return request.param
+
+
+@pytest.fixture
+def axes(axis, controller, plant, controller_rot, plant_rot):
+    """`(controller, plant)` Slaves of the FMI 2.0 FMUs of `axis`."""
+    return (controller, plant) if axis == "translational" else (controller_rot, plant_rot)
+
+
+@pytest.fixture
+def axis_loop(axes):
+    """`loop` over the FMUs of `axis`."""
+    from master import closed_loop
+
+    return functools.partial(closed_loop, *axes)
 
 
 @pytest.fixture

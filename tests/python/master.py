@@ -16,7 +16,7 @@ def enumerated(slaves, values):
     turned into their numbers from the model description."""
     out = {}
     for name, value in values.items():
-        v = next(x for x in slaves.md.modelVariables if x.name == name)
+        v = slaves.variable(name)
         if isinstance(value, str) and v.type == "Enumeration":
             items = {i.name: int(i.value) for i in v.declaredType.items}
             value = items[value]

@@ -3,7 +3,9 @@ from the model descriptions plus crates/reliability/bad_input.json), each
 answered with fmi2Error (fmi3Error) and a logged message naming the variable,
 the value and the allowed range; after fmi2Reset (fmi3Reset) the same
 instance runs a good simulation identical to a fresh instance's. The same
-cases run against the FMI 2.0 and the FMI 3.0 builds.
+cases run against the FMI 2.0 and the FMI 3.0 builds, and against the
+rotational twins (FMI 2.0), whose messages name the twins' variables: the
+cases of bad_input.json are put in the twin's names by `Slaves.say`.
 """
 
 import json
@@ -15,7 +17,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.fmi1 import FMICallException
 
-from conftest import NAMES, ROOT, VERSIONS, Logged, fmi_name, fmu_path
+from conftest import NAMES, ROOT, TWINS, VERSIONS, Logged, fmi_name, fmu_path
 
 CASES_FILE = ROOT / "crates" / "reliability" / "bad_input.json"
 
@@ -128,17 +130,23 @@ def json_cases(name):
                 names=c.get("names", variable),
                 shown=shown(c["shown"]) if "shown" in c else (value if isinstance(value, str) else rust(value)),
                 allowed=c["allowed"],
+                translational=True,  # in the translational names: `Slaves.say` them
             ))
     return out
 
 
 def all_cases():
+    """(name, build, case): each case against the FMI 2.0 and 3.0 builds and
+    the rotational twin ("rotational", FMI 2.0); a twin's table cases come
+    from its own model description."""
     for name in NAMES:
         md = read_model_description(fmu_path(name))
-        for c in table_cases(md) + json_cases(name):
-            for version in VERSIONS:
-                yield pytest.param(name, version, c,
-                                   id=f"{name}-{version}-{c['variable']}={c['value']!r}-{c['stage']}")
+        twin = read_model_description(fmu_path(TWINS[name]))
+        runs = [(md, version, version) for version in VERSIONS] + [(twin, "rotational", TWINS[name])]
+        for description, build, label in runs:
+            for c in table_cases(description) + json_cases(name):
+                yield pytest.param(name, build, c,
+                                   id=f"{name}-{label}-{c['variable']}={c['value']!r}-{c['stage']}")
 
 
 def test_every_parameter_and_input_has_an_entry_in_bad_input_json():
@@ -150,7 +158,7 @@ def test_every_parameter_and_input_has_an_entry_in_bad_input_json():
 
 
 def set_value(slaves, slave, name, value):
-    v = next(x for x in slaves.md.modelVariables if x.name == name)
+    v = slaves.variable(name)
     vr = [v.valueReference]
     if kind(v) == "Real":
         slave.setReal(vr, [float(value)])
@@ -175,7 +183,7 @@ def good_run(slaves, slave, context):
     reals = [v.valueReference for v in slaves.md.modelVariables if kind(v) == "Real"]
     out = []
     for k in range(20):
-        if slaves.md.coSimulation.modelIdentifier == "RandomFrictionPlant":
+        if slaves.name == "RandomFrictionPlant":
             slave.setReal([slaves.vr["force"]], [0.9 * math.sin(k / 5.0) + 0.5])
         else:
             slave.setReal([slaves.vr["position"]], [0.01 * k])
@@ -189,18 +197,20 @@ def references():
     return {}
 
 
-@pytest.mark.parametrize("name,version,case", list(all_cases()))
+@pytest.mark.parametrize("name,build,case", list(all_cases()))
 def test_bad_input_is_an_error_that_names_it_and_reset_recovers(
-        controller, plant, controller3, plant3, references, name, version, case):
-    builds = {"2.0": (controller, plant), "3.0": (controller3, plant3)}[version]
+        controller, plant, controller3, plant3, controller_rot, plant_rot, references, name, build, case):
+    builds = {"2.0": (controller, plant), "3.0": (controller3, plant3),
+              "rotational": (controller_rot, plant_rot)}[build]
     slaves = builds[0] if name == "TimeOptimalController" else builds[1]
+    version = slaves.version
     logged = Logged()
     s = slaves.new("bad input", logging=True, logged=logged)
     s.setupExperiment(startTime=0.0)
     s.enterInitializationMode()
     for n, v in case["context"].items():
         set_value(slaves, s, n, v)
-    variable = next(v for v in slaves.md.modelVariables if v.name == case["variable"])
+    variable = slaves.variable(case["variable"])
     if variable.causality == "input":
         s.exitInitializationMode()
         s.doStep(0.0, 1e-3)
@@ -220,12 +230,13 @@ def test_bad_input_is_an_error_that_names_it_and_reset_recovers(
         {"set": "fmi2Set", "init": "fmi2ExitInitializationMode", "step": "fmi2DoStep"}[case["stage"]], version)
     assert expected_call in str(err.value), (case, str(err.value))
     errors = "\n".join(m for status, _, m in logged.messages if status >= 3)
-    assert f"`{case['names']}`" in errors, (case, errors)
+    say = slaves.say if case.get("translational") else str
+    assert f"`{say(case['names'])}`" in errors, (case, errors)
     assert any(form in errors for form in number_forms(case["shown"])), (case, errors)
-    assert case["allowed"] in errors, (case, errors)
+    assert say(case["allowed"]) in errors, (case, errors)
     # fmi2Reset, then the same instance runs as a fresh one.
     s.reset()
-    key = (name, version, json.dumps(case["context"], sort_keys=True))
+    key = (name, build, json.dumps(case["context"], sort_keys=True))
     if key not in references:
         fresh = slaves.new("reference")
         references[key] = good_run(slaves, fresh, case["context"])

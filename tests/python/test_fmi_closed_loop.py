@@ -81,3 +81,32 @@ def test_the_coupled_pair_rolls_back_and_replays_bit_identically(controller, pla
     for s in (c, p):
         s.terminate()
         s.freeInstance()
+
+
+# --- Over both axes: the translational FMUs and the rotational twins -----
+#
+# The same loop through the suite's master, with the translational names
+# the suite uses (a twin's Slaves reach `inertia` by `mass`, `angle` by
+# `position`); a_max = force_max/mass is torque_max/inertia on the twins.
+
+MASS, FORCE_MAX = 2.0, 3.0
+A_MAX = FORCE_MAX / MASS
+
+
+@pytest.mark.parametrize("structure,support,slower", [
+    ("closed_loop_bang_bang", (0.3, 0.3), 0.02),
+    ("closed_loop_continuous", (0.2, 0.4), 0.25),
+    ("closed_loop_boundary_layer", (0.2, 0.4), 0.10),
+])
+def test_each_structure_against_the_oracle_on_both_axes(axis_loop, axes, structure, support, slower):
+    import reference as ref
+
+    nu, d = 0.3, 1.0
+    mechanics = dict(mass=MASS, force_max=FORCE_MAX)
+    tr = axis_loop(ctrl=dict(structure=structure, nu_min=support[0], nu_max=support[1],
+                             rule="minimax", target_position=d, **mechanics),
+                   plnt=dict(nu_min=nu, nu_max=nu, **mechanics), stop=5.0, after_arrival=0.2)
+    t_star = ref.rest_to_rest_time(d, A_MAX, nu)
+    assert tr.arrival is not None and tr.stays, axes[0].path
+    assert t_star - 2e-3 <= tr.arrival <= (1 + slower) * t_star, (tr.arrival, t_star)
+    assert abs(tr.x1[-1] - d) <= 1e-3 and abs(tr.x2[-1]) <= 1e-3

@@ -1,5 +1,6 @@
 """Both FMUs are valid FMI 2.0 Co-Simulation FMUs that fmpy loads, validates and
-simulates (validation and simulation with defaults also for the FMI 3.0 builds)."""
+simulates (validation and simulation with defaults also for the FMI 3.0 builds
+and the rotational twins)."""
 
 import math
 import zipfile
@@ -29,6 +30,7 @@ def test_archive_layout(any_fmu):
 def test_model_description_capabilities(any_fmu):
     md = read_model_description(any_fmu)
     cs = md.coSimulation
+    ident = cs.modelIdentifier
     assert md.fmiVersion == "2.0"
     assert cs.canHandleVariableCommunicationStepSize
     assert cs.canGetAndSetFMUstate
@@ -40,7 +42,11 @@ def test_model_description_capabilities(any_fmu):
     assert (float(d.startTime), float(d.stopTime), float(d.stepSize)) == (0.0, 5.0, 1e-3)
     assert all(v.description for v in md.modelVariables)
     units = {u.name for u in md.unitDefinitions}
-    assert units >= {"m", "m/s", "m/s2", "N", "kg", "s"}
+    if ident.endswith("Rotational"):
+        assert units >= {"rad", "rad/s", "rad/s2", "N.m", "kg.m2", "s"}
+        assert not units & {"m", "m/s", "m/s2", "N", "kg"}
+    else:
+        assert units >= {"m", "m/s", "m/s2", "N", "kg", "s"}
 
 
 def test_simulates_with_defaults(any_build):

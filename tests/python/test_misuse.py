@@ -4,8 +4,8 @@ an fmpy user can make them): calls out of state order, unknown value
 references, null arrays with a count, bad step sizes, a wrong GUID or
 fmuType, odd resource locations, fmi2FreeInstance(NULL). Each returns an
 error status with a logged message, or is a documented no-op; none crashes.
-The generic cases run against the FMI 2.0 and the FMI 3.0 builds (`Raw`
-makes the raw calls of each standard); the FMI 3.0 instantiation cases are
+The generic cases run against the FMI 2.0 and the FMI 3.0 builds and the rotational
+twins (`Raw` makes the raw calls of each standard); the FMI 3.0 instantiation cases are
 in test_fmi3.py.
 """
 
@@ -92,18 +92,25 @@ def fresh(slaves, state):
     return s, logged
 
 
-@pytest.fixture(params=[(f, v) for v in VERSIONS for f in FMUS], ids=lambda p: f"{p[0]}-{p[1]}")
-def slaves(request, controller, plant, controller3, plant3):
-    """Each FMU of each build."""
-    fmu, version = request.param
-    builds = {"2.0": (controller, plant), "3.0": (controller3, plant3)}[version]
+BUILDS = VERSIONS + ["rotational"]
+
+
+@pytest.fixture(params=[(f, b) for b in BUILDS for f in FMUS], ids=lambda p: f"{p[0]}-{p[1]}")
+def slaves(request, controller, plant, controller3, plant3, controller_rot, plant_rot):
+    """Each FMU of each build (FMI 2.0, 3.0, the rotational twins)."""
+    fmu, build = request.param
+    builds = {"2.0": (controller, plant), "3.0": (controller3, plant3),
+              "rotational": (controller_rot, plant_rot)}[build]
     return builds[FMUS.index(fmu)]
 
 
-@pytest.fixture(params=FMUS)
-def slaves2(request, controller, plant):
-    """Each FMU of the FMI 2.0 build (for the cases particular to FMI 2.0)."""
-    return controller if request.param == "controller" else plant
+@pytest.fixture(params=[(f, a) for a in ("2.0", "rotational") for f in FMUS], ids=lambda p: f"{p[0]}-{p[1]}")
+def slaves2(request, controller, plant, controller_rot, plant_rot):
+    """Each FMU of the FMI 2.0 builds, translational and rotational (for the
+    cases particular to FMI 2.0)."""
+    fmu, build = request.param
+    builds = (controller, plant) if build == "2.0" else (controller_rot, plant_rot)
+    return builds[FMUS.index(fmu)]
 
 
 def raw(slaves, s):
@@ -261,9 +268,23 @@ def test_unsupported_functions_are_errors_with_the_reason(slaves2):
     s.freeInstance()
 
 
-@pytest.fixture
-def pair(version, controller, plant, controller3, plant3):
-    return (controller, plant) if version == "2.0" else (controller3, plant3)
+@pytest.fixture(params=BUILDS)
+def pair(request, controller, plant, controller3, plant3, controller_rot, plant_rot):
+    return {"2.0": (controller, plant), "3.0": (controller3, plant3),
+            "rotational": (controller_rot, plant_rot)}[request.param]
+
+
+def test_fmu_states_and_handles_of_the_other_axis_are_refused(controller, controller_rot):
+    c, _ = fresh(controller, "step")
+    r, logged = fresh(controller_rot, "step")
+    blob = c.serializeFMUstate(c.getFMUstate())
+    with pytest.raises(FMICallException):
+        r.deSerializeFMUstate(blob)
+    assert "belongs to GUID" in errors(logged)
+    assert status_of(raw(controller_rot, r).do_step, c.component, 0.0, 1e-3) == 3
+    c.doStep(0.0, 1e-3)
+    c.freeInstance()
+    r.freeInstance()
 
 
 def test_fmu_states_of_the_other_fmu_are_refused(pair):
