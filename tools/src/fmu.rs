@@ -166,9 +166,10 @@ pub fn check_generated() -> Result<()> {
     }
 }
 
-/// `gen`, release build, symbol check, `.fmu` archives: the FMI 2.0 ones in
-/// `target/fmu/`, the FMI 3.0 ones in `target/fmu/fmi3/`. Returns the
-/// archives, 2.0 first.
+/// `gen`, release build, symbol check, `.fmu` archives: the FMI 2.0 ones
+/// (with the rotational twins) in `target/fmu/`, the FMI 3.0 ones in
+/// `target/fmu/fmi3/`; then the closed loops as SSP (`target/fmu/*.ssp`).
+/// Returns the `.fmu` archives, 2.0 first.
 pub fn build() -> Result<Vec<PathBuf>> {
     generate()?;
     let mut args = vec!["build".to_string(), "--release".to_string()];
@@ -193,6 +194,9 @@ pub fn build() -> Result<Vec<PathBuf>> {
             println!("wrote {}", rel(&archive));
             archives.push(archive);
         }
+    }
+    for ssp in crate::ssp::build(&target_dir().join("fmu"))? {
+        println!("wrote {}", rel(&ssp));
     }
     Ok(archives)
 }

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo xtask gen     regenerate modelDescription/*.xml and docs/parameters.md from the variable tables
-//! cargo xtask build   gen, build the shared libraries in release, check their symbols, write target/fmu/*.fmu
+//! cargo xtask build   gen, build the shared libraries in release, check their symbols, write target/fmu/*.fmu and the closed loops target/fmu/*.ssp
 //! cargo xtask test    build, cargo test --workspace, then the fmpy suite (pytest) in target/venv
 //! cargo xtask demo    build, then the paper's closed loops through the native master: table, CSVs, figures in target/demo
 //! cargo xtask bench   the control-quality benchmark and the instructions per co-simulation step
@@ -14,6 +14,7 @@ mod bench;
 mod campaign;
 mod demo;
 mod fmu;
+mod ssp;
 mod tests;
 mod util;
 mod valgrind;
@@ -23,7 +24,8 @@ use std::process::ExitCode;
 const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | valgrind | campaign>
 
   gen    regenerate modelDescription/*.xml and docs/parameters.md from the variable tables
-  build  gen, cargo build --release of both FMUs, symbol check, write target/fmu/*.fmu
+  build  gen, cargo build --release of the FMUs, symbol check, write target/fmu/*.fmu
+         and the closed loops as SSP, target/fmu/ClosedLoop.ssp and ClosedLoopRotational.ssp
   test   every test: build, cargo test --workspace, the fmpy suite in target/venv
   demo   build, then the paper's closed loops through the native co-simulation master:
          a table against the time-optimal oracle, CSVs and phase-plane figures in target/demo
