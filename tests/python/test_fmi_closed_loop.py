@@ -94,9 +94,9 @@ A_MAX = FORCE_MAX / MASS
 
 
 @pytest.mark.parametrize("structure,support,slower", [
-    ("closed_loop_bang_bang", (0.3, 0.3), 0.02),
-    ("closed_loop_continuous", (0.2, 0.4), 0.25),
-    ("closed_loop_boundary_layer", (0.2, 0.4), 0.10),
+    ("closed_loop_bang_bang", (0.3, 0.3), 0.01),
+    ("closed_loop_continuous", (0.2, 0.4), 0.05),
+    ("closed_loop_boundary_layer", (0.2, 0.4), 0.03),
 ])
 def test_each_structure_against_the_oracle_on_both_axes(axis_loop, axes, structure, support, slower):
     import reference as ref
@@ -110,3 +110,15 @@ def test_each_structure_against_the_oracle_on_both_axes(axis_loop, axes, structu
     assert tr.arrival is not None and tr.stays, axes[0].path
     assert t_star - 2e-3 <= tr.arrival <= (1 + slower) * t_star, (tr.arrival, t_star)
     assert abs(tr.x1[-1] - d) <= 1e-3 and abs(tr.x2[-1]) <= 1e-3
+
+
+def test_the_twins_give_the_translational_trajectory_bit_for_bit(controller, plant, controller_rot, plant_rot):
+    from master import closed_loop
+
+    setup = dict(ctrl=dict(structure="closed_loop_boundary_layer", rule="minimax", mass=MASS,
+                           force_max=FORCE_MAX),
+                 plnt=dict(nu_min=0.3, nu_max=0.3, mass=MASS, force_max=FORCE_MAX), stop=3.0)
+    a = closed_loop(controller, plant, **setup)
+    b = closed_loop(controller_rot, plant_rot, **setup)
+    for field in ("t", "x1", "x2", "u", "region", "reached", "switches", "nu"):
+        assert (getattr(a, field) == getattr(b, field)).all(), field

@@ -81,8 +81,10 @@ impl Model for Plant {
         };
         p.start_time = experiment.start_time;
         let core = Core::new(&p)?;
+        // The events name no unit or body: the rotational twin logs them
+        // as they are (its error messages are translated, crate::rotational).
         log.event(&format!(
-            "plant ready: a_max = {} m/s2, nu(t0) = {}, integrator tolerance {}",
+            "plant ready: a_max = {}, nu(t0) = {}, integrator tolerance {}",
             core.a_max(),
             core.nu(),
             p.tolerance
@@ -119,7 +121,7 @@ impl Model for Plant {
         self.core.step_to(force, time + step)?;
         let stops = self.core.stop_count();
         if stops > self.stops {
-            log.event(&format!("t = {}: the body came to rest", time + step));
+            log.event(&format!("t = {}: at rest (x2 = 0)", time + step));
             self.stops = stops;
         }
         Ok(())
