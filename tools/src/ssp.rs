@@ -291,6 +291,10 @@ fn write_annotation(w: &mut W) -> io::Result<()> {
                                     w.create_element("oms:FixedStepMaster")
                                         .with_attribute(("description", "oms-ma"))
                                         .with_attribute(("stepSize", real(STEP).as_str()))
+                                        // as OMSimulator writes them; its fixed-step
+                                        // master does not use them
+                                        .with_attribute(("absoluteTolerance", "0.0001"))
+                                        .with_attribute(("relativeTolerance", "0.0001"))
                                         .write_empty()?;
                                     Ok(())
                                 })?;
@@ -398,4 +402,39 @@ fn write_zip(archive: &Path, entries: &[(String, Vec<u8>)]) -> Result<()> {
     }
     zip.finish().map_err(|e| fail(&e))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_connections_join_an_output_to_an_input_of_the_same_unit() {
+        for l in loops() {
+            for (from, out_var, to, in_var) in CONNECTIONS {
+                let (a, b) = (l.variable(from, out_var), l.variable(to, in_var));
+                assert_eq!(a.causality, Causality::Output, "{}: {}", l.name, a.name);
+                assert_eq!(b.causality, Causality::Input, "{}: {}", l.name, b.name);
+                assert!(
+                    matches!(a.ty, VarType::Real { .. }) && matches!(b.ty, VarType::Real { .. })
+                );
+                assert_eq!(a.unit, b.unit, "{}: {} -> {}", l.name, a.name, b.name);
+                assert!(l.connectors(from).contains(&a) && l.connectors(to).contains(&b));
+            }
+        }
+    }
+
+    #[test]
+    fn the_twins_loop_speaks_of_the_rotary_axis() {
+        let [translational, rotational] = loops();
+        let (t, r) = (ssd(&translational), ssd(&rotational));
+        assert!(t.contains(r#"startConnector="force""#) && t.contains(r#"unit="m""#));
+        assert!(r.contains(r#"startConnector="torque""#) && r.contains(r#"unit="rad""#));
+        assert!(!r.contains(r#"unit="m""#) && !r.contains("force"));
+        assert!(ssv(&rotational).contains(r#"name="controller.target_angle""#));
+        for text in [t, r] {
+            assert!(text.contains(r#"<ssc:Annotation type="org.openmodelica">"#));
+            assert!(text.contains(r#"<ssd:DefaultExperiment startTime="0.0" stopTime="5.0"/>"#));
+        }
+    }
 }
