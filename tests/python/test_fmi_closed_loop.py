@@ -81,3 +81,44 @@ def test_the_coupled_pair_rolls_back_and_replays_bit_identically(controller, pla
     for s in (c, p):
         s.terminate()
         s.freeInstance()
+
+
+# --- Over both axes: the translational FMUs and the rotational twins -----
+#
+# The same loop through the suite's master, with the translational names
+# the suite uses (a twin's Slaves reach `inertia` by `mass`, `angle` by
+# `position`); a_max = force_max/mass is torque_max/inertia on the twins.
+
+MASS, FORCE_MAX = 2.0, 3.0
+A_MAX = FORCE_MAX / MASS
+
+
+@pytest.mark.parametrize("structure,support,slower", [
+    ("closed_loop_bang_bang", (0.3, 0.3), 0.01),
+    ("closed_loop_continuous", (0.2, 0.4), 0.05),
+    ("closed_loop_boundary_layer", (0.2, 0.4), 0.03),
+])
+def test_each_structure_against_the_oracle_on_both_axes(axis_loop, axes, structure, support, slower):
+    import reference as ref
+
+    nu, d = 0.3, 1.0
+    mechanics = dict(mass=MASS, force_max=FORCE_MAX)
+    tr = axis_loop(ctrl=dict(structure=structure, nu_min=support[0], nu_max=support[1],
+                             rule="minimax", target_position=d, **mechanics),
+                   plnt=dict(nu_min=nu, nu_max=nu, **mechanics), stop=5.0, after_arrival=0.2)
+    t_star = ref.rest_to_rest_time(d, A_MAX, nu)
+    assert tr.arrival is not None and tr.stays, axes[0].path
+    assert t_star - 2e-3 <= tr.arrival <= (1 + slower) * t_star, (tr.arrival, t_star)
+    assert abs(tr.x1[-1] - d) <= 1e-3 and abs(tr.x2[-1]) <= 1e-3
+
+
+def test_the_twins_give_the_translational_trajectory_bit_for_bit(controller, plant, controller_rot, plant_rot):
+    from master import closed_loop
+
+    setup = dict(ctrl=dict(structure="closed_loop_boundary_layer", rule="minimax", mass=MASS,
+                           force_max=FORCE_MAX),
+                 plnt=dict(nu_min=0.3, nu_max=0.3, mass=MASS, force_max=FORCE_MAX), stop=3.0)
+    a = closed_loop(controller, plant, **setup)
+    b = closed_loop(controller_rot, plant_rot, **setup)
+    for field in ("t", "x1", "x2", "u", "region", "reached", "switches", "nu"):
+        assert (getattr(a, field) == getattr(b, field)).all(), field
