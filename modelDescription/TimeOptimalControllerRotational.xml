@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalControllerRotational" guid="{28812c0c-584a-8bc8-87a0-ad752d595aec}" description="Random time-optimal control (Kulczycki) of a rotary axis with uncertain friction: a sampled feedback law with direct feedthrough from angle and angular velocity to the torque demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalControllerRotational" guid="{3133195b-ca86-81b3-af57-d6391bcf0b3c}" description="Random time-optimal control (Kulczycki) of a rotary axis with uncertain friction: a sampled feedback law with direct feedthrough from angle and angular velocity to the torque demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TimeOptimalControllerRotational" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -292,6 +292,34 @@
     <ScalarVariable name="nu_std" valueReference="50" description="Posterior standard deviation of the friction level (adaptation = posterior; with none, the prior&apos;s)." causality="output" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable name="dead_time" valueReference="51" description="Dead time d (s), 0 &lt;= d &lt;= 1 and at most 1000 communication steps, between the torque output and the torque on the shaft (fieldbus cycle, computation): the controller predicts the state at the instant its output takes effect; 0 = none." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable name="actuator_time_constant" valueReference="52" description="Time constant T_a (s), 0 &lt;= T_a &lt;= 1, of the drive&apos;s first-order torque lag (current loop) T_a T&apos; = torque - T: the controller switches so that the lagged torque switches where the law wants; 0 = none." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable name="angle_noise" valueReference="53" description="Standard deviation (rad), &gt;= 0, of the angle input as a reading (sensor noise; for an encoder of resolution r include r/sqrt(12)): &gt; 0 turns on the state estimator; 0 = exact." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable name="angular_velocity_noise" valueReference="54" description="Standard deviation (rad/s), &gt;= 0, of the angular_velocity input as a reading: &gt; 0 turns on the state estimator; 0 = exact." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable name="velocity_input" valueReference="55" description="True: the angular_velocity input is a reading of the shaft&apos;s speed. False: the axis has no speed sensor, the angular_velocity input is ignored and the speed is estimated from the angles (needs angle_noise &gt; 0)." causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable name="angle_estimate" valueReference="56" description="The angle (rad) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angle input itself in the ideal loop)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable name="angular_velocity_estimate" valueReference="57" description="The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -303,6 +331,8 @@
       <Unknown index="10" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="50" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="51" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="57" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="58" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -313,6 +343,8 @@
       <Unknown index="10"/>
       <Unknown index="50"/>
       <Unknown index="51"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

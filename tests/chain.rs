@@ -97,7 +97,11 @@ fn run(
     let t_star = coulomb_constant(&mech, nu, (0.0, 0.0), (distance, 0.0))
         .unwrap()
         .t_arrival;
-    let offset = if structure == Structure::BoundaryLayer { 0.1 } else { 0.0 };
+    let offset = if structure == Structure::BoundaryLayer {
+        0.1
+    } else {
+        0.0
+    };
     let mut closed = closed_loop(structure, offset);
     let mut chain = told.map(|p| Chain::new(p, &closed).unwrap());
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(distance.to_bits() ^ nu.to_bits());
@@ -309,9 +313,16 @@ fn the_prediction_over_the_dead_time_is_the_plant_later() {
             let mut probe = plant.clone();
             for j in 0..10 {
                 s = axis.advance(s, delayed(k + j), H);
-                probe.step_to(delayed(k + j), (k + j + 1) as f64 * H).unwrap();
+                probe
+                    .step_to(delayed(k + j), (k + j + 1) as f64 * H)
+                    .unwrap();
             }
-            assert!((s.x - probe.position()).abs() < 1e-9, "{} vs {}", s.x, probe.position());
+            assert!(
+                (s.x - probe.position()).abs() < 1e-9,
+                "{} vs {}",
+                s.x,
+                probe.position()
+            );
             assert!((s.v - probe.velocity()).abs() < 1e-8);
             assert!(d == 10.0 * H);
         }

@@ -38,6 +38,11 @@ pub struct Rotary {
     pub unit: &'static str,
     /// The description in rotary words.
     pub description: &'static str,
+    /// The controller's description where it differs from the plant's:
+    /// the drive chain's parameters describe the plant's chain in the
+    /// plant and what the controller is told in the controller (`""` =
+    /// the same).
+    pub told: &'static str,
 }
 
 const fn rotary(
@@ -51,6 +56,22 @@ const fn rotary(
         name,
         unit,
         description,
+        told: "",
+    }
+}
+
+/// An entry of the drive chain: the plant's description, then the
+/// controller's.
+const fn chain(
+    translational: &'static str,
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    told: &'static str,
+) -> Rotary {
+    Rotary {
+        told,
+        ..rotary(translational, name, unit, description)
     }
 }
 
@@ -243,11 +264,25 @@ pub const ROTARY: &[Rotary] = &[
         "rad/s",
         "Initial angular velocity x2(0) (rad/s).",
     ),
-    rotary(
+    chain(
         "actuator_time_constant",
         "actuator_time_constant",
         "s",
         "Time constant T_a (s), >= 0, of a first-order lag T_a T' = torque - T between the torque input and the shaft; 0 = no lag.",
+        "Time constant T_a (s), 0 <= T_a <= 1, of the drive's first-order torque lag (current loop) T_a T' = torque - T: the controller switches so that the lagged torque switches where the law wants; 0 = none.",
+    ),
+    chain(
+        "dead_time",
+        "dead_time",
+        "s",
+        "Dead time d (s), 0 <= d <= 1: the torque on the shaft at t follows the torque input set at t - d (then the lag, if any); before the start time plus d it is 0; 0 = none.",
+        "Dead time d (s), 0 <= d <= 1 and at most 1000 communication steps, between the torque output and the torque on the shaft (fieldbus cycle, computation): the controller predicts the state at the instant its output takes effect; 0 = none.",
+    ),
+    rotary(
+        "velocity_input",
+        "velocity_input",
+        "",
+        "True: the angular_velocity input is a reading of the shaft's speed. False: the axis has no speed sensor, the angular_velocity input is ignored and the speed is estimated from the angles (needs angle_noise > 0).",
     ),
     // Sensor and estimator variables.
     rotary(
@@ -272,25 +307,27 @@ pub const ROTARY: &[Rotary] = &[
         "position_estimate",
         "angle_estimate",
         "rad",
-        "The estimate of the angle (rad) the control law acts on.",
+        "The angle (rad) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angle input itself in the ideal loop).",
     ),
     rotary(
         "velocity_estimate",
         "angular_velocity_estimate",
         "rad/s",
-        "The estimate of the angular velocity (rad/s) the control law acts on.",
+        "The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop).",
     ),
-    rotary(
+    chain(
         "position_noise",
         "angle_noise",
         "rad",
         "Standard deviation of the angle sensor's noise (rad), >= 0; 0 = exact readings.",
+        "Standard deviation (rad), >= 0, of the angle input as a reading (sensor noise; for an encoder of resolution r include r/sqrt(12)): > 0 turns on the state estimator; 0 = exact.",
     ),
-    rotary(
+    chain(
         "velocity_noise",
         "angular_velocity_noise",
         "rad/s",
         "Standard deviation of the angular velocity sensor's noise (rad/s), >= 0; 0 = exact readings.",
+        "Standard deviation (rad/s), >= 0, of the angular_velocity input as a reading: > 0 turns on the state estimator; 0 = exact.",
     ),
 ];
 
@@ -328,12 +365,16 @@ pub fn name(translational: &str) -> &str {
 }
 
 /// The rotational row of a translational one.
-fn rotate_variable(v: &Variable) -> Variable {
+fn rotate_variable(v: &Variable, told: bool) -> Variable {
     let mut out = *v;
     if let Some(r) = entry(v.name) {
         out.name = r.name;
         out.unit = (!r.unit.is_empty()).then_some(r.unit);
-        out.description = r.description;
+        out.description = if told && !r.told.is_empty() {
+            r.told
+        } else {
+            r.description
+        };
     }
     if let Dependencies::Inputs(inputs) = v.dependencies {
         let renamed: Vec<&'static str> = inputs
@@ -347,7 +388,9 @@ fn rotate_variable(v: &Variable) -> Variable {
 
 /// The rotational twin of the table `info`: every row renamed by
 /// [`ROTARY`], in the same order (so with the same value references), the
-/// rotational [`UNITS`], the same enumerations and default experiment.
+/// rotational [`UNITS`], the same enumerations and default experiment;
+/// `told` for the controller (the drive chain's descriptions of what it is
+/// told).
 ///
 /// The rows are leaked: a twin's table is built once per process, into a
 /// `static` (as the translational tables are `static`s).
@@ -355,8 +398,13 @@ pub fn rotate(
     info: &ModelInfo,
     model_identifier: &'static str,
     description: &'static str,
+    told: bool,
 ) -> ModelInfo {
-    let variables: Vec<Variable> = info.variables.iter().map(rotate_variable).collect();
+    let variables: Vec<Variable> = info
+        .variables
+        .iter()
+        .map(|v| rotate_variable(v, told))
+        .collect();
     ModelInfo::new(
         model_identifier,
         description,
@@ -422,6 +470,7 @@ static CONTROLLER: LazyLock<ModelInfo> = LazyLock::new(|| {
         &controller::variables::INFO,
         "TimeOptimalControllerRotational",
         "Random time-optimal control (Kulczycki) of a rotary axis with uncertain friction: a sampled feedback law with direct feedthrough from angle and angular velocity to the torque demand, or an open-loop profile.",
+        true,
     )
 });
 
@@ -430,6 +479,7 @@ static PLANT: LazyLock<ModelInfo> = LazyLock::new(|| {
         &plant::variables::INFO,
         "RandomFrictionPlantRotational",
         "A rotary axis with random friction: x1' = x2, x2' in a_max (u - V(t) F(x2)) with x1 the angle and a_max = torque_max/inertia, with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions.",
+        false,
     )
 });
 

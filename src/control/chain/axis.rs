@@ -160,7 +160,8 @@ impl Axis {
         // inside where the motion decelerates first and accelerates at the
         // end, at the extremum of v (where the acceleration vanishes)
         let mut stop_before = if v1 * dir <= 0.0 { Some(left) } else { None };
-        let slows_then_speeds = (s.force - self.nu * dir) * dir < 0.0 && (f1 - self.nu * dir) * dir > 0.0;
+        let slows_then_speeds =
+            (s.force - self.nu * dir) * dir < 0.0 && (f1 - self.nu * dir) * dir > 0.0;
         if stop_before.is_none() && slows_then_speeds {
             // u − ν·dir + (F0 − u)·e^(−t/T) = 0
             let r = -(u - self.nu * dir) / (s.force - u);

@@ -415,7 +415,10 @@ impl Chain {
         }
         // a run of equal commands is one entry: the prediction advances
         // over it in one piece
-        if m.issued.back().is_none_or(|&(_, u)| u.to_bits() != step.decision.u.to_bits()) {
+        if m.issued
+            .back()
+            .is_none_or(|&(_, u)| u.to_bits() != step.decision.u.to_bits())
+        {
             m.issued.push_back((time, step.decision.u));
         }
         let horizon = time - self.params.dead_time;
