@@ -40,6 +40,12 @@ pub struct Axis {
     pub lag: f64,
 }
 
+/// `f(0+)` of a shape, out of line (see [`Axis::hold`]).
+#[inline(never)]
+fn limit_at_zero(shape: &FrictionShape) -> f64 {
+    shape.limit_at_zero()
+}
+
 /// Substeps of the non-Coulomb shapes: at most this long (s).
 const SUBSTEP: f64 = 2.5e-4;
 
@@ -57,7 +63,14 @@ impl Axis {
     /// The level that holds the body at rest.
     #[inline]
     fn hold(&self) -> f64 {
-        (self.nu * self.shape.limit_at_zero()).max(0.0)
+        // Coulomb first: inlined, the other shapes' `exp`/`powf` would be
+        // evaluated speculatively
+        let g0 = if self.shape.is_coulomb() {
+            1.0
+        } else {
+            limit_at_zero(&self.shape)
+        };
+        (self.nu * g0).max(0.0)
     }
 
     /// The acceleration `v'` at velocity `v != 0` under the force `f`.
@@ -182,15 +195,30 @@ impl Axis {
                 left,
             );
         };
-        // the first stop: bisection on [0, hi]
+        // the first stop: Newton's method on v(t) = 0 (v' = a·(F − ν·dir)),
+        // kept inside the bracket [lo, hi] by bisection where it leaves it
         let mut lo = 0.0;
-        for _ in 0..48 {
-            let mid = 0.5 * (lo + hi);
-            if self.coulomb_at(&s, u, dir, mid).0 * dir > 0.0 {
-                lo = mid;
+        let mut t = 0.0;
+        for _ in 0..60 {
+            let (v, _, f) = self.coulomb_at(&s, u, dir, t);
+            if v * dir > 0.0 {
+                lo = t;
             } else {
-                hi = mid;
+                hi = t;
             }
+            let slope = self.a_max * (f - self.nu * dir);
+            let newton = t - v / slope;
+            let next = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if (next - t).abs() <= 1e-15 * (1.0 + t) || hi - lo <= 1e-15 * (1.0 + hi) {
+                // converged: the root is `next` (Newton) or the bracket
+                hi = next.clamp(lo, hi);
+                break;
+            }
+            t = next;
         }
         let (_, x, force) = self.coulomb_at(&s, u, dir, hi);
         (AxisState { x, v: 0.0, force }, hi.max(f64::MIN_POSITIVE))
