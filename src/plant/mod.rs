@@ -43,6 +43,20 @@
 //! master slices time beyond that tolerance (the `ou` grid, the stops and
 //! the breakaways are located in absolute time).
 //!
+//! # Drive chain: dead time and sensors
+//! Between the `force` input and the lag, an optional dead time `T_d`
+//! (`dead_time`, [`delay`]): the lag's input at `t` is the input held at
+//! `t − T_d`, `0` before `start_time + T_d`. A step is split where the
+//! delayed input changes and each piece is integrated as above (closed form
+//! for Coulomb, the lag carried across the pieces), so the dead time is
+//! exact for any communication step. The sensors ([`sensor`]) read the
+//! state at each communication point: `measured_position` with white
+//! Gaussian noise and the encoder's quantisation, `measured_velocity` with
+//! white Gaussian noise, drawn from their own stream of the seed; `position`
+//! and `velocity` stay the true state. With `dead_time`,
+//! `encoder_resolution`, `position_noise` and `velocity_noise` all `0` the
+//! plant is the plant without them, bit for bit.
+//!
 //! # Outputs
 //! `friction_force` is defined by `mass·acceleration = applied − friction_force`:
 //! `force_max·V·f(x2)` while sliding, the applied force itself while
@@ -73,18 +87,23 @@
 
 pub mod actuator;
 mod coulomb;
+mod delay;
 mod integrate;
 pub mod process;
 mod rank_map;
+mod sensor;
 
 use serde::{Deserialize, Serialize};
 
 use self::actuator::ForceProfile;
 use self::coulomb::CoulombStep;
+pub use self::delay::DEAD_TIME_MAX;
+use self::delay::DelayLine;
 use self::integrate::{Kinematics, Motion};
 pub use self::process::{FrictionProcess, ProcessKind};
+use self::sensor::Sensors;
 use crate::density::Density;
-use crate::error::{ParamError, ParamResult, finite, non_negative, positive};
+use crate::error::{ParamError, ParamResult, finite, in_closed, non_negative, positive};
 use crate::friction::FrictionShape;
 use crate::numerics::ode::{OdeError, Options};
 
@@ -120,12 +139,29 @@ pub struct PlantParams {
     pub tolerance: f64,
     /// The start time (s) of the simulation (`fmi2SetupExperiment`).
     pub start_time: f64,
+    /// `dead_time` `T_d` (s), `0 <= T_d <= 1` ([`DEAD_TIME_MAX`]), `0` =
+    /// none: the force acting at `t` (before the lag) is the input held at
+    /// `t − T_d`, and `0` before `start_time + T_d`.
+    #[serde(default)]
+    pub dead_time: f64,
+    /// `encoder_resolution` `r >= 0` (m): `measured_position` is rounded to
+    /// the nearest multiple of `r`; `0` = no quantisation.
+    #[serde(default)]
+    pub encoder_resolution: f64,
+    /// `position_noise` `σ_x >= 0` (m): the standard deviation of the white
+    /// Gaussian noise on `measured_position` (before the quantisation).
+    #[serde(default)]
+    pub position_noise: f64,
+    /// `velocity_noise` `σ_v >= 0` (m/s): the standard deviation of the
+    /// white Gaussian noise on `measured_velocity`.
+    #[serde(default)]
+    pub velocity_noise: f64,
 }
 
 impl PlantParams {
     /// The FMU's start values (`mass = 1`, `force_max = 1`, at rest at 0,
-    /// Coulomb, `s = 1`, `constant`, seed 1, no lag, `tolerance = 1e-9`)
-    /// with the given density.
+    /// Coulomb, `s = 1`, `constant`, seed 1, no lag, `tolerance = 1e-9`, no
+    /// dead time, exact sensors) with the given density.
     pub fn new(density: Density) -> Self {
         Self {
             mass: 1.0,
@@ -140,6 +176,10 @@ impl PlantParams {
             actuator_time_constant: 0.0,
             tolerance: 1e-9,
             start_time: 0.0,
+            dead_time: 0.0,
+            encoder_resolution: 0.0,
+            position_noise: 0.0,
+            velocity_noise: 0.0,
         }
     }
 }
@@ -207,6 +247,12 @@ pub struct PlantOutputs {
     pub nu: f64,
     /// `stuck`: at rest and held by stiction under this input.
     pub stuck: bool,
+    /// `measured_position` (m): the encoder's reading of `position`, with
+    /// its noise and quantisation; `position` itself with exact sensors.
+    pub measured_position: f64,
+    /// `measured_velocity` (m/s): the reading of `velocity` with its noise;
+    /// `velocity` itself with exact sensors.
+    pub measured_velocity: f64,
 }
 
 /// The validated constants of the motion.
@@ -220,6 +266,9 @@ struct Config {
     /// `max(s, f(0+))`.
     hold_ratio: f64,
     actuator_time_constant: f64,
+    /// `T_d`, `0` = none.
+    dead_time: f64,
+    sensors: Sensors,
     rtol: f64,
     atol: [f64; 2],
 }
@@ -242,12 +291,18 @@ pub struct Plant {
     h_hint: f64,
     /// Stops (moving to rest) so far.
     stops: u64,
+    /// The inputs still to reach the body through the dead time.
+    delay: DelayLine,
+    /// Communication steps so far: the index of the current communication
+    /// point (the sensors' draws are addressed by it).
+    points: u64,
 }
 
 /// The memory of a [`Plant`] ([`Plant::memory`]): its state, everything
 /// the parameters do not determine (the friction realisation is a pure
-/// function of the seed, time and position).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// function of the seed, time and position, the sensors' noise of the seed
+/// and the point count).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Memory {
     t: f64,
     x1: f64,
@@ -256,6 +311,8 @@ pub struct Memory {
     nu: f64,
     h_hint: f64,
     stops: u64,
+    delay: DelayLine,
+    points: u64,
 }
 
 impl Plant {
@@ -279,11 +336,13 @@ impl Plant {
             nu,
             h_hint: 0.0,
             stops: 0,
+            delay: DelayLine::default(),
+            points: 0,
         })
     }
 
-    /// The memory: the state of the motion, the actuator and the
-    /// integrator, and the stop count.
+    /// The memory: the state of the motion, the actuator, the dead time
+    /// and the integrator, the stop count and the communication point.
     pub fn memory(&self) -> Memory {
         Memory {
             t: self.t,
@@ -293,6 +352,8 @@ impl Plant {
             nu: self.nu,
             h_hint: self.h_hint,
             stops: self.stops,
+            delay: self.delay.clone(),
+            points: self.points,
         }
     }
 
@@ -309,9 +370,12 @@ impl Plant {
             nu,
             h_hint,
             stops,
+            delay,
+            points,
         } = memory;
         (self.t, self.x1, self.x2) = (t, x1, x2);
         (self.applied, self.nu, self.h_hint, self.stops) = (applied, nu, h_hint, stops);
+        (self.delay, self.points) = (delay, points);
     }
 
     /// The current time (s).
@@ -329,10 +393,23 @@ impl Plant {
         self.x2
     }
 
-    /// The force applied to the body (N): the input without lag, the lag's
-    /// state with it.
+    /// The force applied to the body (N) at the end of the last step: the
+    /// (delayed) input without lag, the lag's state with it.
     pub fn applied_force(&self) -> f64 {
         self.applied
+    }
+
+    /// `(measured_position, measured_velocity)` at the current
+    /// communication point: the sensors' readings of the state (the state
+    /// itself with exact sensors). The same at every call until the next
+    /// step.
+    pub fn measured(&self) -> (f64, f64) {
+        self.config.sensors.measure(self.x1, self.x2, self.points)
+    }
+
+    /// The communication steps taken so far.
+    pub fn step_count(&self) -> u64 {
+        self.points
     }
 
     /// The current level `V`.
@@ -363,12 +440,16 @@ impl Plant {
     }
 
     /// The applied force if `force_in` were set now: the input itself
-    /// without lag (direct feedthrough), the lag's state with it.
+    /// without lag or dead time (direct feedthrough), the input of `T_d`
+    /// ago with a dead time and no lag, the lag's state with it.
     fn applied_now(&self, force_in: f64) -> f64 {
-        if self.config.actuator_time_constant == 0.0 {
-            force_in
-        } else {
+        let c = &self.config;
+        if c.actuator_time_constant != 0.0 {
             self.applied
+        } else if c.dead_time != 0.0 {
+            self.delay.at(self.t, c.dead_time)
+        } else {
+            force_in
         }
     }
 
@@ -391,6 +472,7 @@ impl Plant {
             let friction = c.force_max * nu * c.shape.f(self.x2);
             ((applied - friction) / c.mass, friction, false)
         };
+        let (measured_position, measured_velocity) = self.measured();
         PlantOutputs {
             position: self.x1,
             velocity: self.x2,
@@ -398,6 +480,8 @@ impl Plant {
             friction_force,
             nu,
             stuck,
+            measured_position,
+            measured_velocity,
         }
     }
 
@@ -425,25 +509,77 @@ impl Plant {
         if !force_in.is_finite() {
             return Err(StepError::NonFiniteForce { force: force_in });
         }
+        let mut s = Stretch {
+            t: self.t,
+            x1: self.x1,
+            x2: self.x2,
+            applied: self.applied,
+            h_hint: self.h_hint,
+            stops: 0,
+        };
+        let dead_time = self.config.dead_time;
+        if dead_time == 0.0 {
+            self.piece(&mut s, force_in, t_end, h)?;
+        } else {
+            let pushed = self.delay.push(self.t, force_in);
+            if let Err(e) = self.delayed(&mut s, t_end) {
+                if pushed {
+                    self.delay.undo_push();
+                }
+                return Err(e);
+            }
+            self.delay.forget_before(t_end, dead_time);
+        }
+        self.t = t_end;
+        self.x1 = s.x1;
+        self.x2 = s.x2;
+        self.stops += s.stops;
+        self.applied = s.applied;
+        self.h_hint = s.h_hint;
+        self.nu = self.process.level(self.t, self.x1);
+        self.points += 1;
+        Ok(())
+    }
+
+    /// The step to `t_end` through the dead time: split at the breakpoints
+    /// of the delayed input, each piece with its input held (module
+    /// [`delay`]).
+    fn delayed(&mut self, s: &mut Stretch, t_end: f64) -> Result<(), StepError> {
+        let dead_time = self.config.dead_time;
+        while s.t < t_end {
+            let b = self
+                .delay
+                .next_breakpoint(s.t, dead_time)
+                .filter(|&b| b < t_end)
+                .unwrap_or(t_end);
+            let input = self.delay.at(s.t, dead_time);
+            self.piece(s, input, b, b - s.t)?;
+        }
+        Ok(())
+    }
+
+    /// Advances `s` to `t1 = s.t + h` with `input` (the force before the
+    /// lag) held: in closed form when it can, else with the event-located
+    /// integrator. Commits nothing to the plant (the caller does).
+    fn piece(&mut self, s: &mut Stretch, input: f64, t1: f64, h: f64) -> Result<(), StepError> {
         let c = &self.config;
-        let force = ForceProfile::lagged(force_in, self.applied, self.t, c.actuator_time_constant);
+        let force = ForceProfile::lagged(input, s.applied, s.t, c.actuator_time_constant);
         let (x1, x2, stops) = if self.closed_form(&force) {
             CoulombStep {
                 a_max: c.a_max,
-                u: force_in / c.force_max,
+                u: input / c.force_max,
                 nu: self.nu,
                 hold: self.holding_threshold(self.nu),
             }
-            .advance(self.x1, self.x2, h)
+            .advance(s.x1, s.x2, h)
         } else {
-            self.integrate(force, t_end)?
+            self.integrate(force, s, t1)?
         };
-        self.t = t_end;
-        self.x1 = x1;
-        self.x2 = x2 + 0.0;
-        self.stops += stops;
-        self.applied = force.at(t_end);
-        self.nu = self.process.level(self.t, self.x1);
+        s.t = t1;
+        s.x1 = x1;
+        s.x2 = x2 + 0.0;
+        s.stops += stops;
+        s.applied = force.at(t1);
         Ok(())
     }
 
@@ -456,15 +592,21 @@ impl Plant {
         self.process.varies_in_time() || self.process.varies_in_position()
     }
 
-    /// The event-located step; commits nothing (the caller does).
-    fn integrate(&mut self, force: ForceProfile, t_end: f64) -> Result<(f64, f64, u64), StepError> {
+    /// The event-located step from `s` to `t_end`: the new `(x1, x2)` and
+    /// the stops on the way; carries the integrator's step size in `s`.
+    fn integrate(
+        &mut self,
+        force: ForceProfile,
+        s: &mut Stretch,
+        t_end: f64,
+    ) -> Result<(f64, f64, u64), StepError> {
         let c = &self.config;
         let nu_min = self.process.density().support().nu_min;
-        let mut h_hint = self.h_hint;
+        let mut h_hint = s.h_hint;
         let mut k = Kinematics {
-            t: self.t,
-            x1: self.x1,
-            x2: self.x2,
+            t: s.t,
+            x1: s.x1,
+            x2: s.x2,
             stops: 0,
         };
         Motion {
@@ -478,9 +620,22 @@ impl Plant {
             opts: Options::new(c.rtol, c.atol),
         }
         .advance(&mut k, t_end, &mut h_hint)?;
-        self.h_hint = h_hint;
+        s.h_hint = h_hint;
         Ok((k.x1, k.x2, k.stops))
     }
+}
+
+/// The state during a step, committed to the plant at its end (a refused
+/// or failed step leaves the plant as it was).
+#[derive(Debug, Clone, Copy)]
+struct Stretch {
+    t: f64,
+    x1: f64,
+    x2: f64,
+    /// The force on the body (the lag's state).
+    applied: f64,
+    h_hint: f64,
+    stops: u64,
 }
 
 impl Config {
@@ -489,6 +644,13 @@ impl Config {
         let stiction = non_negative("stiction", p.stiction)?;
         let actuator_time_constant =
             non_negative("actuator_time_constant", p.actuator_time_constant)?;
+        let dead_time = in_closed("dead_time", p.dead_time, 0.0, DEAD_TIME_MAX)?;
+        let sensors = Sensors::new(
+            p.encoder_resolution,
+            p.position_noise,
+            p.velocity_noise,
+            p.seed,
+        )?;
         let rtol = tolerance(p.tolerance)?;
         p.friction.validate()?;
         let v_ref = a_max.min(speed_scale(&p.friction));
@@ -500,6 +662,8 @@ impl Config {
             stiction,
             hold_ratio: stiction.max(p.friction.limit_at_zero()),
             actuator_time_constant,
+            dead_time,
+            sensors,
             rtol,
             atol: [rtol * v_ref, rtol * v_ref],
         })

@@ -13,6 +13,7 @@
 //! | 1 | `constant`: the level's uniform rank |
 //! | 2 | `ou`: the innovations `Z_k`, one per grid index `k` |
 //! | 3 | `position`: the random Fourier features |
+//! | 4 | the sensors' noise: draws `2k` (position) and `2k + 1` (velocity) at communication point `k` ([`super::sensor`]) |
 //!
 //! Draw `k` of a stream is the `u64` `w_k = lo + 2³²·hi` made of the 32-bit
 //! words `2k` (`lo`) and `2k + 1` (`hi`) of that stream; its uniform is
@@ -79,6 +80,8 @@ pub const POSITION_FEATURES: usize = 32;
 const STREAM_CONSTANT: u64 = 1;
 const STREAM_OU: u64 = 2;
 const STREAM_POSITION: u64 = 3;
+/// The sensors' noise (see the module docs), used by [`super::sensor`].
+pub(super) const STREAM_SENSOR: u64 = 4;
 
 /// Which friction-level process (the FMU enumeration `process`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -114,7 +117,7 @@ enum Law {
 }
 
 /// The ChaCha12 generator of `seed` on `stream`, at draw `k`.
-fn generator(seed: u64, stream: u64, k: u64) -> ChaCha12Rng {
+pub(super) fn generator(seed: u64, stream: u64, k: u64) -> ChaCha12Rng {
     let mut key = [0u8; 32];
     key[..8].copy_from_slice(&seed.to_le_bytes());
     let mut rng = ChaCha12Rng::from_seed(key);
@@ -131,7 +134,7 @@ fn next_uniform(rng: &mut ChaCha12Rng) -> f64 {
     ((w >> 11) as f64 + 0.5) * (1.0 / (1u64 << 53) as f64)
 }
 
-fn next_normal(rng: &mut ChaCha12Rng) -> f64 {
+pub(super) fn next_normal(rng: &mut ChaCha12Rng) -> f64 {
     std_normal_quantile(next_uniform(rng))
 }
 
