@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RandomFrictionPlant" guid="{1ae9687b-3ebe-8cac-a2d4-e2a66f0e86fc}" description="A mass on a guideway with random friction: x1&apos; = x2, x2&apos; in a_max (u - V(t) F(x2)), with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RandomFrictionPlant" guid="{583135fd-f51f-8350-b517-3620dfa68609}" description="A mass on a guideway with random friction: x1&apos; = x2, x2&apos; in a_max (u - V(t) F(x2)), with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RandomFrictionPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -186,6 +186,30 @@
     <ScalarVariable name="tolerance" valueReference="31" description="Relative tolerance of the integrator and its event location, 1e-14 &lt;= tolerance &lt;= 0.1; 0 = the tolerance of fmi2SetupExperiment when the master defines one, else 1e-9." causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="0.1" start="1e-9"/>
     </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="dead_time" valueReference="32" description="Dead time T_d (s), 0 &lt;= T_d &lt;= 1, before the actuator lag: the force acting at t is the force input held at t - T_d; 0 before start time + T_d (the drive was off before the simulation); 0 = none." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="encoder_resolution" valueReference="33" description="Resolution r (m), &gt;= 0, of the position encoder: measured_position is rounded to the nearest multiple of r (error within +-r/2); 0 = no quantisation." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="position_noise" valueReference="34" description="Standard deviation (m), &gt;= 0, of the white Gaussian noise on measured_position (added before the quantisation), one draw per communication point from the seed; 0 = none." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="velocity_noise" valueReference="35" description="Standard deviation (m/s), &gt;= 0, of the white Gaussian noise on measured_velocity, one draw per communication point from the seed; 0 = none." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="measured_position" valueReference="36" description="The encoder&apos;s reading of the position (m): position plus noise (position_noise), quantised to encoder_resolution; equal to position with exact sensors. Connect it to the controller&apos;s position." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="measured_velocity" valueReference="37" description="The reading of the velocity (m/s): velocity plus noise (velocity_noise); equal to velocity with exact sensors. Connect it to the controller&apos;s velocity." causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -195,6 +219,8 @@
       <Unknown index="5" dependencies="1" dependenciesKind="dependent"/>
       <Unknown index="6" dependencies="" dependenciesKind=""/>
       <Unknown index="7" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="37" dependencies="" dependenciesKind=""/>
+      <Unknown index="38" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2"/>
@@ -203,6 +229,8 @@
       <Unknown index="5"/>
       <Unknown index="6"/>
       <Unknown index="7"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="RandomFrictionPlant" instantiationToken="{1ae9687b-3ebe-8cac-a2d4-e2a66f0e86fc}" description="A mass on a guideway with random friction: x1&apos; = x2, x2&apos; in a_max (u - V(t) F(x2)), with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="RandomFrictionPlant" instantiationToken="{583135fd-f51f-8350-b517-3620dfa68609}" description="A mass on a guideway with random friction: x1&apos; = x2, x2&apos; in a_max (u - V(t) F(x2)), with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="RandomFrictionPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -52,7 +52,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="32" description="Simulation time." causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="38" description="Simulation time." causality="independent" variability="continuous" unit="s"/>
     <Float64 name="force" valueReference="0" description="Actuator force F on the body (N), held over the communication step; connect the controller&apos;s force. u = force/force_max." causality="input" variability="continuous" unit="N" start="0.0"/>
     <Float64 name="position" valueReference="1" description="Position x1 of the body (m)." causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="velocity" valueReference="2" description="Velocity x2 of the body (m/s)." causality="output" variability="continuous" initial="calculated" unit="m/s"/>
@@ -87,6 +87,12 @@
     <Int32 name="seed" valueReference="29" description="Seed (&gt;= 0) of the friction-level process: the same seed gives the same realisation whatever the communication step." causality="parameter" variability="fixed" initial="exact" min="0" start="1"/>
     <Float64 name="actuator_time_constant" valueReference="30" description="Time constant T_a (s), &gt;= 0, of a first-order lag T_a F&apos; = force - F between the force input and the body; 0 = no lag." causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" start="0.0"/>
     <Float64 name="tolerance" valueReference="31" description="Relative tolerance of the integrator and its event location, 1e-14 &lt;= tolerance &lt;= 0.1; 0 = the tolerance of fmi3EnterInitializationMode when the master defines one, else 1e-9." causality="parameter" variability="fixed" initial="exact" min="0.0" max="0.1" start="1e-9"/>
+    <Float64 name="dead_time" valueReference="32" description="Dead time T_d (s), 0 &lt;= T_d &lt;= 1, before the actuator lag: the force acting at t is the force input held at t - T_d; 0 before start time + T_d (the drive was off before the simulation); 0 = none." causality="parameter" variability="fixed" initial="exact" unit="s" min="0.0" max="1.0" start="0.0"/>
+    <Float64 name="encoder_resolution" valueReference="33" description="Resolution r (m), &gt;= 0, of the position encoder: measured_position is rounded to the nearest multiple of r (error within +-r/2); 0 = no quantisation." causality="parameter" variability="fixed" initial="exact" unit="m" min="0.0" start="0.0"/>
+    <Float64 name="position_noise" valueReference="34" description="Standard deviation (m), &gt;= 0, of the white Gaussian noise on measured_position (added before the quantisation), one draw per communication point from the seed; 0 = none." causality="parameter" variability="fixed" initial="exact" unit="m" min="0.0" start="0.0"/>
+    <Float64 name="velocity_noise" valueReference="35" description="Standard deviation (m/s), &gt;= 0, of the white Gaussian noise on measured_velocity, one draw per communication point from the seed; 0 = none." causality="parameter" variability="fixed" initial="exact" unit="m/s" min="0.0" start="0.0"/>
+    <Float64 name="measured_position" valueReference="36" description="The encoder&apos;s reading of the position (m): position plus noise (position_noise), quantised to encoder_resolution; equal to position with exact sensors. Connect it to the controller&apos;s position." causality="output" variability="continuous" initial="calculated" unit="m"/>
+    <Float64 name="measured_velocity" valueReference="37" description="The reading of the velocity (m/s): velocity plus noise (velocity_noise); equal to velocity with exact sensors. Connect it to the controller&apos;s velocity." causality="output" variability="continuous" initial="calculated" unit="m/s"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="1" dependencies="" dependenciesKind=""/>
@@ -95,11 +101,15 @@
     <Output valueReference="4" dependencies="0" dependenciesKind="dependent"/>
     <Output valueReference="5" dependencies="" dependenciesKind=""/>
     <Output valueReference="6" dependencies="0" dependenciesKind="dependent"/>
+    <Output valueReference="36" dependencies="" dependenciesKind=""/>
+    <Output valueReference="37" dependencies="" dependenciesKind=""/>
     <InitialUnknown valueReference="1"/>
     <InitialUnknown valueReference="2"/>
     <InitialUnknown valueReference="3"/>
     <InitialUnknown valueReference="4"/>
     <InitialUnknown valueReference="5"/>
     <InitialUnknown valueReference="6"/>
+    <InitialUnknown valueReference="36"/>
+    <InitialUnknown valueReference="37"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -200,6 +200,15 @@ const PLANT: &[Range] = &[
         Incl(0.0),
         Incl(rtoc::plant::TOLERANCE_MAX),
     ),
+    (
+        "dead_time",
+        none,
+        Incl(0.0),
+        Incl(rtoc::plant::DEAD_TIME_MAX),
+    ),
+    ("encoder_resolution", none, Incl(0.0), Free),
+    ("position_noise", none, Incl(0.0), Free),
+    ("velocity_noise", none, Incl(0.0), Free),
 ];
 
 fn stribeck_c(v: &mut Values) {

@@ -181,3 +181,29 @@ fn plant_states_hold_memory_only() {
         }
     }
 }
+
+/// The inputs on their way through the dead time are part of the state:
+/// 10 ms at 1 ms steps with a new force every step keeps about 11 of them.
+/// The sensors add their point counter only.
+#[test]
+fn plant_states_with_a_dead_time_stay_small() {
+    for friction in ["coulomb", "stribeck"] {
+        let label = format!("plant with a dead time of 10 ms, {friction}");
+        let inst = initialised::<Plant>(|i| {
+            set_item(i, "friction_model", friction);
+            set_real(i, "dead_time", 0.01);
+            set_real(i, "actuator_time_constant", 0.005);
+            set_real(i, "encoder_resolution", 1e-5);
+            set_real(i, "position_noise", 1e-5);
+            set_real(i, "velocity_noise", 1e-4);
+        });
+        let size = check(&label, inst, 300, 300, |i, k| {
+            // a force that changes at every step, and moves the body back and forth
+            let u = if (k / 150) % 2 == 0 { 1.0 } else { -1.0 };
+            set_real(i, "force", u * (1.0 + 1e-3 * f64::from(k % 7)));
+        });
+        println!("{label}: {size} bytes");
+        // the plant's state without the dead time, plus 11 entries of 16 bytes
+        assert!(size < 1000, "{label}: {size} bytes");
+    }
+}

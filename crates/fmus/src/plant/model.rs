@@ -3,7 +3,9 @@
 //!
 //! The outputs are those of the plant at the current time under the current
 //! `force` input (acceleration, friction force and `stuck` feed through
-//! directly when there is no actuator lag). `fmi2DoStep` integrates exactly
+//! directly when there is neither an actuator lag nor a dead time), and the
+//! sensors' readings `measured_position`, `measured_velocity` of the state
+//! at this communication point. `fmi2DoStep` integrates exactly
 //! to `currentCommunicationPoint + h` with the input held, so the plant's
 //! clock is the master's and never drifts.
 
@@ -23,8 +25,9 @@ pub struct Plant {
     stops: u64,
 }
 
-/// The memory of the plant: the core's (its state) and the stops logged.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+/// The memory of the plant: the core's (its state, with the inputs still
+/// on their way through the dead time) and the stops logged.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlantMemory {
     core: CoreMemory,
     stops: u64,
@@ -69,6 +72,10 @@ impl Model for Plant {
         p.process = s.process(v)?;
         p.seed = s.seed(v)?;
         p.actuator_time_constant = v.real(var::ACTUATOR_TIME_CONSTANT);
+        p.dead_time = v.real(var::DEAD_TIME);
+        p.encoder_resolution = v.real(var::ENCODER_RESOLUTION);
+        p.position_noise = v.real(var::POSITION_NOISE);
+        p.velocity_noise = v.real(var::VELOCITY_NOISE);
         // 0 = the master's tolerance or the default (the table's min is 0)
         let tolerance = v.real(var::TOLERANCE);
         p.tolerance = if tolerance == 0.0 {
@@ -105,6 +112,8 @@ impl Model for Plant {
         v.set_real(var::FRICTION_FORCE, -out.friction_force);
         v.set_real(var::NU, out.nu);
         v.set_boolean(var::STUCK, out.stuck);
+        v.set_real(var::MEASURED_POSITION, out.measured_position);
+        v.set_real(var::MEASURED_VELOCITY, out.measured_velocity);
         Ok(())
     }
 

@@ -80,6 +80,49 @@ pub const VARIABLES: &[Variable] = &[
     )
     .min(0.0)
     .max(rtoc::plant::TOLERANCE_MAX),
+    // The drive chain: dead time and sensors.
+    Variable::parameter_real(
+        "dead_time",
+        0.0,
+        "s",
+        "Dead time T_d (s), 0 <= T_d <= 1, before the actuator lag: the force acting at t is the force input held at t - T_d; 0 before start time + T_d (the drive was off before the simulation); 0 = none.",
+    )
+    .min(0.0)
+    .max(rtoc::plant::DEAD_TIME_MAX),
+    Variable::parameter_real(
+        "encoder_resolution",
+        0.0,
+        "m",
+        "Resolution r (m), >= 0, of the position encoder: measured_position is rounded to the nearest multiple of r (error within +-r/2); 0 = no quantisation.",
+    )
+    .min(0.0),
+    Variable::parameter_real(
+        "position_noise",
+        0.0,
+        "m",
+        "Standard deviation (m), >= 0, of the white Gaussian noise on measured_position (added before the quantisation), one draw per communication point from the seed; 0 = none.",
+    )
+    .min(0.0),
+    Variable::parameter_real(
+        "velocity_noise",
+        0.0,
+        "m/s",
+        "Standard deviation (m/s), >= 0, of the white Gaussian noise on measured_velocity, one draw per communication point from the seed; 0 = none.",
+    )
+    .min(0.0),
+    // Sensor outputs: readings of the state, no direct feedthrough.
+    Variable::output_real(
+        "measured_position",
+        "m",
+        "The encoder's reading of the position (m): position plus noise (position_noise), quantised to encoder_resolution; equal to position with exact sensors. Connect it to the controller's position.",
+    )
+    .depends_on(&[]),
+    Variable::output_real(
+        "measured_velocity",
+        "m/s",
+        "The reading of the velocity (m/s): velocity plus noise (velocity_noise); equal to velocity with exact sensors. Connect it to the controller's velocity.",
+    )
+    .depends_on(&[]),
 ];
 
 /// The model description of `RandomFrictionPlant`.
@@ -111,6 +154,12 @@ pub mod var {
     pub const VELOCITY_START: RealVar = RealVar::named(T, "velocity_start");
     pub const ACTUATOR_TIME_CONSTANT: RealVar = RealVar::named(T, "actuator_time_constant");
     pub const TOLERANCE: RealVar = RealVar::named(T, "tolerance");
+    pub const DEAD_TIME: RealVar = RealVar::named(T, "dead_time");
+    pub const ENCODER_RESOLUTION: RealVar = RealVar::named(T, "encoder_resolution");
+    pub const POSITION_NOISE: RealVar = RealVar::named(T, "position_noise");
+    pub const VELOCITY_NOISE: RealVar = RealVar::named(T, "velocity_noise");
+    pub const MEASURED_POSITION: RealVar = RealVar::named(T, "measured_position");
+    pub const MEASURED_VELOCITY: RealVar = RealVar::named(T, "measured_velocity");
     /// The parameters shared with the controller.
     pub const SHARED: Shared = Shared::of(T);
 }
