@@ -83,9 +83,12 @@ def closed_loop(controller, plant, *, h=1e-3, stop=5.0, ctrl=None, plnt=None,
 
 def run(controller, plant, c, p, *, h, stop, t0=0.0, after_arrival=None, targets=None):
     """The loop over given, initialised instances `c` (controller) and `p`
-    (plant) from the communication point t0 to stop (both recorded)."""
+    (plant) from the communication point t0 to stop (both recorded). The
+    controller reads the plant's sensors (measured_position,
+    measured_velocity: the true state with exact sensors); the trajectory
+    records the true state."""
     cv, pv = controller.vr, plant.vr
-    x_vr = [pv["position"], pv["velocity"], pv["nu"]]
+    x_vr = [pv["position"], pv["velocity"], pv["nu"], pv["measured_position"], pv["measured_velocity"]]
     in_vr = [cv["position"], cv["velocity"]]
     out_vr = [cv["u"], cv["force"]]
     int_vr = [cv["region"], cv["switch_count"]]
@@ -97,12 +100,12 @@ def run(controller, plant, c, p, *, h, stop, t0=0.0, after_arrival=None, targets
     end = n_steps
     for n in range(n_steps + 1):
         t = t0 + n * h
-        x1, x2, nu = p.getReal(x_vr)
+        x1, x2, nu, y1, y2 = p.getReal(x_vr)
         if targets is not None:
             tgt = targets(t)
             if tgt is not None:
                 c.setReal(tgt_vr, list(tgt))
-        c.setReal(in_vr, [x1, x2])
+        c.setReal(in_vr, [y1, y2])
         u, force = c.getReal(out_vr)
         region, switches = c.getInteger(int_vr)
         (reached,) = c.getBoolean(reached_vr)

@@ -96,7 +96,10 @@ pub fn run(contender: &Contender, sc: &Scenario, t_star: f64) -> Outcome {
     let mut was_inside = false;
     for k in 0..=n {
         let t = k as f64 * sc.h;
+        // the metrics see the true state, the controller the sensors'
+        // readings (the true state itself with the sensors off)
         let x = (plant.position(), plant.velocity());
+        let measured = plant.measured();
         let inside =
             (x.0 - sc.target.0).abs() <= TOLERANCE.0 && (x.1 - sc.target.1).abs() <= TOLERANCE.1;
         if inside && !was_inside {
@@ -116,7 +119,7 @@ pub fn run(contender: &Contender, sc: &Scenario, t_star: f64) -> Outcome {
         if k == n {
             break;
         }
-        let u = policy.control(t, x, sc.target, sc.h);
+        let u = policy.control(t, measured, sc.target, sc.h);
         if out.arrival.is_none() {
             out.total_variation += (u - last_u).abs();
             let sign = if u > 0.0 {
@@ -141,4 +144,46 @@ pub fn run(contender: &Contender, sc: &Scenario, t_star: f64) -> Outcome {
     }
     out.overshoot = (out.overshoot - TOLERANCE.0).max(0.0);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::standard;
+
+    /// The bang-bang/Bayes contender on the first rest-to-rest move.
+    fn first() -> (Contender, Scenario) {
+        let c = Contender::standard().remove(0);
+        let sc = standard().remove(0);
+        (c, sc)
+    }
+
+    #[test]
+    fn the_controller_reads_the_sensors_and_the_metrics_the_truth() {
+        let (c, sc) = first();
+        let exact = run(&c, &sc, t_star(&sc));
+        assert!(exact.settled);
+        // an encoder far coarser than the position tolerance: the
+        // controller sees the grid, so it controls differently, and the
+        // metrics still judge the true state
+        let coarse = Scenario {
+            encoder_resolution: 0.05,
+            ..sc.clone()
+        };
+        let o = run(&c, &coarse, t_star(&coarse));
+        assert_ne!(o, exact);
+        // the readings are on the 5 cm grid, the overshoot is not: it is
+        // the true position's (an excursion of 1 mm + overshoot)
+        let excursion = (o.overshoot + TOLERANCE.0) / 0.05;
+        assert!(o.overshoot > 0.0 && (excursion - excursion.round()).abs() > 0.01);
+        // the drive chain off: the same outcome, bit for bit
+        let off = Scenario {
+            dead_time: 0.0,
+            encoder_resolution: 0.0,
+            position_noise: 0.0,
+            velocity_noise: 0.0,
+            ..sc.clone()
+        };
+        assert_eq!(run(&c, &off, t_star(&off)), exact);
+    }
 }

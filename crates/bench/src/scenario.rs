@@ -7,7 +7,9 @@
 //! (`tau` = 0.5 s) and `position` (`ell` = 0.3 m) processes with three seeds
 //! each. Starts at rest over 0.2, 1 and 3 m, moving towards and away from the
 //! target, both directions; rest and moving targets; sampled at 1 ms and 10
-//! ms; first-order actuator lags of 5, 20 and 50 ms.
+//! ms; first-order actuator lags of 5, 20 and 50 ms. The plant's drive
+//! chain (dead time, encoder, sensor noise) is off in every scenario here:
+//! the controllers read the true state.
 
 use rtoc::density::{Density, DensityKind, Support};
 use rtoc::error::ParamResult;
@@ -59,6 +61,14 @@ pub struct Scenario {
     pub lag: f64,
     /// The plant's friction shape.
     pub shape: FrictionShape,
+    /// The plant's `dead_time` (s), 0 = none.
+    pub dead_time: f64,
+    /// The plant's `encoder_resolution` (m), 0 = none.
+    pub encoder_resolution: f64,
+    /// The plant's `position_noise` (m, standard deviation), 0 = none.
+    pub position_noise: f64,
+    /// The plant's `velocity_noise` (m/s, standard deviation), 0 = none.
+    pub velocity_noise: f64,
 }
 
 impl Scenario {
@@ -79,12 +89,16 @@ impl Scenario {
         p.process = process;
         p.seed = seed;
         p.actuator_time_constant = self.lag;
+        p.dead_time = self.dead_time;
+        p.encoder_resolution = self.encoder_resolution;
+        p.position_noise = self.position_noise;
+        p.velocity_noise = self.velocity_noise;
         Plant::new(&p)
     }
 
-    /// A short label.
+    /// A short label (the drive chain's settings only where they are on).
     pub fn label(&self) -> String {
-        format!(
+        let mut label = format!(
             "{} x0=({:+},{:+}) xf=({:+},{:+}) h={}ms lag={}ms {:?}",
             self.group,
             self.start.0,
@@ -94,7 +108,18 @@ impl Scenario {
             self.h * 1e3,
             self.lag * 1e3,
             self.level
-        )
+        );
+        for (name, value, scale, unit) in [
+            ("dead", self.dead_time, 1e3, "ms"),
+            ("encoder", self.encoder_resolution, 1e6, "um"),
+            ("noise_x", self.position_noise, 1e6, "um"),
+            ("noise_v", self.velocity_noise, 1e3, "mm/s"),
+        ] {
+            if value != 0.0 {
+                label.push_str(&format!(" {name}={}{unit}", value * scale));
+            }
+        }
+        label
     }
 }
 
@@ -157,6 +182,10 @@ fn product(
                 level,
                 lag,
                 shape: FrictionShape::Coulomb,
+                dead_time: 0.0,
+                encoder_resolution: 0.0,
+                position_noise: 0.0,
+                velocity_noise: 0.0,
             });
         }
     }

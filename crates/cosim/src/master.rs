@@ -4,9 +4,11 @@
 //! At each communication point `t = k·h` (computed, never accumulated):
 //! plant outputs → controller inputs → controller force (the controller
 //! has direct feedthrough, so it answers the state just set) → plant input
-//! → `fmi2DoStep` of both from `t` by `h`. The value references of the
-//! exchanged variables are resolved once, so a step is ten FMI calls and no
-//! allocation.
+//! → `fmi2DoStep` of both from `t` by `h`. The controller reads the plant's
+//! sensors (`measured_position`, `measured_velocity`: the true state when
+//! they are exact); the trajectory records the true state. The value
+//! references of the exchanged variables are resolved once, so a step is
+//! ten FMI calls and no allocation.
 
 use std::path::Path;
 
@@ -45,8 +47,8 @@ impl Fmus {
 /// Value references of the exchanged variables.
 #[derive(Debug, Clone, Copy)]
 struct Refs {
-    /// plant `position`, `velocity`, `nu`
-    plant_out: [u32; 3],
+    /// plant `position`, `velocity`, `nu`, `measured_position`, `measured_velocity`
+    plant_out: [u32; 5],
     /// plant `force`
     plant_in: [u32; 1],
     /// controller `position`, `velocity`
@@ -63,7 +65,13 @@ impl Refs {
     fn resolve(fmus: &Fmus) -> Result<Self> {
         let (c, p) = (&fmus.controller, &fmus.plant);
         Ok(Self {
-            plant_out: [p.vr("position")?, p.vr("velocity")?, p.vr("nu")?],
+            plant_out: [
+                p.vr("position")?,
+                p.vr("velocity")?,
+                p.vr("nu")?,
+                p.vr("measured_position")?,
+                p.vr("measured_velocity")?,
+            ],
             plant_in: [p.vr("force")?],
             controller_in: [c.vr("position")?, c.vr("velocity")?],
             controller_real: [c.vr("u")?, c.vr("force")?],
@@ -126,14 +134,14 @@ impl<'a> ClosedLoop<'a> {
         k * self.step
     }
 
-    /// The exchange at the current point: plant outputs to the controller,
-    /// then the controller's answer. Does not advance time.
+    /// The exchange at the current point: the plant's readings to the
+    /// controller, then the controller's answer. Does not advance time.
     #[inline]
     pub fn exchange(&mut self) -> Result<Sample> {
         let r = &self.refs;
-        let mut state = [0.0; 3];
+        let mut state = [0.0; 5];
         self.plant.get_real(&r.plant_out, &mut state)?;
-        self.controller.set_real(&r.controller_in, &state[..2])?;
+        self.controller.set_real(&r.controller_in, &state[3..])?;
         let mut real = [0.0; 2];
         self.controller.get_real(&r.controller_real, &mut real)?;
         let mut integer = [0; 2];
