@@ -114,7 +114,9 @@ def fmpy_master(controller, plant, scenario):
     for s in (c, p):
         s.exitInitializationMode()
     cv, pv = controller.vr, plant.vr
-    plant_out = [pv["position"], pv["velocity"], pv["nu"]]
+    # the controller reads the sensors, the rows record the true state (as
+    # the native master does)
+    plant_out = [pv["position"], pv["velocity"], pv["nu"], pv["measured_position"], pv["measured_velocity"]]
     ctrl_in = [cv["position"], cv["velocity"]]
     ctrl_real = [cv["u"], cv["force"]]
     ctrl_int = [cv["region"], cv["switch_count"]]
@@ -122,8 +124,8 @@ def fmpy_master(controller, plant, scenario):
     n = round(stop / h)
     for k in range(n + 1):
         t = k * h
-        x1, x2, nu = p.getReal(plant_out)
-        c.setReal(ctrl_in, [x1, x2])
+        x1, x2, nu, y1, y2 = p.getReal(plant_out)
+        c.setReal(ctrl_in, [y1, y2])
         u, force = c.getReal(ctrl_real)
         region, switches = c.getInteger(ctrl_int)
         (reached,) = c.getBoolean([cv["reached"]])

@@ -113,3 +113,38 @@ fn the_controller_answers_the_state_just_set() {
     assert_eq!((first.position, first.u, first.region), (2.0, -1.0, -2));
     assert_eq!(first.force, -1.0);
 }
+
+/// The controller reads the plant's sensors, the trajectory records the
+/// true state: with a 5 cm encoder the controller sees only the grid (and
+/// its loop differs from the exact one), while the recorded positions are
+/// off the grid; with the sensors exact the loop is the one of `position`.
+#[test]
+fn the_controller_reads_the_sensors_and_the_trajectory_the_truth() {
+    let fmus = common::fmus();
+    let base = Scenario::new("sensors", 1e-3, 3.0)
+        .both("nu_min", 0.3)
+        .both("nu_max", 0.3)
+        .target(0.2, 0.0);
+    let exact = cosim::simulate(fmus, &base).unwrap();
+    let coarse = cosim::simulate(fmus, &base.clone().plant("encoder_resolution", 0.05)).unwrap();
+    assert_ne!(exact.samples, coarse.samples);
+    let off_grid = coarse
+        .samples
+        .iter()
+        .filter(|s| ((s.position / 0.05) - (s.position / 0.05).round()).abs() > 1e-6)
+        .count();
+    assert!(
+        off_grid > coarse.samples.len() / 2,
+        "{off_grid} off the grid"
+    );
+    // the readings are what the controller got: the grid point of the truth
+    let mut lp = cosim::ClosedLoop::new(fmus, &base.plant("encoder_resolution", 0.05)).unwrap();
+    for _ in 0..400 {
+        let s = lp.exchange().unwrap();
+        lp.advance(&s).unwrap();
+    }
+    let s = lp.exchange().unwrap();
+    let read = lp.controller().real("position").unwrap();
+    assert_eq!(read, (s.position / 0.05).round() * 0.05);
+    assert!(s.position > 0.0);
+}
