@@ -561,6 +561,7 @@ impl Plant {
     /// Advances `s` to `t1 = s.t + h` with `input` (the force before the
     /// lag) held: in closed form when it can, else with the event-located
     /// integrator. Commits nothing to the plant (the caller does).
+    #[inline]
     fn piece(&mut self, s: &mut Stretch, input: f64, t1: f64, h: f64) -> Result<(), StepError> {
         let c = &self.config;
         let force = ForceProfile::lagged(input, s.applied, s.t, c.actuator_time_constant);

@@ -56,7 +56,11 @@ impl Sensors {
 
     /// `(measured_position, measured_velocity)` of the true state
     /// `(x1, x2)` at communication point `point`.
+    #[inline]
     pub fn measure(&self, x1: f64, x2: f64, point: u64) -> (f64, f64) {
+        if self.resolution == 0.0 && self.position_noise == 0.0 && self.velocity_noise == 0.0 {
+            return (x1, x2); // exact sensors
+        }
         let noisy = self.position_noise > 0.0 || self.velocity_noise > 0.0;
         let (z_x, z_v) = if noisy {
             let mut rng = generator(self.seed, STREAM_SENSOR, 2 * point);
