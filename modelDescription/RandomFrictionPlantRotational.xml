@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RandomFrictionPlantRotational" guid="{7258f752-c725-8244-87af-2db8ac3e48c2}" description="A rotary axis with random friction: x1&apos; = x2, x2&apos; in a_max (u - V(t) F(x2)) with x1 the angle and a_max = torque_max/inertia, with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RandomFrictionPlantRotational" guid="{6f891bb1-9dfc-88fd-8ceb-2128e45323b9}" description="A rotary axis with random friction: x1&apos; = x2, x2&apos; in a_max (u - V(t) F(x2)) with x1 the angle and a_max = torque_max/inertia, with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RandomFrictionPlantRotational" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -186,6 +186,30 @@
     <ScalarVariable name="tolerance" valueReference="31" description="Relative tolerance of the integrator and its event location, 1e-14 &lt;= tolerance &lt;= 0.1; 0 = the tolerance of fmi2SetupExperiment when the master defines one, else 1e-9." causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="0.1" start="1e-9"/>
     </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable name="dead_time" valueReference="32" description="Dead time d (s), 0 &lt;= d &lt;= 1: the torque on the shaft at t follows the torque input set at t - d (then the lag, if any); before the start time plus d it is 0; 0 = none." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0.0" max="1.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable name="encoder_resolution" valueReference="33" description="Resolution of the angle encoder (rad), &gt;= 0: the measured angle is quantised to multiples of it; 0 = exact." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable name="angle_noise" valueReference="34" description="Standard deviation of the angle sensor&apos;s noise (rad), &gt;= 0; 0 = exact readings." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable name="angular_velocity_noise" valueReference="35" description="Standard deviation of the angular velocity sensor&apos;s noise (rad/s), &gt;= 0; 0 = exact readings." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad/s" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable name="measured_angle" valueReference="36" description="The angle as measured (rad): the true angle with the sensor&apos;s noise and quantisation." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable name="measured_angular_velocity" valueReference="37" description="The angular velocity as measured (rad/s): the true angular velocity with the sensor&apos;s noise." causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -195,6 +219,8 @@
       <Unknown index="5" dependencies="1" dependenciesKind="dependent"/>
       <Unknown index="6" dependencies="" dependenciesKind=""/>
       <Unknown index="7" dependencies="1" dependenciesKind="dependent"/>
+      <Unknown index="37" dependencies="" dependenciesKind=""/>
+      <Unknown index="38" dependencies="" dependenciesKind=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2"/>
@@ -203,6 +229,8 @@
       <Unknown index="5"/>
       <Unknown index="6"/>
       <Unknown index="7"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
