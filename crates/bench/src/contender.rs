@@ -1,6 +1,7 @@
 //! The contenders: every structure and decision rule of the controller, and
 //! the peers.
 
+use rtoc::control::chain::{Chain, ChainParams};
 use rtoc::control::controller::{Actuator, ClosedLoop, ControllerParams, Inputs};
 use rtoc::control::decision::Rule;
 use rtoc::control::law::{LawParams, Structure};
@@ -63,6 +64,10 @@ pub struct Contender {
     pub kind: Kind,
     /// `true` for the peers (implemented in the benchmark only).
     pub peer: bool,
+    /// `true`: told the scenario's drive chain (compensated; a peer gets
+    /// the state estimator where the readings are noisy); `false`: acts on
+    /// the readings as if the chain were ideal.
+    pub told: bool,
 }
 
 /// A contender instantiated for one manoeuvre.
@@ -75,6 +80,11 @@ pub enum Policy {
     Ptos(Ptos),
     /// PID.
     Pid(Pid),
+    /// The controller's closed loop through the drive chain's compensation.
+    Chained(Box<ClosedLoop>, Box<Chain>),
+    /// A peer's law on the state estimate of the chain's filter, whose
+    /// model is the given closed loop's.
+    Filtered(Box<Policy>, Box<ClosedLoop>, Box<Chain>),
 }
 
 fn density() -> Density {
@@ -103,6 +113,7 @@ impl Contender {
                 offset,
             },
             peer: false,
+            told: true,
         }
     }
 
@@ -116,6 +127,7 @@ impl Contender {
                 offset,
             },
             peer: false,
+            told: true,
         }
     }
 
@@ -186,11 +198,13 @@ impl Contender {
                 name: "open loop, expected control (Ex. 9)".into(),
                 kind: Kind::Open(OpenLoopKind::ExpectedControl),
                 peer: false,
+                told: true,
             },
             Self {
                 name: "open loop, expected switching (Ex. 10)".into(),
                 kind: Kind::Open(OpenLoopKind::ExpectedSwitching),
                 peer: false,
+                told: true,
             },
             Self {
                 name: "peer: friction-blind bang-bang (nu_hat = 0)".into(),
@@ -201,6 +215,7 @@ impl Contender {
                     offset: 0.0,
                 },
                 peer: true,
+                told: true,
             },
             Self {
                 name: "peer: friction-blind bang-bang, on/off (textbook sampling)".into(),
@@ -211,6 +226,7 @@ impl Contender {
                     offset: 0.0,
                 },
                 peer: true,
+                told: true,
             },
         ]
     }
@@ -226,8 +242,51 @@ impl Contender {
         }
     }
 
+    /// The same contender, not told the drive chain.
+    pub fn not_told(mut self) -> Self {
+        self.told = false;
+        self.name.push_str(", not told the chain");
+        self
+    }
+
     /// A fresh policy for the scenario.
     pub fn policy(&self, sc: &Scenario) -> Policy {
+        let policy = self.policy_ideal(sc);
+        if sc.told.is_ideal() || !self.told {
+            return policy;
+        }
+        match policy {
+            Policy::Closed(c) if !self.peer => {
+                let chain = Chain::new(sc.told, &c).expect("valid chain");
+                Policy::Chained(c, Box::new(chain))
+            }
+            _ if sc.told.needs_filter() => {
+                // the peers get the estimator alone, its model the Bayes
+                // estimate's
+                let Policy::Closed(model) = Self::closed(
+                    "",
+                    Structure::BangBang,
+                    Actuator::Proportional,
+                    Rule::Bayes { p: 1.0, q: 1.0 },
+                    0.0,
+                )
+                .policy_ideal(sc) else {
+                    unreachable!("a closed loop")
+                };
+                let readings = ChainParams {
+                    dead_time: 0.0,
+                    actuator_time_constant: 0.0,
+                    ..sc.told
+                };
+                let chain = Chain::new(readings, &model).expect("valid chain");
+                Policy::Filtered(Box::new(policy), model, Box::new(chain))
+            }
+            _ => policy,
+        }
+    }
+
+    /// The policy for an ideal chain.
+    fn policy_ideal(&self, sc: &Scenario) -> Policy {
         match self.kind {
             Kind::Closed {
                 structure,
@@ -343,6 +402,15 @@ impl Contender {
 }
 
 impl Policy {
+    fn inputs(x: (f64, f64), target: (f64, f64)) -> Inputs {
+        Inputs {
+            position: x.0,
+            velocity: x.1,
+            target_position: target.0,
+            target_velocity: target.1,
+        }
+    }
+
     /// The control for the step starting at `t` from state `(x1, x2)`.
     pub fn control(&mut self, t: f64, x: (f64, f64), target: (f64, f64), h: f64) -> f64 {
         match self {
@@ -360,6 +428,24 @@ impl Policy {
             Self::Open(p) => p.average(t, t + h),
             Self::Ptos(p) => p.control(target.0 - x.0, x.1),
             Self::Pid(p) => p.control(target.0 - x.0, x.1, h),
+            Self::Chained(c, chain) => {
+                let step = chain
+                    .evaluate(c, t, &Self::inputs(x, target), Some(h))
+                    .expect("finite inputs");
+                chain.commit(c, t, &step);
+                step.decision.u
+            }
+            Self::Filtered(peer, model, chain) => {
+                let mut step = chain
+                    .evaluate(model, t, &Self::inputs(x, target), Some(h))
+                    .expect("finite inputs");
+                let estimate = (step.predicted.x, step.predicted.v);
+                let u = peer.control(t, estimate, target, h);
+                // the filter predicts with the command the peer issued
+                step.decision.u = u;
+                chain.commit(model, t, &step);
+                u
+            }
         }
     }
 }

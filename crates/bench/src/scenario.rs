@@ -11,6 +11,7 @@
 //! chain (dead time, encoder, sensor noise) is off in every scenario here:
 //! the controllers read the true state.
 
+use rtoc::control::chain::ChainParams;
 use rtoc::density::{Density, DensityKind, Support};
 use rtoc::error::ParamResult;
 use rtoc::friction::FrictionShape;
@@ -69,6 +70,9 @@ pub struct Scenario {
     pub position_noise: f64,
     /// The plant's `velocity_noise` (m/s, standard deviation), 0 = none.
     pub velocity_noise: f64,
+    /// What the controller is told about the chain (dead time, lag,
+    /// readings): the ideal chain everywhere but in the drive-loop groups.
+    pub told: ChainParams,
 }
 
 impl Scenario {
@@ -186,6 +190,7 @@ fn product(
                 encoder_resolution: 0.0,
                 position_noise: 0.0,
                 velocity_noise: 0.0,
+                told: ChainParams::IDEAL,
             });
         }
     }
@@ -272,6 +277,114 @@ pub fn lagged() -> Vec<Scenario> {
             1e-3,
             lag,
         ));
+    }
+    v
+}
+
+/// One condition of the drive loop: the plant's chain and what the
+/// controller is told (docs/benchmarks.md, "The drive loop").
+#[derive(Debug, Clone, Copy)]
+struct DriveCondition {
+    group: &'static str,
+    dead_time: f64,
+    lag: f64,
+    encoder: f64,
+    position_noise: f64,
+    velocity_noise: f64,
+    /// The lag the controller is told, if not the plant's.
+    told_lag: Option<f64>,
+    /// `false`: an encoder-only axis (no velocity reading).
+    velocity_input: bool,
+}
+
+const DRIVE: DriveCondition = DriveCondition {
+    group: "",
+    dead_time: 0.0,
+    lag: 0.0,
+    encoder: 0.0,
+    position_noise: 0.0,
+    velocity_noise: 0.0,
+    told_lag: None,
+    velocity_input: true,
+};
+
+/// The drive loop: rest-to-rest moves of 0.2, 1 and 3 m both ways at five
+/// levels across the support, 1 ms, through the plant's dead time, lag and
+/// sensors, the controller told the chain.
+pub fn drive_loop() -> Vec<Scenario> {
+    let conditions = [
+        DriveCondition {
+            group: "drive: velocity noise 1 mm/s, position noise 1 um",
+            velocity_noise: 1e-3,
+            position_noise: 1e-6,
+            ..DRIVE
+        },
+        DriveCondition {
+            group: "drive: encoder 10 um, no velocity sensor",
+            encoder: 1e-5,
+            velocity_input: false,
+            ..DRIVE
+        },
+        DriveCondition {
+            group: "drive: dead time 5 ms",
+            dead_time: 5e-3,
+            ..DRIVE
+        },
+        DriveCondition {
+            group: "drive: dead time 10 ms",
+            dead_time: 10e-3,
+            ..DRIVE
+        },
+        DriveCondition {
+            group: "drive: lag 20 ms",
+            lag: 20e-3,
+            ..DRIVE
+        },
+        DriveCondition {
+            group: "drive: lag 50 ms",
+            lag: 50e-3,
+            ..DRIVE
+        },
+        DriveCondition {
+            group: "drive: lag 50 ms, told 35 ms",
+            lag: 50e-3,
+            told_lag: Some(35e-3),
+            ..DRIVE
+        },
+        DriveCondition {
+            group: "drive: dead time 10 ms + lag 20 ms + noise + encoder 1 um",
+            dead_time: 10e-3,
+            lag: 20e-3,
+            encoder: 1e-6,
+            position_noise: 1e-6,
+            velocity_noise: 1e-3,
+            ..DRIVE
+        },
+    ];
+    let mut v = Vec::new();
+    for c in conditions {
+        let told = ChainParams {
+            dead_time: c.dead_time,
+            actuator_time_constant: c.told_lag.unwrap_or(c.lag),
+            // an encoder's rounding is a uniform error of variance r²/12
+            position_noise: (c.position_noise.powi(2) + c.encoder.powi(2) / 12.0).sqrt(),
+            velocity_noise: if c.velocity_input {
+                c.velocity_noise
+            } else {
+                0.0
+            },
+            velocity_input: c.velocity_input,
+        };
+        for sc in product(c.group, &rest_to_rest(), &levels(), 1e-3, c.lag) {
+            v.push(Scenario {
+                dead_time: c.dead_time,
+                encoder_resolution: c.encoder,
+                position_noise: c.position_noise,
+                velocity_noise: c.velocity_noise,
+                told,
+                ..sc
+            });
+        }
     }
     v
 }

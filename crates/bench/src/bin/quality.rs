@@ -10,7 +10,7 @@ use bench::metrics::{Outcome, run, t_star};
 use bench::peers::{Pid, Ptos};
 
 use bench::report::{Row, markdown, row};
-use bench::scenario::{LevelSpec, Scenario, lagged, standard};
+use bench::scenario::{LevelSpec, Scenario, drive_loop, lagged, standard};
 use rayon::prelude::*;
 use rtoc::control::controller::Actuator;
 use rtoc::control::decision::Rule;
@@ -72,6 +72,7 @@ fn best_ptos(grid: &[Ptos], h: f64, levels: &[f64]) -> (f64, Ptos) {
                 name: String::new(),
                 kind: Kind::Ptos(*p),
                 peer: true,
+                told: true,
             };
             (tuning_score(&c, h, levels), *p)
         })
@@ -114,6 +115,7 @@ fn tune(h: f64) -> Tuned {
                 name: String::new(),
                 kind: Kind::Pid(*p),
                 peer: true,
+                told: true,
             };
             (tuning_score(&c, h, &[NOMINAL]), *p)
         })
@@ -173,6 +175,40 @@ fn lag_contenders(t: Tuned) -> Vec<Contender> {
     v
 }
 
+/// The drive loop's contenders: the boundary layer and the bang-bang with
+/// the minimax estimate, told the chain and not told, and the peers (PTOS
+/// and the friction-blind bang-bang, given the state estimator where the
+/// readings are noisy).
+fn drive_contenders(t: Tuned) -> Vec<Contender> {
+    let bl = Contender::closed(
+        "boundary layer, minimax no overshoot, offset 0.1",
+        Structure::BoundaryLayer,
+        Actuator::Proportional,
+        Rule::MinimaxNoOvershoot,
+        0.1,
+    );
+    let bb = Contender::closed(
+        "bang-bang, minimax no overshoot",
+        Structure::BangBang,
+        Actuator::Proportional,
+        Rule::MinimaxNoOvershoot,
+        0.0,
+    );
+    let blind = Contender::standard()
+        .into_iter()
+        .find(|c| c.name == "peer: friction-blind bang-bang (nu_hat = 0)")
+        .expect("a standard peer");
+    let ptos = peers(t).swap_remove(1);
+    vec![
+        bl.clone(),
+        bb.clone(),
+        bl.not_told(),
+        bb.not_told(),
+        ptos,
+        blind,
+    ]
+}
+
 /// The peers besides the friction-blind bang-bang.
 fn peers(t: Tuned) -> Vec<Contender> {
     vec![
@@ -180,16 +216,19 @@ fn peers(t: Tuned) -> Vec<Contender> {
             name: "peer: PTOS (Workman), tuned on nu = 0.3".into(),
             kind: Kind::Ptos(t.ptos),
             peer: true,
+            told: true,
         },
         Contender {
             name: "peer: PTOS (Workman), tuned over the support".into(),
             kind: Kind::Ptos(t.ptos_support),
             peer: true,
+            told: true,
         },
         Contender {
             name: "peer: saturated PID, tuned on nu = 0.3".into(),
             kind: Kind::Pid(t.pid),
             peer: true,
+            told: true,
         },
     ]
 }
@@ -237,6 +276,34 @@ fn main() {
         }
         return;
     }
+    if std::env::var("QUALITY_DRIVE").is_ok() {
+        // the drive-loop groups alone (peers tuned at 1 ms)
+        let t = tune(1e-3);
+        let jobs: Vec<(Contender, Scenario)> = drive_loop()
+            .into_iter()
+            .flat_map(|sc| {
+                drive_contenders(t)
+                    .into_iter()
+                    .map(move |c| (c, sc.clone()))
+            })
+            .collect();
+        let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
+        let mut order: Vec<(String, String, bool)> = Vec::new();
+        let mut by: BTreeMap<(String, String), Vec<Outcome>> = BTreeMap::new();
+        for ((c, s), o) in jobs.iter().zip(&outcomes) {
+            let k = (s.group.to_string(), c.name.clone());
+            if !by.contains_key(&k) {
+                order.push((k.0.clone(), k.1.clone(), c.peer));
+            }
+            by.entry(k).or_default().push(o.clone());
+        }
+        let rows: Vec<Row> = order
+            .iter()
+            .map(|(g, c, peer)| row(g, c, *peer, &by[&(g.clone(), c.clone())]))
+            .collect();
+        println!("{}", markdown(&rows));
+        return;
+    }
     let tuned: BTreeMap<u64, Tuned> = [1e-3, 1e-2]
         .iter()
         .map(|&h| ((h * 1e6) as u64, tune(h)))
@@ -254,6 +321,14 @@ fn main() {
     for sc in lagged() {
         let t = tuned[&key(sc.h)];
         for c in lag_contenders(t) {
+            if c.applies(&sc) {
+                jobs.push((c, sc.clone()));
+            }
+        }
+    }
+    for sc in drive_loop() {
+        let t = tuned[&key(sc.h)];
+        for c in drive_contenders(t) {
             if c.applies(&sc) {
                 jobs.push((c, sc.clone()));
             }
@@ -283,6 +358,14 @@ fn main() {
             "lag 5 ms",
             "lag 20 ms",
             "lag 50 ms",
+            "drive: velocity noise 1 mm/s, position noise 1 um",
+            "drive: encoder 10 um, no velocity sensor",
+            "drive: dead time 5 ms",
+            "drive: dead time 10 ms",
+            "drive: lag 20 ms",
+            "drive: lag 50 ms",
+            "drive: lag 50 ms, told 35 ms",
+            "drive: dead time 10 ms + lag 20 ms + noise + encoder 1 um",
         ];
         groups.iter().position(|x| x == g).unwrap_or(groups.len())
     });
