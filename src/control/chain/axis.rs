@@ -89,7 +89,13 @@ impl Axis {
 
     /// The state after `dt >= 0` with the command `u` held.
     pub fn advance(&self, s: AxisState, u: f64, dt: f64) -> AxisState {
-        let f0 = if self.lag == 0.0 { u } else { s.force };
+        // a force within 1e-12 of the command has settled (the lag's
+        // exponential no longer changes anything a motion can show)
+        let f0 = if self.lag == 0.0 || (s.force - u).abs() <= 1e-12 {
+            u
+        } else {
+            s.force
+        };
         let mut s = AxisState { force: f0, ..s };
         let mut t = 0.0;
         // a stop and a breakaway at most per monotone piece of F

@@ -85,7 +85,8 @@ impl Estimate {
 }
 
 /// Propagates the covariance over `dt` at velocity `v` (the mean is the
-/// model's): `P ← Φ·P·Φᵀ + Q`.
+/// model's): `P ← Φ·P·Φᵀ + Q`, written out for the structure of `Φ`
+/// (unit diagonal, zeros below).
 pub fn predict_covariance(
     p: &Covariance,
     axis: &Axis,
@@ -94,32 +95,26 @@ pub fn predict_covariance(
     noise: &Noise,
 ) -> Covariance {
     let g = if v == 0.0 { 0.0 } else { axis.shape.f(v) };
-    let b = -axis.a_max * g;
-    let phi = [
-        [1.0, dt, 0.5 * b * dt * dt],
-        [0.0, 1.0, b * dt],
-        [0.0, 0.0, 1.0],
+    // Φ = [[1, dt, c], [0, 1, b], [0, 0, 1]]
+    let b = -axis.a_max * g * dt;
+    let c = 0.5 * b * dt;
+    // A = Φ·P
+    let a0 = [
+        p[0][0] + dt * p[1][0] + c * p[2][0],
+        p[0][1] + dt * p[1][1] + c * p[2][1],
+        p[0][2] + dt * p[1][2] + c * p[2][2],
     ];
-    let mut fp = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            fp[i][j] = (0..3).map(|k| phi[i][k] * p[k][j]).sum();
-        }
-    }
-    let mut out = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            out[i][j] = (0..3).map(|k| fp[i][k] * phi[j][k]).sum();
-        }
-    }
-    // white acceleration: [[dt³/3, dt²/2], [dt²/2, dt]]·q_a; level walk: dt·q_l
+    let a1 = [p[1][1] + b * p[2][1], p[1][2] + b * p[2][2]];
+    let a2 = p[2][2];
+    // Φ·P·Φᵀ, symmetric
     let q = noise.acceleration;
-    out[0][0] += q * dt * dt * dt / 3.0;
-    out[0][1] += q * dt * dt / 2.0;
-    out[1][0] += q * dt * dt / 2.0;
-    out[1][1] += q * dt;
-    out[2][2] += noise.level * dt;
-    out
+    let p00 = a0[0] + dt * a0[1] + c * a0[2] + q * dt * dt * dt / 3.0;
+    let p01 = a0[1] + b * a0[2] + q * dt * dt / 2.0;
+    let p02 = a0[2];
+    let p11 = a1[0] + b * a1[1] + q * dt;
+    let p12 = a1[1];
+    let p22 = a2 + noise.level * dt;
+    [[p00, p01, p02], [p01, p11, p12], [p02, p12, p22]]
 }
 
 /// A scalar reading of component `i` with variance `r`: the mean
@@ -274,6 +269,44 @@ mod tests {
                 (level - 0.3).abs() < 0.01,
                 "level {level} (sensor {velocity_sensor})"
             );
+        }
+    }
+
+    /// The written-out propagation is `Φ·P·Φᵀ + Q` by the matrix products.
+    #[test]
+    fn the_covariance_propagation_is_the_matrix_product() {
+        let p = [[2.0, 0.3, -0.1], [0.3, 1.5, 0.2], [-0.1, 0.2, 0.7]];
+        let axis = Axis {
+            a_max: 1.7,
+            shape: FrictionShape::Coulomb,
+            nu: 0.3,
+            lag: 0.0,
+        };
+        let nz = noise(Some(1e-6));
+        let (v, dt) = (0.4, 0.01);
+        let b = -axis.a_max * dt;
+        let phi = [[1.0, dt, 0.5 * b * dt], [0.0, 1.0, b], [0.0, 0.0, 1.0]];
+        let mut want = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                for k in 0..3 {
+                    for l in 0..3 {
+                        want[i][j] += phi[i][k] * p[k][l] * phi[j][l];
+                    }
+                }
+            }
+        }
+        let q = nz.acceleration;
+        want[0][0] += q * dt.powi(3) / 3.0;
+        want[0][1] += q * dt * dt / 2.0;
+        want[1][0] += q * dt * dt / 2.0;
+        want[1][1] += q * dt;
+        want[2][2] += nz.level * dt;
+        let got = predict_covariance(&p, &axis, v, dt, &nz);
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((got[i][j] - want[i][j]).abs() < 1e-15, "{i}{j}");
+            }
         }
     }
 

@@ -180,8 +180,9 @@ fn main() {
             let (mut x1, mut x2, mut force) = (0.0f64, 0.0f64, 0.0f64);
             // with the drive chain, the chain the controller is told: the
             // force 10 steps late and through a 20 ms lag (exact over a step)
-            let mut line = std::collections::VecDeque::from(vec![0.0; if chain { 10 } else { 0 }]);
+            let mut line = [0.0f64; 10];
             let mut applied = 0.0f64;
+            let decay = (-h / 0.02f64).exp();
             for k in 0..steps {
                 let t = k as f64 * h;
                 if let Some(f) = &fmu {
@@ -196,10 +197,10 @@ fn main() {
                     force = black_box(if x1 < 0.5 { 1.0 } else { -1.0 });
                 }
                 if chain {
-                    line.push_back(force);
-                    let command = line.pop_front().unwrap_or(force);
+                    // a ring of the last ten commands
+                    let command = std::mem::replace(&mut line[k % 10], force);
                     let start = applied;
-                    applied = command + (applied - command) * (-h / 0.02f64).exp();
+                    applied = command + (applied - command) * decay;
                     force = 0.5 * (start + applied);
                 }
                 // Coulomb friction of 0.3 (force_max = mass = 1): stiction
