@@ -11,7 +11,7 @@ use rand_core::{Rng, SeedableRng};
 use rtoc::control::chain::axis::{Axis, AxisState};
 use rtoc::control::chain::{Chain, ChainParams};
 use rtoc::control::controller::{Actuator, ClosedLoop, ControllerParams, Inputs};
-use rtoc::control::law::{LawParams, Structure};
+use rtoc::control::law::{LawParams, Structure, VelocityLimit};
 use rtoc::control::oracle::{Mechanics, coulomb_constant};
 use rtoc::density::{Density, DensityKind, Support};
 use rtoc::friction::FrictionShape;
@@ -45,7 +45,7 @@ fn normal(rng: &mut impl Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
-fn closed_loop(structure: Structure, offset: f64) -> ClosedLoop {
+fn closed_loop(structure: Structure, offset: f64, limit: Option<(f64, f64)>) -> ClosedLoop {
     ClosedLoop::new(ControllerParams {
         law: LawParams {
             structure,
@@ -55,7 +55,7 @@ fn closed_loop(structure: Structure, offset: f64) -> ClosedLoop {
             // the minimax estimate without overshoot
             nu_hat: 0.2,
             nu_tilde_offset: offset,
-            velocity_limit: None,
+            velocity_limit: limit.map(|(b, b_tilde)| VelocityLimit { b, b_tilde }),
         },
         actuator: Actuator::Proportional,
         position_tolerance: TOL,
@@ -73,6 +73,23 @@ struct Run {
     sign_changes: u32,
     /// Nonzero commands issued 0.1 s or more after settling.
     kicks: u32,
+    /// The first entry into the tolerances over `T*`.
+    arrival: Option<f64>,
+    /// The largest position error after the arrival (m).
+    after: f64,
+}
+
+/// A move from rest at 0 to `distance`, the target moving at
+/// `target_velocity` from there (0 = a rest target), with an optional
+/// velocity limit.
+#[derive(Clone, Copy, Debug)]
+struct Move {
+    structure: Structure,
+    nu: f64,
+    distance: f64,
+    target_velocity: f64,
+    /// `(b, b̃)`.
+    velocity_limit: Option<(f64, f64)>,
 }
 
 /// A rest-to-rest move of `distance` at level `nu` through `drive`, the
@@ -84,6 +101,25 @@ fn run(
     drive: Drive,
     told: Option<ChainParams>,
 ) -> Run {
+    let m = Move {
+        structure,
+        nu,
+        distance,
+        target_velocity: 0.0,
+        velocity_limit: None,
+    };
+    run_move(m, drive, told).0
+}
+
+/// [`run`] for any [`Move`]; also the largest speed.
+fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
+    let Move {
+        structure,
+        nu,
+        distance,
+        target_velocity: w,
+        velocity_limit,
+    } = m;
     let mut params = PlantParams::new(
         Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap(),
     );
@@ -94,30 +130,39 @@ fn run(
         shape: FrictionShape::Coulomb,
         stiction: 1.0,
     };
-    let t_star = coulomb_constant(&mech, nu, (0.0, 0.0), (distance, 0.0))
+    let t_star = coulomb_constant(&mech, nu, (0.0, 0.0), (distance, w))
         .unwrap()
         .t_arrival;
-    let offset = if structure == Structure::BoundaryLayer {
-        0.1
-    } else {
+    // the banded laws need an offset; the boundary layer's usual 0.1
+    let offset = if structure == Structure::BangBang {
         0.0
+    } else {
+        0.1
     };
-    let mut closed = closed_loop(structure, offset);
+    let mut closed = closed_loop(structure, offset, velocity_limit);
     let mut chain = told.map(|p| Chain::new(p, &closed).unwrap());
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(distance.to_bits() ^ nu.to_bits());
     let mut line: VecDeque<f64> = vec![0.0; (drive.dead_time / H).round() as usize].into();
     let n = ((4.0 * t_star + 2.0) / H) as usize;
     let (mut settled_at, mut arrived, mut signs, mut last, mut kicks) = (None, false, 0, 0.0, 0);
+    let mut top_speed: f64 = 0.0;
+    let (mut first, mut after) = (None, 0.0f64);
     for k in 0..=n {
         let t = k as f64 * H;
         let (x, v) = (plant.position(), plant.velocity());
-        let inside = (x - distance).abs() <= TOL && v.abs() <= TOL;
+        top_speed = top_speed.max(v.abs());
+        let target = distance + w * t;
+        let inside = (x - target).abs() <= TOL && (v - w).abs() <= TOL;
         match (inside, settled_at) {
             (true, None) => settled_at = Some(t),
             (false, _) => settled_at = None,
             _ => {}
         }
         arrived |= inside;
+        if arrived {
+            first.get_or_insert(t);
+            after = after.max((x - target).abs());
+        }
         if k == n {
             break;
         }
@@ -128,12 +173,23 @@ fn run(
         let inputs = Inputs {
             position: reading,
             velocity: v + drive.velocity_noise * normal(&mut rng),
-            target_position: distance,
-            target_velocity: 0.0,
+            target_position: target,
+            target_velocity: w,
         };
         let u = match chain.as_mut() {
             Some(chain) => {
                 let step = chain.evaluate(&closed, t, &inputs, Some(H)).unwrap();
+                if std::env::var("CHAIN_TRACE").is_ok() && k % 10 == 0 {
+                    eprintln!(
+                        "t {t:.3} x-p {:.5} v {:.4} u {:.3} {:?} pred v {:.4} F {:.3}",
+                        x - target,
+                        v,
+                        step.decision.u,
+                        step.decision.mode,
+                        step.predicted.v,
+                        step.predicted.force
+                    );
+                }
                 chain.commit(&mut closed, t, &step);
                 step.decision.u
             }
@@ -149,7 +205,7 @@ fn run(
             last = sign;
         }
         // a push once the body has rested inside the tolerances for 0.1 s
-        if settled_at.is_some_and(|s| t > s + 0.1) && sign != 0.0 {
+        if w == 0.0 && settled_at.is_some_and(|s| t > s + 0.1) && sign != 0.0 {
             kicks += 1;
         }
         line.push_back(u);
@@ -157,11 +213,14 @@ fn run(
             .step_to(line.pop_front().unwrap(), (k + 1) as f64 * H)
             .unwrap();
     }
-    Run {
+    let run = Run {
         ratio: settled_at.map(|t| t / t_star),
         sign_changes: signs,
         kicks,
-    }
+        arrival: first.map(|t| t / t_star),
+        after,
+    };
+    (run, top_speed)
 }
 
 fn told(drive: Drive) -> ChainParams {
@@ -328,5 +387,105 @@ fn the_prediction_over_the_dead_time_is_the_plant_later() {
         }
         force = axis.force_after(force, delayed(k), H);
         plant.step_to(delayed(k), (k + 1) as f64 * H).unwrap();
+    }
+}
+
+/// Every closed-loop structure gets the compensation: the continuous law
+/// (Example 12) too, told a lag and a dead time, does what it does in the
+/// ideal loop, later by about the chain's times.
+#[test]
+fn the_continuous_law_is_compensated_too() {
+    let drive = Drive {
+        dead_time: 0.005,
+        lag: 0.02,
+        ..IDEAL
+    };
+    for (nu, distance) in [(0.2, 1.0), (0.4, -1.0)] {
+        let m = Move {
+            structure: Structure::Continuous,
+            nu,
+            distance,
+            target_velocity: 0.0,
+            velocity_limit: None,
+        };
+        let (ideal, _) = run_move(m, IDEAL, None);
+        let (good, _) = run_move(m, drive, Some(told(drive)));
+        let (r, r0) = (good.ratio.unwrap_or(f64::INFINITY), ideal.ratio.unwrap());
+        assert!(
+            r <= r0 + 0.06 && good.sign_changes <= ideal.sign_changes + 3,
+            "nu {nu}: {good:?} against the ideal loop's {ideal:?}"
+        );
+    }
+}
+
+/// The velocity limit acts on the lead state, whose velocity the body's
+/// approaches from below: the body never runs faster than the limit (by
+/// more than the velocity tolerance), and the move settles as in the ideal
+/// loop, later by about the lag and the dead time.
+#[test]
+fn the_velocity_limit_holds_through_the_chain() {
+    let drive = Drive {
+        dead_time: 0.01,
+        lag: 0.05,
+        ..IDEAL
+    };
+    // a hard limit for the bang-bang, a ramp from 0.7 for the boundary
+    // layer (whose hard limit chatters in the ideal loop too)
+    for (structure, limit) in [
+        (Structure::BangBang, (0.8, 0.8)),
+        (Structure::BoundaryLayer, (0.8, 0.7)),
+    ] {
+        let m = Move {
+            structure,
+            nu: 0.3,
+            distance: 3.0,
+            target_velocity: 0.0,
+            velocity_limit: Some(limit),
+        };
+        let (ideal, _) = run_move(m, IDEAL, None);
+        let (good, top) = run_move(m, drive, Some(told(drive)));
+        assert!(top <= 0.8 + TOL, "{structure:?}: top speed {top}");
+        let (r, r0) = (good.ratio.unwrap(), ideal.ratio.unwrap());
+        assert!(
+            r <= r0 + 0.05 && good.sign_changes <= ideal.sign_changes + 1,
+            "{structure:?}: {good:?} against the ideal loop's {ideal:?}"
+        );
+    }
+}
+
+/// A moving target is caught and followed through the chain: the arrival
+/// within a few hundredths of `T*` of the ideal loop's, and the body
+/// following the target within 2 mm from then on.
+#[test]
+fn a_moving_target_is_followed_through_the_chain() {
+    let chains = [
+        Drive {
+            dead_time: 0.01,
+            ..IDEAL
+        },
+        Drive { lag: 0.02, ..IDEAL },
+        Drive {
+            position_noise: 1e-6,
+            velocity_noise: 1e-3,
+            ..IDEAL
+        },
+    ];
+    for structure in [Structure::BoundaryLayer, Structure::BangBang] {
+        let m = Move {
+            structure,
+            nu: 0.3,
+            distance: 1.0,
+            target_velocity: 0.3,
+            velocity_limit: None,
+        };
+        let (ideal, _) = run_move(m, IDEAL, None);
+        for drive in chains {
+            let (good, _) = run_move(m, drive, Some(told(drive)));
+            let (a, a0) = (good.arrival.unwrap(), ideal.arrival.unwrap());
+            assert!(
+                a <= a0 + 0.03 && good.after <= 2e-3,
+                "{structure:?}, {drive:?}: {good:?} against the ideal loop's {ideal:?}"
+            );
+        }
     }
 }
