@@ -12,7 +12,7 @@ use rtoc::control::chain::axis::{Axis, AxisState};
 use rtoc::control::chain::{Chain, ChainParams};
 use rtoc::control::controller::{Actuator, ClosedLoop, ControllerParams, Inputs};
 use rtoc::control::law::{LawParams, Structure, VelocityLimit};
-use rtoc::control::oracle::{Mechanics, coulomb_constant};
+use rtoc::control::oracle::{Mechanics, ShootingOptions, coulomb_constant, shoot};
 use rtoc::density::{Density, DensityKind, Support};
 use rtoc::friction::FrictionShape;
 use rtoc::plant::{Plant, PlantParams};
@@ -45,11 +45,16 @@ fn normal(rng: &mut impl Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
-fn closed_loop(structure: Structure, offset: f64, limit: Option<(f64, f64)>) -> ClosedLoop {
+fn closed_loop(
+    structure: Structure,
+    offset: f64,
+    limit: Option<(f64, f64)>,
+    shape: FrictionShape,
+) -> ClosedLoop {
     ClosedLoop::new(ControllerParams {
         law: LawParams {
             structure,
-            shape: FrictionShape::Coulomb,
+            shape,
             a_max: 1.0,
             support: Support::new(0.2, 0.4).unwrap(),
             // the minimax estimate without overshoot
@@ -90,6 +95,8 @@ struct Move {
     target_velocity: f64,
     /// `(b, b̃)`.
     velocity_limit: Option<(f64, f64)>,
+    /// The friction shape of the plant and of the controller's model.
+    shape: FrictionShape,
 }
 
 /// A rest-to-rest move of `distance` at level `nu` through `drive`, the
@@ -107,6 +114,7 @@ fn run(
         distance,
         target_velocity: 0.0,
         velocity_limit: None,
+        shape: FrictionShape::Coulomb,
     };
     run_move(m, drive, told).0
 }
@@ -119,27 +127,41 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         distance,
         target_velocity: w,
         velocity_limit,
+        shape,
     } = m;
     let mut params = PlantParams::new(
         Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap(),
     );
     params.actuator_time_constant = drive.lag;
+    params.friction = shape;
     let mut plant = Plant::new(&params).unwrap();
     let mech = Mechanics {
         a_max: 1.0,
-        shape: FrictionShape::Coulomb,
+        shape,
         stiction: 1.0,
     };
-    let t_star = coulomb_constant(&mech, nu, (0.0, 0.0), (distance, w))
+    let t_star = if shape.is_coulomb() {
+        coulomb_constant(&mech, nu, (0.0, 0.0), (distance, w))
+            .unwrap()
+            .t_arrival
+    } else {
+        shoot(
+            &mech,
+            &mut |_, _| nu,
+            (0.0, 0.0),
+            (distance, w),
+            ShootingOptions::default(),
+        )
         .unwrap()
-        .t_arrival;
+        .t_arrival
+    };
     // the banded laws need an offset; the boundary layer's usual 0.1
     let offset = if structure == Structure::BangBang {
         0.0
     } else {
         0.1
     };
-    let mut closed = closed_loop(structure, offset, velocity_limit);
+    let mut closed = closed_loop(structure, offset, velocity_limit, shape);
     let mut chain = told.map(|p| Chain::new(p, &closed).unwrap());
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(distance.to_bits() ^ nu.to_bits());
     let mut line: VecDeque<f64> = vec![0.0; (drive.dead_time / H).round() as usize].into();
@@ -407,6 +429,7 @@ fn the_continuous_law_is_compensated_too() {
             distance,
             target_velocity: 0.0,
             velocity_limit: None,
+            shape: FrictionShape::Coulomb,
         };
         let (ideal, _) = run_move(m, IDEAL, None);
         let (good, _) = run_move(m, drive, Some(told(drive)));
@@ -441,6 +464,7 @@ fn the_velocity_limit_holds_through_the_chain() {
             distance: 3.0,
             target_velocity: 0.0,
             velocity_limit: Some(limit),
+            shape: FrictionShape::Coulomb,
         };
         let (ideal, _) = run_move(m, IDEAL, None);
         let (good, top) = run_move(m, drive, Some(told(drive)));
@@ -477,6 +501,7 @@ fn a_moving_target_is_followed_through_the_chain() {
             distance: 1.0,
             target_velocity: 0.3,
             velocity_limit: None,
+            shape: FrictionShape::Coulomb,
         };
         let (ideal, _) = run_move(m, IDEAL, None);
         for drive in chains {
@@ -485,6 +510,39 @@ fn a_moving_target_is_followed_through_the_chain() {
             assert!(
                 a <= a0 + 0.03 && good.after <= 2e-3,
                 "{structure:?}, {drive:?}: {good:?} against the ideal loop's {ideal:?}"
+            );
+        }
+    }
+}
+
+/// Stribeck friction: the lead state is exact only up to the shape's slope
+/// (docs/design.md section 10); the compensated loop still settles near
+/// the ideal loop's time with few switches.
+#[test]
+fn stribeck_friction_through_the_chain() {
+    let drive = Drive {
+        dead_time: 0.005,
+        lag: 0.02,
+        position_noise: 1e-6,
+        velocity_noise: 1e-3,
+        encoder: 0.0,
+    };
+    for structure in [Structure::BoundaryLayer, Structure::BangBang] {
+        for (nu, distance) in [(0.2, 1.0), (0.4, -0.2)] {
+            let m = Move {
+                structure,
+                nu,
+                distance,
+                target_velocity: 0.0,
+                velocity_limit: None,
+                shape: FrictionShape::stribeck(0.5, 0.05, 2.0).unwrap(),
+            };
+            let (ideal, _) = run_move(m, IDEAL, None);
+            let (good, _) = run_move(m, drive, Some(told(drive)));
+            let (r, r0) = (good.ratio.unwrap_or(f64::INFINITY), ideal.ratio.unwrap());
+            assert!(
+                r <= r0 + 0.06 && good.sign_changes <= ideal.sign_changes + 2 && good.kicks == 0,
+                "{structure:?} nu {nu} {distance} m: {good:?} against the ideal loop's {ideal:?}"
             );
         }
     }
