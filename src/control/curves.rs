@@ -97,7 +97,7 @@ impl Distance {
         debug_assert!(mu.abs() < 1.0 && a_max > 0.0);
         let kind = match *shape {
             FrictionShape::Coulomb => DistanceKind::Parabola {
-                half_inv: 0.5 / (1.0 + mu),
+                half_inv: half_inv(mu),
             },
             FrictionShape::CoulombViscous {
                 coulomb_ratio: c,
@@ -139,17 +139,45 @@ impl Distance {
                 coulomb_ratio: c,
                 stribeck_velocity: zs,
                 stribeck_exponent: 2.0,
-            } => Some(Self {
-                a_max,
-                mu,
-                kind: DistanceKind::StribeckSquare {
-                    a: 1.0 + mu * c,
-                    b: mu * (1.0 - c),
-                    zs2: zs * zs,
-                },
-            }),
+            } => {
+                let (a, b, zs2) = stribeck_square(c, zs, mu);
+                Some(Self {
+                    a_max,
+                    mu,
+                    kind: DistanceKind::StribeckSquare { a, b, zs2 },
+                })
+            }
             FrictionShape::Stribeck { .. } => None,
         }
+    }
+
+    /// Moves this distance function to level `mu` in closed form, in place
+    /// (the values of [`closed_form`](Self::closed_form)); `false`, and
+    /// unchanged, where the shape has none. The closed forms of Coulomb and
+    /// of Stribeck friction with exponent 2 already in place change their
+    /// numbers only: for the estimate that moves every step, building a
+    /// whole distance function (a hundred bytes, for the tables' variant)
+    /// and moving it in cost more than its few flops.
+    #[inline]
+    pub fn set_closed_form(&mut self, shape: &FrictionShape, mu: f64, a_max: f64) -> bool {
+        match (&mut self.kind, shape) {
+            (DistanceKind::Parabola { half_inv: h }, FrictionShape::Coulomb) => *h = half_inv(mu),
+            (
+                DistanceKind::StribeckSquare { a, b, zs2 },
+                &FrictionShape::Stribeck {
+                    coulomb_ratio: c,
+                    stribeck_velocity: zs,
+                    stribeck_exponent: 2.0,
+                },
+            ) => (*a, *b, *zs2) = stribeck_square(c, zs, mu),
+            _ => match Self::closed_form(shape, mu, a_max) {
+                Some(d) => *self = d,
+                None => return false,
+            },
+        }
+        self.mu = mu;
+        self.a_max = a_max;
+        true
     }
 
     /// The distance function at level `mu` between two of the same shape
@@ -244,6 +272,17 @@ impl DistanceKind {
             }
         }
     }
+}
+
+/// The Coulomb parabola's `1/(2(1+μ))`.
+fn half_inv(mu: f64) -> f64 {
+    0.5 / (1.0 + mu)
+}
+
+/// The closed form of Stribeck friction with exponent 2: `A = 1 + μc`,
+/// `B = μ(1 − c)`, `z_s²`.
+fn stribeck_square(c: f64, zs: f64, mu: f64) -> (f64, f64, f64) {
+    (1.0 + mu * c, mu * (1.0 - c), zs * zs)
 }
 
 fn viscous(c: f64, k: f64, mu: f64) -> DistanceKind {

@@ -66,6 +66,26 @@ impl LevelFamily {
         }
     }
 
+    /// Moves the two levels `a.0`, `b.0` to the curves of the levels `a.1`,
+    /// `b.1` ([`level`](Self::level)): `false`, and both unchanged, where
+    /// either is outside the tabulated interval. Closed forms are written
+    /// in place ([`Level::set_closed_form`]): for the estimate that moves
+    /// every step, building two new levels and moving them into the law
+    /// copied some 900 bytes of curves a step and ran their drop glue.
+    pub fn set_levels(&self, a: (&mut Level, f64), b: (&mut Level, f64)) -> bool {
+        if self.grid.is_none() {
+            // the shape has closed forms at every level: neither fails
+            return a.0.set_closed_form(&self.shape, a.1, self.a_max)
+                && b.0.set_closed_form(&self.shape, b.1, self.a_max);
+        }
+        let (Some(la), Some(lb)) = (self.level(a.1), self.level(b.1)) else {
+            return false;
+        };
+        *a.0 = la;
+        *b.0 = lb;
+        true
+    }
+
     /// The curves of level `nu`; `None` outside the tabulated interval.
     pub fn level(&self, nu: f64) -> Option<Level> {
         let Some(g) = &self.grid else {
@@ -131,6 +151,31 @@ mod tests {
                 }
             }
             assert!(fam.level(0.45).is_none() && fam.level(0.05).is_none());
+        }
+    }
+
+    #[test]
+    fn levels_set_in_place_are_the_levels_built() {
+        // closed forms (Coulomb, Stribeck with exponent 2) written in place,
+        // and tables (exponent 1.5) interpolated: the same curves, bit for
+        // bit, as `level`; outside the tables both unchanged
+        for shape in [
+            FrictionShape::Coulomb,
+            FrictionShape::stribeck(0.5, 0.1, 2.0).unwrap(),
+            FrictionShape::stribeck(0.5, 0.1, 1.5).unwrap(),
+        ] {
+            let fam = LevelFamily::new(&shape, 2.0, 0.1, 0.4);
+            let (mut a, mut b) = (fam.level(0.2).unwrap(), fam.level(0.1).unwrap());
+            for (na, nb) in [(0.3137, 0.2137), (0.4, 0.1), (0.25, 0.15)] {
+                assert!(fam.set_levels((&mut a, na), (&mut b, nb)));
+                assert_eq!(a, fam.level(na).unwrap());
+                assert_eq!(b, fam.level(nb).unwrap());
+            }
+            if fam.grid.is_some() {
+                let before = (a.clone(), b.clone());
+                assert!(!fam.set_levels((&mut a, 0.3), (&mut b, 0.05)));
+                assert_eq!((a, b), before);
+            }
         }
     }
 

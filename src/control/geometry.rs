@@ -86,6 +86,21 @@ impl Level {
         })
     }
 
+    /// Moves these curves to level `nu` in closed form, in place (the
+    /// values of [`closed_form`](Self::closed_form)): `false`, and
+    /// unchanged, where the shape has none.
+    pub fn set_closed_form(&mut self, shape: &FrictionShape, nu: f64, a_max: f64) -> bool {
+        // whether a shape has closed forms does not depend on the level:
+        // both succeed or neither (and then nothing changed)
+        if !(self.brake.set_closed_form(shape, nu, a_max)
+            && self.drive.set_closed_form(shape, -nu, a_max))
+        {
+            return false;
+        }
+        self.nu = nu;
+        true
+    }
+
     /// A level from its braking (`μ = ν`) and driving (`μ = −ν`) distances.
     pub fn from_distances(nu: f64, brake: Distance, drive: Distance) -> Self {
         debug_assert!(brake.mu() == nu && drive.mu() == -nu);

@@ -219,11 +219,10 @@ impl Law {
         if self.followed == Some(nu_hat) {
             return true;
         }
-        let level = |nu: f64| family.level(nu);
-        let (Some(inner), Some(outer)) = (level(nu_hat), level(nu_hat - off)) else {
+        let Band { inner, outer } = &mut self.estimate;
+        if !family.set_levels((inner, nu_hat), (outer, nu_hat - off)) {
             return false;
-        };
-        self.estimate = Band { inner, outer };
+        }
         self.params.nu_hat = nu_hat;
         self.followed = Some(nu_hat);
         true

@@ -201,6 +201,13 @@ pub struct Evidence {
     last: Option<Reading>,
     /// The filter of time-varying levels.
     filter: Filter,
+    /// The friction shape at the end of the last step that counted,
+    /// `(velocity, f(velocity))`: the Simpson mean of the next step starts
+    /// at that reading ([`Estimator::step_shape`]). Derived from the
+    /// readings and used only for the same bits, so not serialized: a
+    /// restored estimate evaluates it again, to the same bits.
+    #[serde(skip)]
+    shape_at: Option<(f64, f64)>,
 }
 
 /// The Kalman filter of `(velocity, level)` for time-varying levels: the
@@ -341,8 +348,7 @@ impl Estimator {
         if seg.w == 0.0 {
             seg.add(r.velocity, 0.0);
         }
-        let f = &self.params.shape;
-        let mean_f = (f.f(r.velocity) + 4.0 * f.f(0.5 * (r.velocity + y)) + f.f(y)) / 6.0;
+        let mean_f = self.step_shape(&mut e.shape_at, r.velocity, y);
         seg.a += self.params.a_max * dt * r.u;
         seg.b += self.params.a_max * dt * mean_f;
         seg.add(y - seg.a, seg.b);
@@ -371,9 +377,7 @@ impl Estimator {
             k.pvn = 0.0;
         }
         let g = if moving {
-            let f = &self.params.shape;
-            let mean_f = (f.f(r.velocity) + 4.0 * f.f(0.5 * (r.velocity + y)) + f.f(y)) / 6.0;
-            self.params.a_max * dt * mean_f
+            self.params.a_max * dt * self.step_shape(&mut e.shape_at, r.velocity, y)
         } else {
             0.0
         };
@@ -398,6 +402,23 @@ impl Estimator {
         k.pvv = pvv - pvv * pvv / sy;
         k.pvn = pvn - pvv * pvn / sy;
         k.pnn = (pnn - pvn * pvn / sy).max(0.0);
+    }
+
+    /// The mean friction shape over the step from the reading `from` to the
+    /// reading `to` (Simpson's rule on the readings). Each evaluation of the
+    /// shape is an `exp` with Stribeck friction, and each step starts at
+    /// the reading the last one ended at: the shape there is taken from
+    /// `shape_at` when it is that reading's (the same bits), and
+    /// `shape_at` then holds the shape at `to`.
+    fn step_shape(&self, shape_at: &mut Option<(f64, f64)>, from: f64, to: f64) -> f64 {
+        let f = &self.params.shape;
+        let at_from = match *shape_at {
+            Some((v, fv)) if v.to_bits() == from.to_bits() => fv,
+            _ => f.f(from),
+        };
+        let at_to = f.f(to);
+        *shape_at = Some((to, at_to));
+        (at_from + 4.0 * f.f(0.5 * (from + to)) + at_to) / 6.0
     }
 
     /// Ends the current motion segment.
@@ -741,30 +762,45 @@ enum Form {
     /// The normal's mass is far outside the support, beyond its end `end`:
     /// the truncated exponential `∝ e^{−k·t}` of the distance
     /// `t = inward·(ν − end)` from that end (`inward` = +1 at `lo`, −1 at
-    /// `hi`), `k = |end − m|/s²`.
-    Tail { end: f64, inward: f64, k: f64 },
+    /// `hi`), `k = |end − m|/s²`. `e = e^{−kw}` and `em1 = e^{−kw} − 1` (`w`
+    /// the support's width) enter the CDF, the quantile, the mean and the
+    /// standard deviation: evaluated once here, not in each (a summary asks
+    /// for two quantiles, the mean and the standard deviation).
+    Tail {
+        end: f64,
+        inward: f64,
+        k: f64,
+        e: f64,
+        em1: f64,
+    },
 }
 
 /// Beyond this many standard deviations outside the support the tail form.
 const TAIL: f64 = 8.0;
 
 impl TruncatedNormal {
-    /// `N(m, s²)` truncated to `support` (`s > 0`).
+    /// `N(m, s²)` truncated to `support` (`s > 0`). Inlined into the
+    /// posterior of every step's summary: out of line (where the tail
+    /// form's two exponentials leave it) the call and its returned form
+    /// cost about 20 instructions a step.
+    #[inline]
     pub fn new(support: Support, m: f64, s: f64) -> Self {
         let (lo, hi) = (support.nu_min, support.nu_max);
         let (alpha, beta) = ((lo - m) / s, (hi - m) / s);
+        let tail = |end: f64, inward: f64, k: f64| {
+            let kw = k * (hi - lo);
+            Form::Tail {
+                end,
+                inward,
+                k,
+                e: (-kw).exp(),
+                em1: (-kw).exp_m1(),
+            }
+        };
         let form = if alpha > TAIL {
-            Form::Tail {
-                end: lo,
-                inward: 1.0,
-                k: (lo - m) / (s * s),
-            }
+            tail(lo, 1.0, (lo - m) / (s * s))
         } else if beta < -TAIL {
-            Form::Tail {
-                end: hi,
-                inward: -1.0,
-                k: (m - hi) / (s * s),
-            }
+            tail(hi, -1.0, (m - hi) / (s * s))
         } else if alpha > 0.0 {
             let at_alpha = std_normal_sf(alpha);
             Form::Central {
@@ -807,9 +843,14 @@ impl TruncatedNormal {
                 };
                 c.clamp(0.0, 1.0)
             }
-            Form::Tail { end, inward, k } => {
-                let w = self.hi - self.lo;
-                let f = (-(-k * inward * (nu - end)).exp_m1()) / (-(-k * w).exp_m1());
+            Form::Tail {
+                end,
+                inward,
+                k,
+                em1,
+                ..
+            } => {
+                let f = (-(-k * inward * (nu - end)).exp_m1()) / (-em1);
                 if inward > 0.0 { f } else { 1.0 - f }
             }
         }
@@ -833,11 +874,16 @@ impl TruncatedNormal {
                 };
                 self.m + self.s * x.clamp(alpha, beta)
             }
-            Form::Tail { end, inward, k } => {
-                let w = self.hi - self.lo;
+            Form::Tail {
+                end,
+                inward,
+                k,
+                em1,
+                ..
+            } => {
                 let q = if inward > 0.0 { q } else { 1.0 - q };
                 // F = (1 − e^{−k t})/(1 − e^{−k w})  ⇒  t = −ln(1 − q(1 − e^{−k w}))/k
-                let t = -(q * (-k * w).exp_m1()).ln_1p() / k;
+                let t = -(q * em1).ln_1p() / k;
                 end + inward * t
             }
         };
@@ -850,11 +896,16 @@ impl TruncatedNormal {
             Form::Central { alpha, beta, z, .. } => {
                 self.central_mean(std_normal_pdf(alpha), std_normal_pdf(beta), z)
             }
-            Form::Tail { end, inward, k } => {
+            Form::Tail {
+                end,
+                inward,
+                k,
+                e,
+                em1,
+            } => {
                 let w = self.hi - self.lo;
-                let kw = k * w;
                 // E[t] = 1/k − w e^{−kw}/(1 − e^{−kw})
-                end + inward * (1.0 / k - w * (-kw).exp() / (-(-kw).exp_m1()))
+                end + inward * (1.0 / k - w * e / (-em1))
             }
         }
     }
@@ -866,11 +917,10 @@ impl TruncatedNormal {
                 let (pa, pb) = (std_normal_pdf(alpha), std_normal_pdf(beta));
                 self.central_std(alpha, beta, pa, pb, z)
             }
-            Form::Tail { k, .. } => {
+            Form::Tail { k, e, em1, .. } => {
                 let w = self.hi - self.lo;
-                let kw = k * w;
                 // Var[t] = 1/k² − w² e^{−kw}/(1 − e^{−kw})²
-                let (e, d) = ((-kw).exp(), -(-kw).exp_m1());
+                let d = -em1;
                 (1.0 / (k * k) - w * w * e / (d * d)).max(0.0).sqrt()
             }
         }
@@ -1243,6 +1293,48 @@ mod tests {
                 (quad - gauss).abs() < 1e-6 * (1.0 + quad.abs()),
                 "{nu}: {quad} vs {gauss}"
             );
+        }
+    }
+
+    #[test]
+    fn the_shape_kept_from_the_last_step_changes_nothing() {
+        // Stribeck friction (the shape an `exp`), constant and ou levels:
+        // observing with the shape at the last reading kept gives the
+        // evidence observed without it, bit for bit
+        for memory in [Memory::Constant, Memory::Ou { tau: 0.1 }] {
+            let est = Estimator::new(AdaptationParams {
+                shape: FrictionShape::stribeck(0.5, 0.1, 2.0).unwrap(),
+                ..estimator(DensityKind::Uniform, Rule::MinimaxNoOvershoot, memory)
+                    .params
+                    .clone()
+            })
+            .unwrap();
+            let nz = noise(300, 1e-3, 13);
+            let (mut kept, mut fresh) = (Evidence::default(), Evidence::default());
+            let (mut x, mut v) = (0.0, 0.3);
+            for (k, n) in nz.iter().enumerate() {
+                let t = k as f64 * 1e-3;
+                let u = if k < 150 { 1.0 } else { -1.0 };
+                est.observe(&mut kept, t, v + n, x);
+                fresh.shape_at = None;
+                est.observe(&mut fresh, t, v + n, x);
+                est.applied(&mut kept, t, v + n, x, u);
+                est.applied(&mut fresh, t, v + n, x, u);
+                assert_eq!(
+                    Evidence {
+                        shape_at: None,
+                        ..kept
+                    },
+                    Evidence {
+                        shape_at: None,
+                        ..fresh
+                    },
+                    "step {k}"
+                );
+                x += v * 1e-3;
+                v += (u - 0.3) * 1e-3;
+            }
+            assert!(kept.shape_at.is_some());
         }
     }
 
