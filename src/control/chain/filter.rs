@@ -155,9 +155,9 @@ pub fn update(prior: &Estimate, readings: Readings, noise: &Noise) -> Estimate {
         };
     if resting {
         // the velocity is known: zero, and uncorrelated with the rest
-        for i in 0..3 {
-            p[1][i] = 0.0;
-            p[i][1] = 0.0;
+        p[1] = [0.0; 3];
+        for row in &mut p {
+            row[1] = 0.0;
         }
         correct(&mut mean, &mut p, 0, readings.position, noise.position);
         mean[1] = 0.0;
