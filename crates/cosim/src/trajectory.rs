@@ -93,6 +93,21 @@ impl Trajectory {
         changes
     }
 
+    /// The time from which the state stays within `tolerance` of the rest
+    /// target `(position, 0)` to the end of the recording: `None` if it is
+    /// outside at the end (a loop that cycles around the target, whatever
+    /// `reached` says).
+    pub fn settling(&self, position: f64, tolerance: (f64, f64)) -> Option<f64> {
+        let inside = |s: &Sample| {
+            (s.position - position).abs() <= tolerance.0 && s.velocity.abs() <= tolerance.1
+        };
+        let outside = self.samples.iter().rposition(|s| !inside(s));
+        match outside {
+            None => self.samples.first().map(|s| s.t),
+            Some(i) => self.samples.get(i + 1).map(|s| s.t),
+        }
+    }
+
     /// The samples before arrival with a fractional control `0 < |u| < 1`.
     pub fn fractional_steps(&self) -> usize {
         self.before_arrival()
@@ -170,6 +185,9 @@ mod tests {
         assert!((tr.overshoot(1.0) - 0.2).abs() < 1e-12);
         assert_eq!(tr.sign_changes(), 2);
         assert_eq!(tr.fractional_steps(), 1);
+        assert_eq!(tr.settling(1.0, (0.15, 1.0)), Some(0.3));
+        assert_eq!(tr.settling(1.0, (0.05, 1.0)), Some(0.5));
+        assert_eq!(tr.settling(1.2, (0.05, 1.0)), None);
         let csv = tr.to_csv();
         assert!(csv.starts_with(CSV_HEADER));
         assert_eq!(csv.lines().nth(2).unwrap(), "0.1,0.6,0,0.5,0.5,0,0,0.3,0");

@@ -13,6 +13,7 @@
 
 mod adaptive;
 mod clip;
+mod drive;
 mod figures;
 mod font;
 mod overlay;
@@ -135,6 +136,7 @@ fn run() -> Result<(), String> {
         rows.extend(figure(&fmus, &fig, &args.out)?);
     }
     rows.extend(adaptive::run(&fmus, &args.out)?);
+    rows.extend(drive::run(&fmus, &args.out)?);
     print!("{}", table::text(&rows));
     write(&args.out.join("summary.md"), &table::markdown(&rows))?;
     println!(

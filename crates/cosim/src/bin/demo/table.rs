@@ -1,5 +1,5 @@
 //! The demo's table: time to target against the time-optimal oracle,
-//! overshoot, sign changes of `u`.
+//! settling, overshoot, sign changes of `u`.
 
 use std::fmt::Write as _;
 
@@ -7,6 +7,10 @@ use cosim::Trajectory;
 use rtoc::control::oracle::{Mechanics, coulomb_constant};
 
 use crate::figures::{Figure, Run};
+
+/// The controller's default `position_tolerance` (m) and
+/// `velocity_tolerance` (m/s): the box a settled state stays in.
+const TOLERANCE: (f64, f64) = (1e-3, 1e-3);
 
 /// One row.
 pub struct Row {
@@ -20,6 +24,10 @@ pub struct Row {
     /// The oracle's minimum time for the true level, without velocity limit (s).
     pub t_star: Option<f64>,
     pub limited: bool,
+    /// Rest targets: the time from which the true state stays within the
+    /// tolerances to the end of the run (`Some(None)`: it does not settle);
+    /// `None` for a moving target.
+    pub settled: Option<Option<f64>>,
     /// Largest excursion past the target position before arrival (m);
     /// `None` for a moving target, which is passed by design.
     pub overshoot: Option<f64>,
@@ -48,13 +56,14 @@ impl Row {
                 .ok()
                 .map(|o| o.t_arrival),
             limited: s.limit.0 > 0.0,
+            settled: (s.target.1 == 0.0).then(|| tr.settling(s.target.0, TOLERANCE)),
             overshoot: (s.target.1 == 0.0).then(|| tr.overshoot(s.target.0)),
             sign_changes: tr.sign_changes(),
             fractional: tr.fractional_steps(),
         }
     }
 
-    fn cells(&self) -> [String; 10] {
+    fn cells(&self) -> [String; COLUMNS] {
         let opt = |x: Option<f64>| x.map_or("-".to_owned(), |x| format!("{x:.3}"));
         let ratio = match (self.arrival, self.t_star) {
             (Some(t), Some(ts)) if ts > 0.0 => format!("{:.3}", t / ts),
@@ -72,6 +81,11 @@ impl Row {
                 if self.limited { " †" } else { "" }
             ),
             ratio,
+            match self.settled {
+                Some(Some(t)) => format!("{t:.3}"),
+                Some(None) => "no".to_owned(),
+                None => "-".to_owned(),
+            },
             self.overshoot.map_or("-".to_owned(), |x| format!("{x:.4}")),
             self.sign_changes.to_string(),
             self.fractional.to_string(),
@@ -79,7 +93,9 @@ impl Row {
     }
 }
 
-const HEADER: [&str; 10] = [
+const COLUMNS: usize = 11;
+
+const HEADER: [&str; COLUMNS] = [
     "figure",
     "run",
     "nu",
@@ -87,6 +103,7 @@ const HEADER: [&str; 10] = [
     "T (s)",
     "T* (s)",
     "T/T*",
+    "settled (s)",
     "overshoot (m)",
     "sign changes of u",
     "steps with 0<|u|<1",
@@ -94,11 +111,12 @@ const HEADER: [&str; 10] = [
 
 const NOTE: &str = "T = first time the controller reports `reached`; T* = the time-optimal \
 oracle for the true level (rtoc::control::oracle), † = without the velocity limit (a bound, not \
-reachable); overshoot and sign changes up to arrival.";
+reachable); settled = from when the true state stays within 1 mm and 1 mm/s of a rest target \
+to the end of the run (no = it does not); overshoot and sign changes up to arrival (or the end).";
 
 /// A fixed-width text table for the terminal.
 pub fn text(rows: &[Row]) -> String {
-    let cells: Vec<[String; 10]> = rows.iter().map(Row::cells).collect();
+    let cells: Vec<[String; COLUMNS]> = rows.iter().map(Row::cells).collect();
     let width = |i: usize| {
         cells
             .iter()
@@ -107,7 +125,7 @@ pub fn text(rows: &[Row]) -> String {
             .max()
             .unwrap_or(0)
     };
-    let widths: Vec<usize> = (0..10).map(width).collect();
+    let widths: Vec<usize> = (0..COLUMNS).map(width).collect();
     let line = |c: &[String]| {
         let mut s = String::new();
         for (i, (cell, w)) in c.iter().zip(&widths).enumerate() {
@@ -122,7 +140,7 @@ pub fn text(rows: &[Row]) -> String {
     };
     let mut out = line(&HEADER.map(str::to_owned));
     out.push('\n');
-    out.push_str(&"-".repeat(widths.iter().sum::<usize>() + 2 * 9));
+    out.push_str(&"-".repeat(widths.iter().sum::<usize>() + 2 * (COLUMNS - 1)));
     out.push('\n');
     for c in &cells {
         out.push_str(&line(c));
@@ -140,7 +158,7 @@ pub fn markdown(rows: &[Row]) -> String {
         format!("| {} |\n", cells.join(" | "))
     };
     let mut out = row(&HEADER.map(str::to_owned));
-    out.push_str(&format!("|{}\n", " --- |".repeat(10)));
+    out.push_str(&format!("|{}\n", " --- |".repeat(COLUMNS)));
     for r in rows {
         out.push_str(&row(&r.cells()));
     }
