@@ -6,10 +6,11 @@
 //!
 //! Runs the closed loops of every figure (`figures.rs`) through the two
 //! `.fmu` files, prints a table (time to target against the time-optimal
-//! oracle, overshoot, sign changes of `u`), and writes into `DIR`
+//! oracle, settling, overshoot, sign changes of `u`), and writes into `DIR`
 //! (`target/demo`): one CSV per run, `summary.md`, and a PNG and an SVG
 //! phase-plane figure per figure with the switching curves and regions,
-//! and the adaptive estimate's figure (`adaptive.rs`).
+//! the adaptive estimate's figure (`adaptive.rs`) and the drive chain's
+//! (`drive.rs`).
 
 mod adaptive;
 mod clip;
