@@ -68,6 +68,9 @@ pub struct Controller {
     /// the same inputs (bit for bit), period and time; derived, so not part
     /// of the FMU state.
     memo: Option<Memo>,
+    /// `true` once the constant outputs of a loop without adaptation
+    /// (`nu_hat`, `nu_mean`, `nu_std`) are written.
+    estimate_shown: bool,
     /// The drive chain's evaluation behind the memo's decision, if there
     /// is a chain (what `fmi2DoStep` commits, and the estimates shown).
     chain_step: Option<Box<Step>>,
@@ -503,6 +506,7 @@ impl Model for Controller {
             last_step: None,
             prior_moments: posterior::moments(&density),
             memo: None,
+            estimate_shown: false,
             chain_step: None,
         })
     }
@@ -519,19 +523,26 @@ impl Model for Controller {
             Some(step) => (step.predicted.x, step.predicted.v),
             None => (inputs.position, inputs.velocity),
         };
-        let (mean, std) = match self.closed.posterior() {
-            Some(s) => (s.mean, s.std),
-            None => self.prior_moments,
-        };
         v.set_reals([
             (var::U, d.u),
             (var::FORCE, d.u * self.force_max),
-            (var::NU_HAT, self.closed.nu_hat()),
-            (var::NU_MEAN, mean),
-            (var::NU_STD, std),
             (var::POSITION_ESTIMATE, x),
             (var::VELOCITY_ESTIMATE, x2),
         ]);
+        // the estimate's outputs change only while adapting: without
+        // adaptation they are written once
+        if !self.estimate_shown {
+            let (mean, std) = match self.closed.posterior() {
+                Some(s) => (s.mean, s.std),
+                None => self.prior_moments,
+            };
+            v.set_reals([
+                (var::NU_HAT, self.closed.nu_hat()),
+                (var::NU_MEAN, mean),
+                (var::NU_STD, std),
+            ]);
+            self.estimate_shown = self.closed.posterior().is_none();
+        }
         v.set_integer(var::REGION, d.region.code());
         v.set_boolean(var::REACHED, d.reached);
         v.set_integer(
