@@ -117,6 +117,70 @@ impl Fmu {
     }
 }
 
+/// Drives the controller `fmu` (or, without one, a stand-in law) with a
+/// double integrator with Coulomb friction 0.3 (and stiction), restarted
+/// every 2.5 s so that every step is part of a manoeuvre or of holding the
+/// target. With `CHAIN` the force acts through the chain the controller is
+/// told: 10 steps late and through a 20 ms lag (exact over a step); a
+/// separate instantiation, so that the other cases' loop has none of it.
+fn drive<const CHAIN: bool>(
+    fmu: Option<&Fmu>,
+    ins: &[u32; 2],
+    outs: &[u32; 1],
+    steps: usize,
+    h: f64,
+) -> f64 {
+    let (mut x1, mut x2, mut force) = (0.0f64, 0.0f64, 0.0f64);
+    let mut line = [0.0f64; 10];
+    let mut applied = 0.0f64;
+    let decay = (-h / 0.02f64).exp();
+    for k in 0..steps {
+        let t = k as f64 * h;
+        if let Some(f) = fmu {
+            let mut out = [0.0];
+            unsafe {
+                (f.set_real)(f.c, ins.as_ptr(), 2, [x1, x2].as_ptr());
+                (f.get_real)(f.c, outs.as_ptr(), 1, out.as_mut_ptr());
+                (f.do_step)(f.c, t, h, 1);
+            }
+            force = out[0];
+        } else {
+            force = black_box(if x1 < 0.5 { 1.0 } else { -1.0 });
+        }
+        if CHAIN {
+            // a ring of the last ten commands
+            let command = std::mem::replace(&mut line[k % 10], force);
+            let start = applied;
+            applied = command + (applied - command) * decay;
+            force = 0.5 * (start + applied);
+        }
+        // Coulomb friction of 0.3 (force_max = mass = 1): stiction holds
+        // the body at rest while |force| <= 0.3, and a step in which
+        // friction would reverse the velocity ends at rest
+        if x2 != 0.0 || force.abs() > 0.3 {
+            let dir = if x2 != 0.0 {
+                x2.signum()
+            } else {
+                force.signum()
+            };
+            let a = force - 0.3 * dir;
+            let v = x2 + a * h;
+            if v * dir < 0.0 {
+                let t = -x2 / a;
+                x1 += x2 * t + 0.5 * a * t * t;
+                x2 = 0.0;
+            } else {
+                x1 += x2 * h + 0.5 * a * h * h;
+                x2 = v;
+            }
+        }
+        if k % 2500 == 2499 {
+            (x1, x2) = (0.0, 0.0);
+        }
+    }
+    force
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let case = args
@@ -177,56 +241,11 @@ fn main() {
             // a double integrator with Coulomb friction 0.3 (and stiction),
             // restarted every 2.5 s so that every step is part of a manoeuvre
             // or of holding the target
-            let (mut x1, mut x2, mut force) = (0.0f64, 0.0f64, 0.0f64);
-            // with the drive chain, the chain the controller is told: the
-            // force 10 steps late and through a 20 ms lag (exact over a step)
-            let mut line = [0.0f64; 10];
-            let mut applied = 0.0f64;
-            let decay = (-h / 0.02f64).exp();
-            for k in 0..steps {
-                let t = k as f64 * h;
-                if let Some(f) = &fmu {
-                    let mut out = [0.0];
-                    unsafe {
-                        (f.set_real)(f.c, ins.as_ptr(), 2, [x1, x2].as_ptr());
-                        (f.get_real)(f.c, outs.as_ptr(), 1, out.as_mut_ptr());
-                        (f.do_step)(f.c, t, h, 1);
-                    }
-                    force = out[0];
-                } else {
-                    force = black_box(if x1 < 0.5 { 1.0 } else { -1.0 });
-                }
-                if chain {
-                    // a ring of the last ten commands
-                    let command = std::mem::replace(&mut line[k % 10], force);
-                    let start = applied;
-                    applied = command + (applied - command) * decay;
-                    force = 0.5 * (start + applied);
-                }
-                // Coulomb friction of 0.3 (force_max = mass = 1): stiction
-                // holds the body at rest while |force| <= 0.3, and a step
-                // in which friction would reverse the velocity ends at rest
-                if x2 != 0.0 || force.abs() > 0.3 {
-                    let dir = if x2 != 0.0 {
-                        x2.signum()
-                    } else {
-                        force.signum()
-                    };
-                    let a = force - 0.3 * dir;
-                    let v = x2 + a * h;
-                    if v * dir < 0.0 {
-                        let t = -x2 / a;
-                        x1 += x2 * t + 0.5 * a * t * t;
-                        x2 = 0.0;
-                    } else {
-                        x1 += x2 * h + 0.5 * a * h * h;
-                        x2 = v;
-                    }
-                }
-                if k % 2500 == 2499 {
-                    (x1, x2) = (0.0, 0.0);
-                }
-            }
+            let force = if chain {
+                drive::<true>(fmu.as_ref(), &ins, &outs, steps, h)
+            } else {
+                drive::<false>(fmu.as_ref(), &ins, &outs, steps, h)
+            };
             black_box(force);
         }
         "plant_coulomb_constant" | "plant_stribeck_ou" => {
