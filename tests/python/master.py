@@ -43,6 +43,8 @@ class Trajectory:
     switches: np.ndarray
     nu: np.ndarray
     target: np.ndarray = field(default=None)
+    # further controller outputs by name (closed_loop's `record`)
+    outputs: dict = field(default_factory=dict)
 
     @property
     def arrival(self):
@@ -65,23 +67,25 @@ class Trajectory:
 
 
 def closed_loop(controller, plant, *, h=1e-3, stop=5.0, ctrl=None, plnt=None,
-                after_arrival=None, targets=None, name="loop"):
+                after_arrival=None, targets=None, record=(), name="loop"):
     """Runs the loop; `ctrl`/`plnt` are start values by name. With
     `after_arrival` the run ends that long after `reached` first shows (or at
     `stop`). `targets(t)` may return a new (target_position, target_velocity)
-    to set before the controller's inputs at each communication point."""
+    to set before the controller's inputs at each communication point.
+    `record` names further Real outputs of the controller to record at each
+    communication point (`Trajectory.outputs`)."""
     c = start(controller, f"{name}-controller", stop, ctrl or {})
     p = start(plant, f"{name}-plant", stop, plnt or {})
     try:
         return run(controller, plant, c, p, h=h, stop=stop, after_arrival=after_arrival,
-                   targets=targets)
+                   targets=targets, record=record)
     finally:
         for s in (c, p):
             s.terminate()
             s.freeInstance()
 
 
-def run(controller, plant, c, p, *, h, stop, t0=0.0, after_arrival=None, targets=None):
+def run(controller, plant, c, p, *, h, stop, t0=0.0, after_arrival=None, targets=None, record=()):
     """The loop over given, initialised instances `c` (controller) and `p`
     (plant) from the communication point t0 to stop (both recorded). The
     controller reads the plant's sensors (measured_position,
@@ -90,7 +94,7 @@ def run(controller, plant, c, p, *, h, stop, t0=0.0, after_arrival=None, targets
     cv, pv = controller.vr, plant.vr
     x_vr = [pv["position"], pv["velocity"], pv["nu"], pv["measured_position"], pv["measured_velocity"]]
     in_vr = [cv["position"], cv["velocity"]]
-    out_vr = [cv["u"], cv["force"]]
+    out_vr = [cv["u"], cv["force"]] + [cv[name] for name in record]
     int_vr = [cv["region"], cv["switch_count"]]
     reached_vr = [cv["reached"]]
     tgt_vr = [cv["target_position"], cv["target_velocity"]]
@@ -106,11 +110,11 @@ def run(controller, plant, c, p, *, h, stop, t0=0.0, after_arrival=None, targets
             if tgt is not None:
                 c.setReal(tgt_vr, list(tgt))
         c.setReal(in_vr, [y1, y2])
-        u, force = c.getReal(out_vr)
+        u, force, *extra = c.getReal(out_vr)
         region, switches = c.getInteger(int_vr)
         (reached,) = c.getBoolean(reached_vr)
         tp, tw = c.getReal(tgt_vr)
-        rows.append((t, x1, x2, u, region, reached, switches, nu, tp, tw))
+        rows.append((t, x1, x2, u, region, reached, switches, nu, tp, tw, *extra))
         if after_arrival is not None and reached and end == n_steps:
             end = min(n_steps, n + round(after_arrival / h))
         if n >= end:
@@ -123,4 +127,5 @@ def run(controller, plant, c, p, *, h, stop, t0=0.0, after_arrival=None, targets
         h=h, t=a[:, 0], x1=a[:, 1], x2=a[:, 2], u=a[:, 3],
         region=a[:, 4].astype(int), reached=a[:, 5].astype(bool),
         switches=a[:, 6].astype(int), nu=a[:, 7], target=a[:, 8:10],
+        outputs={name: a[:, 10 + i] for i, name in enumerate(record)},
     )
