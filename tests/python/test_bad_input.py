@@ -245,3 +245,79 @@ def test_bad_input_is_an_error_that_names_it_and_reset_recovers(
     assert good_run(slaves, s, case["context"]) == references[key], case
     s.terminate()
     s.freeInstance()
+
+
+# --- A dead time of more than 1000 communication steps ---------------------
+#
+# Without sample_period the controller learns the communication step at
+# fmi2DoStep, so the error shows there (bad_input.json has the case with
+# sample_period, answered at fmi2ExitInitializationMode). 0.5 s is 500 steps
+# of 1 ms (the good run) and 5000 steps of 0.1 ms.
+
+DEAD_TIME, SHORT_STEP = 0.5, 1e-4
+LONG_DEAD_TIME = {"dead_time": DEAD_TIME}
+
+
+def stepped(slaves):
+    """An initialised instance with the long dead time, and its log."""
+    logged = Logged()
+    s = slaves.new("long dead time", logging=True, logged=logged)
+    s.setupExperiment(startTime=0.0)
+    s.enterInitializationMode()
+    set_value(slaves, s, "dead_time", DEAD_TIME)
+    s.exitInitializationMode()
+    return s, logged
+
+
+def run_steps(slaves, s, steps):
+    """`steps` (t, h) with a moving position on the input."""
+    for t, h in steps:
+        slaves.set(s, position=10.0 * t)
+        s.doStep(t, h)
+
+
+# the simulation in steps of 0.1 ms; 1 ms steps, then steps of 0.1 ms
+STEPS = {
+    "short_steps": [(k * SHORT_STEP, SHORT_STEP) for k in range(3)],
+    "the_step_shrinks": [(0.0, 1e-3), (1e-3, 1e-3)] + [(2e-3 + k * SHORT_STEP, SHORT_STEP) for k in range(3)],
+}
+
+
+@pytest.mark.parametrize("steps", list(STEPS))
+@pytest.mark.parametrize("build", ["2.0", "3.0", "rotational"])
+def test_a_dead_time_of_more_than_1000_steps_is_an_error_at_the_step(
+        controller, controller3, controller_rot, build, steps):
+    slaves = {"2.0": controller, "3.0": controller3, "rotational": controller_rot}[build]
+    s, logged = stepped(slaves)
+    with pytest.raises(FMICallException) as err:
+        run_steps(slaves, s, STEPS[steps])
+    assert err.value.status == 3, str(err.value)
+    assert fmi_name("fmi2DoStep", slaves.version) in str(err.value), str(err.value)
+    errors = "\n".join(m for status, _, m in logged.messages if status >= 3)
+    assert "`dead_time`" in errors and rust(DEAD_TIME) in errors, errors
+    assert f"at most 1000 communication steps of {rust(SHORT_STEP)} s" in errors, errors
+    # fmi2Reset, then the same instance runs as a fresh one (1 ms steps).
+    s.reset()
+    fresh = slaves.new("reference")
+    reference = good_run(slaves, fresh, LONG_DEAD_TIME)
+    fresh.terminate()
+    fresh.freeInstance()
+    assert good_run(slaves, s, LONG_DEAD_TIME) == reference
+    s.terminate()
+    s.freeInstance()
+
+
+@pytest.mark.xfail(strict=True, reason="the dead time is checked against the size of the previous "
+                   "communication step, so the first step of a new size runs unchecked")
+@pytest.mark.parametrize("steps", list(STEPS))
+def test_the_dead_time_is_checked_at_the_first_step_of_a_new_size(controller, steps):
+    s, _ = stepped(controller)
+    ok = 1 if steps == "short_steps" else 3  # the steps before the first of 0.1 ms
+    try:
+        run_steps(controller, s, STEPS[steps][:ok])
+    except FMICallException:
+        pass
+    else:
+        pytest.fail("the first step of 0.1 ms was answered fmi2OK")
+    finally:
+        s.freeInstance()
