@@ -6,18 +6,23 @@ velocity) settles inside 1 mm and 1 mm/s near the time-optimal T* of the
 true level (reference.py) and stays there, with few sign changes of u; the
 same move with the controller not told the chain misses these bounds; the
 controller's estimates track the true state at the instant its output takes
-effect; and with the chain parameters at their start values the controller
-is bit for bit the controller that was never given them.
+effect; the chain's memory rolls back with the FMU state; and with the
+chain parameters at their start values the controller is bit for bit the
+controller that was never given them.
 
 The controller is told the support [0.2, 0.4] with minimax_no_overshoot
 (nu_hat = 0.2); the plant's level is constant at either end of it. Each
 condition runs a half fraction of {boundary layer, bang-bang} x {0.2, 0.4}
 x {1 m, 0.2 m} in which every structure meets every level and every
 distance, the slowest corner (0.2 m at 0.4) included; a run is a few tenths
-of a second.
+of a second. The grid runs on the translational FMI 2.0 build only, to keep
+the suite fast: the FMI 3.0 build and the rotational twins (through the
+name translation of `Slaves`) are held to it bit for bit on the combined
+chain, which is all the grid would check on them.
 """
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -48,22 +53,23 @@ ENCODER = 1e-5
 COMBINED_POSITION_NOISE = math.sqrt(1e-6**2 + 1e-6**2 / 12.0)
 
 
+@dataclass
 class Condition:
     """A chain: what the plant simulates, what the controller is told, and
     the bounds of the loop (settling time / T*, sign changes of u before
     it). `untold_fails`: the loop misses the bounds when the controller is
     not told (an encoder with an exact velocity reading does not need it)."""
 
-    def __init__(self, name, plant, told, ratio, sign_changes=3, untold_fails=True):
-        self.name, self.plant, self.told = name, plant, told
-        self.ratio, self.sign_changes, self.untold_fails = ratio, sign_changes, untold_fails
+    name: str
+    plant: dict
+    told: dict
+    ratio: float
+    sign_changes: int = 3
+    untold_fails: bool = True
 
     @property
     def dead_time(self):
         return self.told.get("dead_time", 0.0)
-
-    def __repr__(self):
-        return self.name
 
 
 CONDITIONS = [
@@ -237,3 +243,42 @@ def test_the_fmi3_build_and_the_rotational_twins_run_the_chain_bit_for_bit(
             assert np.array_equal(getattr(base, name), getattr(other, name)), (controller.path, name)
         for name in RECORD:
             assert np.array_equal(base.outputs[name], other.outputs[name]), (controller.path, name)
+
+
+def test_the_chain_rolls_back_and_replays_bit_for_bit(controller, plant):
+    """The commands in flight and the filter are part of the controller's
+    FMU state: the combined chain saved in the middle of the move (during
+    the dead time of a switch's command), rolled back and replayed, in
+    memory and serialised, gives the same loop bit for bit."""
+    from master import enumerated, run, start
+
+    combined = next(c for c in CONDITIONS if c.name == "combined")
+    ctrl = dict(rule="minimax_no_overshoot", target_position=0.2, **SUPPORT,
+                **STRUCTURES["boundary_layer"], **combined.told)
+    plnt = dict(nu_min=0.4, nu_max=0.4, **combined.plant)
+    stop, save = stop_time(0.4, 0.2), 0.68  # u changes sign at 0.674 s
+    c = start(controller, "c", stop, enumerated(controller, ctrl))
+    p = start(plant, "p", stop, plnt)
+    try:
+        before = run(controller, plant, c, p, h=H, stop=save, record=RECORD)
+        switch = before.t[np.flatnonzero(before.u < 0.0)[0]]
+        assert save - combined.dead_time < switch < save, "the switched command in flight"
+        saved = [s.getFMUstate() for s in (c, p)]
+        blobs = [s.serializeFMUstate(state) for s, state in zip((c, p), saved)]
+        first = run(controller, plant, c, p, h=H, t0=save, stop=stop, record=RECORD)
+        for s, state in zip((c, p), saved):
+            s.setFMUstate(state)
+        again = run(controller, plant, c, p, h=H, t0=save, stop=stop, record=RECORD)
+        for s, blob in zip((c, p), blobs):
+            s.setFMUstate(s.deSerializeFMUstate(blob))
+        serialised = run(controller, plant, c, p, h=H, t0=save, stop=stop, record=RECORD)
+        for other in (again, serialised):
+            for name in ("t", "x1", "x2", "u", "region", "reached", "switches"):
+                assert np.array_equal(getattr(first, name), getattr(other, name)), name
+            for name in RECORD:
+                assert np.array_equal(first.outputs[name], other.outputs[name]), name
+        assert settling_time(first, 0.2) is not None
+    finally:
+        for s in (c, p):
+            s.terminate()
+            s.freeInstance()
