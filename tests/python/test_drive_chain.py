@@ -21,6 +21,7 @@ name translation of `Slaves`) are held to it bit for bit on the combined
 chain, which is all the grid would check on them.
 """
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -207,6 +208,19 @@ def test_the_estimates_track_the_true_state_when_the_output_acts(runs, condition
         assert np.abs(e1).max() <= 1.05 * A_MAX * dnu * d * d / 2.0, np.abs(e1).max()
         if level == SUPPORT["nu_min"]:  # the estimate is the true level: exact
             assert np.abs(e1).max() <= 1e-12 and np.abs(e2).max() <= 1e-12
+
+
+def test_without_a_velocity_sensor_the_velocity_input_is_ignored(runs, controller, plant):
+    """velocity_input = false: a velocity reading of 1 m/s of noise on the
+    controller's velocity input gives the encoder-only loop bit for bit."""
+    encoder = next(c for c in CONDITIONS if c.name == "encoder_no_velocity")
+    noisy = dataclasses.replace(encoder, plant=dict(encoder.plant, velocity_noise=1.0, seed=5))
+    case = ("bang_bang", 0.4, 1.0)
+    plain, other = runs(encoder, *case), drive(controller, plant, noisy, *case)
+    for name in ("x1", "x2", "u", "switches"):
+        assert np.array_equal(getattr(plain, name), getattr(other, name)), name
+    for name in RECORD:
+        assert np.array_equal(plain.outputs[name], other.outputs[name]), name
 
 
 IDEAL = dict(dead_time=0.0, actuator_time_constant=0.0, position_noise=0.0, velocity_noise=0.0,
