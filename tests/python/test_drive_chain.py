@@ -154,9 +154,10 @@ CASES = [pytest.param(c, s, nu, d, id=f"{c.name}-{s}-nu{nu}-{d}m")
 @pytest.mark.parametrize("condition,structure,level,distance", CASES)
 def test_told_the_chain_the_true_state_settles_near_t_star(runs, condition, structure, level,
                                                           distance):
-    """Also `reached`: latched to the end, reported for the state the law acts
-    on, so up to the dead time before the true state settles and at most
-    10 ms after it (a lag's release reports `reached = false`)."""
+    """The condition's bounds; and `reached`, latched to the end, is the
+    state the law acts on arriving: up to the dead time before the true
+    state settles and at most 10 ms after it (a lag's release steps report
+    `reached = false`)."""
     tr = runs(condition, structure, level, distance)
     assert misses(tr, condition, level, distance) == []
     settled = settling_time(tr, distance)
