@@ -521,3 +521,38 @@ fn a_plant_without_the_chain_is_the_plant_bit_for_bit() {
         assert_eq!(got, *expected, "case {case}");
     }
 }
+
+/// A dead time of whole communication steps puts each breakpoint of the
+/// delayed input at the end of a later step, up to rounding: the integrated
+/// shapes step across it (no piece of 1e-20 s), at the dead times where
+/// rounding lands just before the step's end and just after.
+#[test]
+fn a_dead_time_of_whole_steps_with_an_integrated_shape() {
+    for shape in [
+        FrictionShape::stribeck(0.5, 0.05, 2.0).unwrap(),
+        FrictionShape::coulomb_viscous(0.3, 2.0).unwrap(),
+    ] {
+        for dead_time in [0.01, 0.014, 0.019, 0.003, 0.007] {
+            let mut p = params(0.2, 0.2);
+            p.friction = shape;
+            p.dead_time = dead_time;
+            let mut plant = Plant::new(&p).unwrap();
+            // the times as a master sums them, and as it multiplies them
+            let mut t = 0.0;
+            for k in 0..200 {
+                let force = if k < 120 { 1.0 } else { -1.0 };
+                t += 1e-3;
+                plant
+                    .step_to(force, t)
+                    .unwrap_or_else(|e| panic!("{shape:?}, d = {dead_time}, step {k}: {e}"));
+            }
+            let mut q = Plant::new(&p).unwrap();
+            for k in 0..200 {
+                let force = if k < 120 { 1.0 } else { -1.0 };
+                q.step_to(force, (k + 1) as f64 * 1e-3)
+                    .unwrap_or_else(|e| panic!("{shape:?}, d = {dead_time}, step {k}: {e}"));
+            }
+            assert!(plant.velocity() > 0.0);
+        }
+    }
+}

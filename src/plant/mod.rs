@@ -546,12 +546,21 @@ impl Plant {
     /// [`delay`]).
     fn delayed(&mut self, s: &mut Stretch, t_end: f64) -> Result<(), StepError> {
         let dead_time = self.config.dead_time;
+        // A breakpoint that rounding puts a hair before the end of the step
+        // (a dead time of whole steps: `t_k + d` against `t_{k+d/h}`) is the
+        // end of the step, and a hair after its start is its start: a piece
+        // of 1e-20 s is no motion, and the integrator cannot step it.
+        let hair = 1e-12 * t_end.abs().max(1.0);
         while s.t < t_end {
             let b = self
                 .delay
                 .next_breakpoint(s.t, dead_time)
-                .filter(|&b| b < t_end)
+                .filter(|&b| b < t_end - hair)
                 .unwrap_or(t_end);
+            if b - s.t <= hair && b < t_end {
+                s.t = b;
+                continue;
+            }
             let input = self.delay.at(s.t, dead_time);
             self.piece(s, input, b, b - s.t)?;
         }
