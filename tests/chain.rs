@@ -547,3 +547,42 @@ fn stribeck_friction_through_the_chain() {
         }
     }
 }
+
+/// A target given as a fixed point to pass at a velocity (the target
+/// position input does not move) stays where it is through the dead time:
+/// the body passes it at the target velocity, as in the ideal loop.
+#[test]
+fn a_point_to_pass_is_not_moved_by_the_dead_time() {
+    let (nu, p_f, w, d) = (0.2, 1.0, 0.3, 0.01);
+    let mut params = PlantParams::new(
+        Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap(),
+    );
+    params.dead_time = d;
+    let mut plant = Plant::new(&params).unwrap();
+    let mut closed = closed_loop(Structure::BoundaryLayer, 0.1, None, FrictionShape::Coulomb);
+    let told = ChainParams {
+        dead_time: d,
+        ..ChainParams::IDEAL
+    };
+    let mut chain = Chain::new(told, &closed).unwrap();
+    let mut crossing = None;
+    for k in 0..5000 {
+        let t = k as f64 * H;
+        let (x, v) = (plant.position(), plant.velocity());
+        if x >= p_f {
+            crossing = Some(v);
+            break;
+        }
+        let inputs = Inputs {
+            position: x,
+            velocity: v,
+            target_position: p_f,
+            target_velocity: w,
+        };
+        let step = chain.evaluate(&closed, t, &inputs, Some(H)).unwrap();
+        chain.commit(&mut closed, t, &step);
+        plant.step_to(step.decision.u, (k + 1) as f64 * H).unwrap();
+    }
+    let v = crossing.expect("the body passes the point");
+    assert!((v - w).abs() <= 2.0 * TOL, "passes at {v} m/s");
+}

@@ -307,8 +307,6 @@ def test_a_dead_time_of_more_than_1000_steps_is_an_error_at_the_step(
     s.freeInstance()
 
 
-@pytest.mark.xfail(strict=True, reason="the dead time is checked against the size of the previous "
-                   "communication step, so the first step of a new size runs unchecked")
 @pytest.mark.parametrize("steps", list(STEPS))
 def test_the_dead_time_is_checked_at_the_first_step_of_a_new_size(controller, steps):
     s, _ = stepped(controller)

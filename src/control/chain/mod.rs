@@ -111,8 +111,8 @@ impl ChainParams {
                 "position_noise",
                 0.0,
                 "position_noise > 0 with velocity_input = false: the velocity is estimated from \
-                 the positions, and the filter needs their noise (for an encoder of resolution r, \
-                 r/sqrt(12))",
+                 the position input, and the filter needs its noise (for an encoder of \
+                 resolution r, r/sqrt(12))",
             ));
         }
         Ok(())
@@ -129,6 +129,10 @@ pub struct ChainMemory {
     estimate: Option<Estimate>,
     /// Releasing the force after the lead state arrived (lag, rest target).
     releasing: bool,
+    /// The target input at the last communication point, `(time,
+    /// target_position)`: whether the target moves with its velocity or is
+    /// a point to pass.
+    target: Option<(f64, f64)>,
 }
 
 /// The chain between the readings and the closed loop.
@@ -155,6 +159,8 @@ pub struct Step {
     fed_time: f64,
     estimate: Estimate,
     releasing: bool,
+    /// The target input it was evaluated for.
+    target_position: f64,
 }
 
 impl Chain {
@@ -185,6 +191,7 @@ impl Chain {
                 issued: VecDeque::new(),
                 estimate: None,
                 releasing: false,
+                target: None,
             },
         })
     }
@@ -283,14 +290,8 @@ impl Chain {
                 return Err(InputError(ParamError::new(name, v, "a finite number")));
             }
         }
-        if let Some(h) = h
-            && self.params.dead_time > DEAD_TIME_STEPS_MAX * h
-        {
-            return Err(InputError(ParamError::real(
-                "dead_time",
-                self.params.dead_time,
-                format!("at most {DEAD_TIME_STEPS_MAX} communication steps of {h} s"),
-            )));
+        if let Some(h) = h {
+            self.check_step(h)?;
         }
         let inputs = Inputs {
             velocity: if self.params.velocity_input {
@@ -305,7 +306,13 @@ impl Chain {
         let axis = self.axis(closed, estimate.level_correction);
         let predicted = self.run(&axis, estimate.state, time, time + d);
         let w = inputs.target_velocity;
-        let target = inputs.target_position + w * d;
+        // a target that moves with its velocity is where it will be when the
+        // command acts; a fixed point to pass at `w` stays where it is
+        let target = if self.target_moves(closed, time, &inputs) {
+            inputs.target_position + w * d
+        } else {
+            inputs.target_position
+        };
         let lag = self.params.actuator_time_constant;
         let fed = if lag > 0.0 {
             Inputs {
@@ -349,6 +356,7 @@ impl Chain {
             fed_time,
             estimate,
             releasing,
+            target_position: inputs.target_position,
         })
     }
 
@@ -391,6 +399,33 @@ impl Chain {
         0.0
     }
 
+    /// `true` when the target input moved with its velocity since the
+    /// last communication point (within the position tolerance), as the
+    /// closed loop's latch recognises a moving target.
+    fn target_moves(&self, closed: &ClosedLoop, time: f64, inputs: &Inputs) -> bool {
+        let w = inputs.target_velocity;
+        let (tol, _) = closed.tolerances();
+        w != 0.0
+            && self.memory.target.is_some_and(|(t0, p0)| {
+                inputs.target_position != p0
+                    && (inputs.target_position - (p0 + w * (time - t0))).abs() <= tol
+            })
+    }
+
+    /// Refuses a communication step over which the dead time would span
+    /// more than [`DEAD_TIME_STEPS_MAX`] steps (the commands in flight
+    /// are memory).
+    pub fn check_step(&self, step: f64) -> Result<(), InputError> {
+        if self.params.dead_time > DEAD_TIME_STEPS_MAX * step {
+            return Err(InputError(ParamError::real(
+                "dead_time",
+                self.params.dead_time,
+                format!("at most {DEAD_TIME_STEPS_MAX} communication steps of {step} s"),
+            )));
+        }
+        Ok(())
+    }
+
     /// The decision of a release step while the body stops.
     fn release(&self, closed: &ClosedLoop, dir: f64) -> Decision {
         Decision {
@@ -409,6 +444,7 @@ impl Chain {
         let m = &mut self.memory;
         m.estimate = Some(step.estimate);
         m.releasing = step.releasing;
+        m.target = Some((time, step.target_position));
         if m.issued.back().is_some_and(|&(t, _)| t >= time) {
             // the same instant again (a repeated step): the newest decision
             m.issued.retain(|&(t, _)| t < time);

@@ -561,6 +561,10 @@ impl Model for Controller {
     ) -> Result<(), ModelError> {
         let inputs = self.inputs(v);
         let d = self.decide(&inputs, time)?;
+        if let Some(chain) = &self.chain {
+            // the step's own size: the decision used the last one's
+            chain.check_step(step).map_err(input_failed)?;
+        }
         self.commit(&inputs, time, step, &d, log);
         Ok(())
     }
