@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{0e78f8f7-30af-8dd0-971f-9199c476aec1}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{75d75d28-66f2-86ca-a99f-378e025fcf3c}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TimeOptimalController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -281,7 +281,7 @@
       <Real start="0.999"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="adaptation_noise" valueReference="48" description="Standard deviation (m/s), &gt; 0, of a velocity reading as the adaptive estimate assumes it: the sensor&apos;s noise, or a small model noise when the readings are exact." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="adaptation_noise" valueReference="48" description="Standard deviation (m/s), &gt; 0, of a velocity reading as the adaptive estimate assumes it when velocity_noise is 0: a small model noise for exact readings (a noisy sensor is described by velocity_noise)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" start="0.0001"/>
     </ScalarVariable>
     <!-- index 50 -->
@@ -305,7 +305,7 @@
       <Real unit="m" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="velocity_noise" valueReference="54" description="Standard deviation (m/s), &gt;= 0, of the velocity input as a reading: &gt; 0 turns on the state estimator; 0 = exact." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="velocity_noise" valueReference="54" description="Standard deviation (m/s), &gt;= 0, of the velocity input as a reading: &gt; 0 turns on the state estimator (with adaptation = posterior, the adaptive estimate&apos;s likelihood of the readings instead of adaptation_noise); 0 = exact." causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 56 -->
@@ -313,11 +313,11 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="position_estimate" valueReference="56" description="The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="position_estimate" valueReference="56" description="The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop and with adaptation = posterior)." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="velocity_estimate" valueReference="57" description="The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="velocity_estimate" valueReference="57" description="The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop; with adaptation = posterior, the model-fitted velocity)." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
   </ModelVariables>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalControllerRotational" guid="{3133195b-ca86-81b3-af57-d6391bcf0b3c}" description="Random time-optimal control (Kulczycki) of a rotary axis with uncertain friction: a sampled feedback law with direct feedthrough from angle and angular velocity to the torque demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalControllerRotational" guid="{7b65cf9c-4963-87dc-8eb2-48a8efe93f20}" description="Random time-optimal control (Kulczycki) of a rotary axis with uncertain friction: a sampled feedback law with direct feedthrough from angle and angular velocity to the torque demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TimeOptimalControllerRotational" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -281,7 +281,7 @@
       <Real start="0.999"/>
     </ScalarVariable>
     <!-- index 49 -->
-    <ScalarVariable name="adaptation_noise" valueReference="48" description="Standard deviation (rad/s), &gt; 0, of an angular velocity reading as the adaptive estimate assumes it: the sensor&apos;s noise, or a small model noise when the readings are exact." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="adaptation_noise" valueReference="48" description="Standard deviation (rad/s), &gt; 0, of an angular velocity reading as the adaptive estimate assumes it when angular_velocity_noise is 0: a small model noise for exact readings (a noisy sensor is described by angular_velocity_noise)." causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" start="0.0001"/>
     </ScalarVariable>
     <!-- index 50 -->
@@ -305,7 +305,7 @@
       <Real unit="rad" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 55 -->
-    <ScalarVariable name="angular_velocity_noise" valueReference="54" description="Standard deviation (rad/s), &gt;= 0, of the angular_velocity input as a reading: &gt; 0 turns on the state estimator; 0 = exact." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="angular_velocity_noise" valueReference="54" description="Standard deviation (rad/s), &gt;= 0, of the angular_velocity input as a reading: &gt; 0 turns on the state estimator (with adaptation = posterior, the adaptive estimate&apos;s likelihood of the readings instead of adaptation_noise); 0 = exact." causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad/s" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 56 -->
@@ -313,11 +313,11 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="angle_estimate" valueReference="56" description="The angle (rad) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angle input itself in the ideal loop)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="angle_estimate" valueReference="56" description="The angle (rad) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angle input itself in the ideal loop and with adaptation = posterior)." causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="angular_velocity_estimate" valueReference="57" description="The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="angular_velocity_estimate" valueReference="57" description="The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop; with adaptation = posterior, the model-fitted angular_velocity)." causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
   </ModelVariables>

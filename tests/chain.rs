@@ -586,3 +586,79 @@ fn a_point_to_pass_is_not_moved_by_the_dead_time() {
     let v = crossing.expect("the body passes the point");
     assert!((v - w).abs() <= 2.0 * TOL, "passes at {v} m/s");
 }
+
+/// The adaptive estimate reads noisy readings itself: its likelihood is of
+/// the velocity readings with their noise, and the law acts on the
+/// model-fitted velocity. It comes within a percent of `T*`, does not
+/// overshoot, and does not push a held body.
+#[test]
+fn the_adaptive_estimate_on_noisy_readings() {
+    use rtoc::control::decision::Rule;
+    use rtoc::control::posterior::{AdaptationParams, Estimator, Memory};
+    let drive = Drive {
+        position_noise: 1e-6,
+        velocity_noise: 1e-3,
+        ..IDEAL
+    };
+    for (nu, distance) in [(0.2, 1.0), (0.4, -0.2), (0.3, 3.0)] {
+        let mut params = PlantParams::new(
+            Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap(),
+        );
+        params.position_noise = drive.position_noise;
+        params.velocity_noise = drive.velocity_noise;
+        params.seed = 7;
+        let mut plant = Plant::new(&params).unwrap();
+        let mech = Mechanics {
+            a_max: 1.0,
+            shape: FrictionShape::Coulomb,
+            stiction: 1.0,
+        };
+        let t_star = coulomb_constant(&mech, nu, (0.0, 0.0), (distance, 0.0))
+            .unwrap()
+            .t_arrival;
+        let estimator = Estimator::new(AdaptationParams {
+            prior: Density::new(Support::new(0.2, 0.4).unwrap(), DensityKind::Uniform).unwrap(),
+            rule: Rule::MinimaxNoOvershoot,
+            credibility: 0.999,
+            noise: drive.velocity_noise,
+            memory: Memory::Constant,
+            a_max: 1.0,
+            shape: FrictionShape::Coulomb,
+        })
+        .unwrap();
+        let mut closed = closed_loop(Structure::BoundaryLayer, 0.1, None, FrictionShape::Coulomb)
+            .with_adaptation(estimator)
+            .unwrap();
+        let (mut settled_at, mut overshoot, mut kicks) = (None, 0.0f64, 0);
+        let n = ((2.0 * t_star + 1.0) / H) as usize;
+        for k in 0..=n {
+            let t = k as f64 * H;
+            let (x, v) = (plant.position(), plant.velocity());
+            overshoot = overshoot.max((x - distance) * distance.signum());
+            let inside = (x - distance).abs() <= TOL && v.abs() <= TOL;
+            match (inside, settled_at) {
+                (true, None) => settled_at = Some(t),
+                (false, _) => settled_at = None,
+                _ => {}
+            }
+            let (xm, vm) = plant.measured();
+            let inputs = Inputs {
+                position: xm,
+                velocity: vm,
+                target_position: distance,
+                target_velocity: 0.0,
+            };
+            let d = closed.evaluate(t, &inputs, Some(H)).unwrap();
+            closed.commit(t, &inputs, &d);
+            if settled_at.is_some_and(|s| t > s + 0.1) && d.u.abs() > 1e-12 {
+                kicks += 1;
+            }
+            plant.step_to(d.u, (k + 1) as f64 * H).unwrap();
+        }
+        let r = settled_at.map_or(f64::INFINITY, |t| t / t_star);
+        assert!(
+            r <= 1.01 && overshoot <= TOL && kicks == 0,
+            "nu {nu}, {distance} m: T/T* {r}, overshoot {overshoot}, {kicks} pushes"
+        );
+    }
+}

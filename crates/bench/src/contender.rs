@@ -255,6 +255,11 @@ impl Contender {
         if sc.told.is_ideal() || !self.told {
             return policy;
         }
+        if matches!(self.kind, Kind::Adaptive { .. }) {
+            // the adaptive estimate reads the noisy readings itself (its
+            // likelihood is of the velocity readings), without the chain
+            return policy;
+        }
         match policy {
             Policy::Closed(c) if !self.peer => {
                 let chain = Chain::new(sc.told, &c).expect("valid chain");
@@ -319,7 +324,7 @@ impl Contender {
                 offset,
             } => {
                 let closed = Self::closed("", structure, Actuator::Proportional, rule, offset);
-                let Policy::Closed(c) = closed.policy(sc) else {
+                let Policy::Closed(c) = closed.policy_ideal(sc) else {
                     unreachable!("a closed loop")
                 };
                 let memory = match sc.level {
@@ -331,7 +336,12 @@ impl Contender {
                     prior: density(),
                     rule,
                     credibility: 0.999,
-                    noise: ADAPTATION_NOISE,
+                    // the velocity reading's noise where it has one
+                    noise: if sc.told.velocity_noise > 0.0 {
+                        sc.told.velocity_noise
+                    } else {
+                        ADAPTATION_NOISE
+                    },
                     memory,
                     a_max: 1.0,
                     shape: sc.shape,

@@ -249,7 +249,7 @@ pub const ROTARY: &[Rotary] = &[
         "adaptation_noise",
         "adaptation_noise",
         "rad/s",
-        "Standard deviation (rad/s), > 0, of an angular velocity reading as the adaptive estimate assumes it: the sensor's noise, or a small model noise when the readings are exact.",
+        "Standard deviation (rad/s), > 0, of an angular velocity reading as the adaptive estimate assumes it when angular_velocity_noise is 0: a small model noise for exact readings (a noisy sensor is described by angular_velocity_noise).",
     ),
     // The plant's start and lag.
     rotary(
@@ -307,13 +307,13 @@ pub const ROTARY: &[Rotary] = &[
         "position_estimate",
         "angle_estimate",
         "rad",
-        "The angle (rad) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angle input itself in the ideal loop).",
+        "The angle (rad) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angle input itself in the ideal loop and with adaptation = posterior).",
     ),
     rotary(
         "velocity_estimate",
         "angular_velocity_estimate",
         "rad/s",
-        "The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop).",
+        "The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop; with adaptation = posterior, the model-fitted angular_velocity).",
     ),
     chain(
         "position_noise",
@@ -327,7 +327,7 @@ pub const ROTARY: &[Rotary] = &[
         "angular_velocity_noise",
         "rad/s",
         "Standard deviation of the angular velocity sensor's noise (rad/s), >= 0; 0 = exact readings.",
-        "Standard deviation (rad/s), >= 0, of the angular_velocity input as a reading: > 0 turns on the state estimator; 0 = exact.",
+        "Standard deviation (rad/s), >= 0, of the angular_velocity input as a reading: > 0 turns on the state estimator (with adaptation = posterior, the adaptive estimate's likelihood of the readings instead of adaptation_noise); 0 = exact.",
     ),
 ];
 

@@ -209,6 +209,20 @@ fn drive_contenders(t: Tuned) -> Vec<Contender> {
     ]
 }
 
+/// The drive loop's contenders for a scenario: with noisy readings alone
+/// also the adaptive estimate (it refuses a dead time or a lag).
+fn drive_contenders_for(t: Tuned, sc: &Scenario) -> Vec<Contender> {
+    let mut cs = drive_contenders(t);
+    if sc.group.starts_with("drive: velocity noise") {
+        cs.extend(
+            Contender::standard()
+                .into_iter()
+                .filter(|c| matches!(c.kind, Kind::Adaptive { .. })),
+        );
+    }
+    cs
+}
+
 /// The peers besides the friction-blind bang-bang.
 fn peers(t: Tuned) -> Vec<Contender> {
     vec![
@@ -282,7 +296,7 @@ fn main() {
         let jobs: Vec<(Contender, Scenario)> = drive_loop()
             .into_iter()
             .flat_map(|sc| {
-                drive_contenders(t)
+                drive_contenders_for(t, &sc)
                     .into_iter()
                     .map(move |c| (c, sc.clone()))
             })
@@ -328,7 +342,7 @@ fn main() {
     }
     for sc in drive_loop() {
         let t = tuned[&key(sc.h)];
-        for c in drive_contenders(t) {
+        for c in drive_contenders_for(t, &sc) {
             if c.applies(&sc) {
                 jobs.push((c, sc.clone()));
             }

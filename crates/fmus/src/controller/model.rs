@@ -174,7 +174,11 @@ fn adaptation(
         prior: prior.clone(),
         rule,
         credibility,
-        noise,
+        // a noisy velocity reading: its noise is the likelihood's
+        noise: match v.real(var::VELOCITY_NOISE) {
+            n if n > 0.0 => n,
+            _ => noise,
+        },
         memory,
         a_max,
         shape,
@@ -305,11 +309,27 @@ impl Controller {
             ));
         }
         if closed.posterior().is_some() {
+            // the adaptive estimate reads noisy readings itself (its
+            // likelihood is of the velocity readings, with velocity_noise);
+            // a dead time, a lag or no velocity sensor it cannot model
+            let (name, value) = if params.dead_time != 0.0 {
+                ("dead_time", params.dead_time.to_string())
+            } else if params.actuator_time_constant != 0.0 {
+                (
+                    "actuator_time_constant",
+                    params.actuator_time_constant.to_string(),
+                )
+            } else if !params.velocity_input {
+                ("velocity_input", "false".to_string())
+            } else {
+                return Ok(None);
+            };
             return Err(ParamError::new(
                 name,
                 value,
                 "0 (true for velocity_input) with adaptation = posterior: the adaptive estimate \
-                 assumes exact readings and no dead time or lag",
+                 takes noisy readings (velocity_noise, position_noise), not a dead time, a lag \
+                 or an axis without a velocity sensor",
             ));
         }
         Chain::new(params, closed).map(Some)
@@ -521,6 +541,10 @@ impl Model for Controller {
         let d = self.decide(&inputs, time)?;
         let (x, x2) = match &self.chain_step {
             Some(step) => (step.predicted.x, step.predicted.v),
+            None if self.closed.posterior().is_some() => {
+                let fitted = self.closed.law_inputs(time, &inputs);
+                (fitted.position, fitted.velocity)
+            }
             None => (inputs.position, inputs.velocity),
         };
         v.set_reals([

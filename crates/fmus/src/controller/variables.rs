@@ -194,7 +194,7 @@ pub const VARIABLES: &[Variable] = &[
         "adaptation_noise",
         1e-4,
         "m/s",
-        "Standard deviation (m/s), > 0, of a velocity reading as the adaptive estimate assumes it: the sensor's noise, or a small model noise when the readings are exact.",
+        "Standard deviation (m/s), > 0, of a velocity reading as the adaptive estimate assumes it when velocity_noise is 0: a small model noise for exact readings (a noisy sensor is described by velocity_noise).",
     ),
     Variable::output_real(
         "nu_mean",
@@ -234,7 +234,7 @@ pub const VARIABLES: &[Variable] = &[
         "velocity_noise",
         0.0,
         "m/s",
-        "Standard deviation (m/s), >= 0, of the velocity input as a reading: > 0 turns on the state estimator; 0 = exact.",
+        "Standard deviation (m/s), >= 0, of the velocity input as a reading: > 0 turns on the state estimator (with adaptation = posterior, the adaptive estimate's likelihood of the readings instead of adaptation_noise); 0 = exact.",
     )
     .min(0.0),
     Variable::parameter_boolean(
@@ -245,12 +245,12 @@ pub const VARIABLES: &[Variable] = &[
     Variable::output_real(
         "position_estimate",
         "m",
-        "The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop).",
+        "The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop and with adaptation = posterior).",
     ),
     Variable::output_real(
         "velocity_estimate",
         "m/s",
-        "The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop).",
+        "The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop; with adaptation = posterior, the model-fitted velocity).",
     ),
 ];
 
