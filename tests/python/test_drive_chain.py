@@ -303,3 +303,27 @@ def test_the_chain_rolls_back_and_replays_bit_for_bit(controller, plant):
         for s in (c, p):
             s.terminate()
             s.freeInstance()
+
+
+# The adaptive estimate takes noisy readings itself: its likelihood is of the
+# velocity readings with velocity_noise (instead of adaptation_noise).
+NOISE = CONDITIONS[2]
+
+
+@pytest.mark.parametrize("structure,level,distance", RUNS)
+def test_the_adaptive_estimate_on_noisy_readings(controller, plant, structure, level, distance):
+    """Within 1 % of T* (the ideal loop's adaptive estimate: a few hundredths
+    of a percent), no overshoot beyond the tolerance, settled to the end;
+    velocity_estimate is the fitted velocity, far closer to the true one
+    than the readings."""
+    ctrl = dict(rule="minimax_no_overshoot", target_position=distance, adaptation="posterior",
+                **SUPPORT, **STRUCTURES[structure], **NOISE.told)
+    plnt = dict(nu_min=level, nu_max=level, **NOISE.plant)
+    tr = closed_loop(controller, plant, h=H, stop=stop_time(level, distance), ctrl=ctrl,
+                     plnt=plnt, record=RECORD)
+    settled = settling_time(tr, distance)
+    assert settled is not None and settled / t_star(level, distance) <= 1.01
+    assert np.max(tr.x1 - distance) <= BOX
+    moving = np.abs(tr.x2) > 0.05
+    fitted = np.abs(tr.outputs["velocity_estimate"] - tr.x2)[moving]
+    assert np.sqrt(np.mean(fitted**2)) < 0.5e-3, np.sqrt(np.mean(fitted**2))
