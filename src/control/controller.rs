@@ -117,6 +117,12 @@ pub struct Decision {
     pub mode: Mode,
 }
 
+/// A rest target held long enough ignores a fitted velocity within this
+/// many of its standard errors (the adaptive estimate on noisy
+/// readings): a reading beyond 3σ comes every 370 steps, beyond 5σ about
+/// once in 3.5 million.
+const HELD: f64 = 5.0;
+
 /// The sign of `u` for the sign-change count: values below `1e-12` (the
 /// rounding residue of nulling a velocity, for instance) count as zero.
 fn sign_of(u: f64) -> f64 {
@@ -427,16 +433,29 @@ impl ClosedLoop {
         let mut latched = self.latched(time, inputs);
         // A held rest target that was pushed well out of the tolerances is
         // controlled again (hysteresis of a factor 2).
+        // Held long enough for friction to have stopped what the latch
+        // allowed, a fitted velocity within its noise (the adaptive
+        // estimate on noisy readings: `se` is 0 otherwise) is a resting
+        // body's.
+        let noise = if latched && f.se > 0.0 && self.at_rest_since_latch(time) {
+            HELD * f.se
+        } else {
+            0.0
+        };
         if latched
             && f.w == 0.0
             && (f.x1.abs() > 2.0 * self.position_tolerance
-                || f.x2.abs() > 2.0 * self.velocity_tolerance)
+                || f.x2.abs() > (2.0 * self.velocity_tolerance).max(noise))
         {
             latched = false;
         }
         let h = h.filter(|h| *h > 0.0 && finite(*h));
         let (u, mode, region) = if latched || in_box {
-            let (u, mode) = self.terminal(&f, h);
+            let (u, mode) = if latched && f.x2.abs() <= noise {
+                (0.0, Mode::Hold)
+            } else {
+                self.terminal(&f, h)
+            };
             (u, mode, Region::Target)
         } else {
             match (self.actuator, h) {
@@ -451,6 +470,17 @@ impl ClosedLoop {
             }
         };
         Ok(self.decision(f.m * u, region, latched || in_box, mode))
+    }
+
+    /// `true` when the latch is old enough for friction at the support's
+    /// lowest level to have stopped a body latched at up to twice the
+    /// velocity tolerance, with no force (never without friction).
+    #[cold]
+    fn at_rest_since_latch(&self, time: f64) -> bool {
+        let p = self.law.params();
+        let stop = p.a_max * p.support.nu_min * p.shape.limit_at_zero();
+        self.latch
+            .is_some_and(|l| stop > 0.0 && time - l.time > 2.0 * self.velocity_tolerance / stop)
     }
 
     /// The region of a frame state for the support (mirrored back).

@@ -553,12 +553,8 @@ impl Estimator {
         self.observe(&mut e, time, y, x);
         let seg = &e.segment;
         let sigma = self.params.noise;
-        // Outside a motion segment a reading within five standard
-        // deviations of zero is a body at rest: at three, a held body
-        // under noisy readings would be pushed, at full force, about once
-        // a second (a reading beyond 3σ every 370 steps)
         let reading = Fit {
-            velocity: if y.abs() <= 5.0 * sigma { 0.0 } else { y },
+            velocity: if y.abs() <= 3.0 * sigma { 0.0 } else { y },
             se: sigma,
         };
         if self.params.memory.varies() {

@@ -316,6 +316,13 @@ fn main() {
             .map(|(g, c, peer)| row(g, c, *peer, &by[&(g.clone(), c.clone())]))
             .collect();
         println!("{}", markdown(&rows));
+        if let Ok(name) = std::env::var("QUALITY_WORST") {
+            for ((c, s), o) in jobs.iter().zip(&outcomes) {
+                if c.name.contains(&name) && o.ratio().is_none_or(|r| r > 1.01) {
+                    println!("{} | {} | {:?}", c.name, s.label(), o);
+                }
+            }
+        }
         return;
     }
     let tuned: BTreeMap<u64, Tuned> = [1e-3, 1e-2]
