@@ -549,17 +549,6 @@ impl ClosedLoop {
         }
     }
 
-    /// The inputs the law acts on: with the adaptive estimate the
-    /// model-fitted velocity in place of the reading, else `inputs`
-    /// themselves (also where they are not finite: the evaluation reports
-    /// those).
-    pub fn law_inputs(&self, time: f64, inputs: &Inputs) -> Inputs {
-        match &self.adaptive {
-            Some(a) if Self::check(inputs).is_ok() => a.fitted(time, inputs).0,
-            _ => *inputs,
-        }
-    }
-
     /// The inputs with the model-fitted velocity and its standard error
     /// (adapting; out of line, so that the loop without adaptation keeps
     /// nothing for it).

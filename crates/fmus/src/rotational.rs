@@ -313,7 +313,7 @@ pub const ROTARY: &[Rotary] = &[
         "velocity_estimate",
         "angular_velocity_estimate",
         "rad/s",
-        "The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop; with adaptation = posterior, the model-fitted angular_velocity).",
+        "The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop and with adaptation = posterior, whose fitted angular_velocity is internal).",
     ),
     chain(
         "position_noise",

@@ -541,10 +541,6 @@ impl Model for Controller {
         let d = self.decide(&inputs, time)?;
         let (x, x2) = match &self.chain_step {
             Some(step) => (step.predicted.x, step.predicted.v),
-            None if self.closed.posterior().is_some() => {
-                let fitted = self.closed.law_inputs(time, &inputs);
-                (fitted.position, fitted.velocity)
-            }
             None => (inputs.position, inputs.velocity),
         };
         v.set_reals([

@@ -250,7 +250,7 @@ pub const VARIABLES: &[Variable] = &[
     Variable::output_real(
         "velocity_estimate",
         "m/s",
-        "The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop; with adaptation = posterior, the model-fitted velocity).",
+        "The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop and with adaptation = posterior, whose fitted velocity is internal).",
     ),
 ];
 
