@@ -32,7 +32,7 @@ pub mod value;
 use std::path::PathBuf;
 
 pub use error::{Error, Result};
-pub use master::{ClosedLoop, Fmus, simulate};
+pub use master::{Axis, ClosedLoop, Fmus, simulate};
 pub use scenario::Scenario;
 pub use slave::{Fmu, Slave};
 pub use trajectory::{Sample, Trajectory};

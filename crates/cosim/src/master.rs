@@ -1,5 +1,5 @@
 //! The Gauss-Seidel closed loop of `TimeOptimalController` and
-//! `RandomFrictionPlant`.
+//! `RandomFrictionPlant`, or of their rotational twins ([`Axis`]).
 //!
 //! At each communication point `t = k·h` (computed, never accumulated):
 //! plant outputs → controller inputs → controller force (the controller
@@ -18,14 +18,40 @@ use crate::slave::{Fmu, Slave};
 use crate::trajectory::{Sample, Trajectory};
 use crate::value::Value;
 
+/// Which pair of FMUs a master drives: the translational ones or their
+/// rotational twins (the same variables under rotary names, the same value
+/// references).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axis {
+    /// `TimeOptimalController` and `RandomFrictionPlant`: a mass on a line.
+    Translational,
+    /// `TimeOptimalControllerRotational` and `RandomFrictionPlantRotational`:
+    /// a shaft (`mass` is `inertia`, `force` is `torque`, ...).
+    Rotational,
+}
+
+impl Axis {
+    /// The name in this pair's FMUs of the translational variable
+    /// `translational` (itself for the translational pair, and for the
+    /// names the twins keep).
+    pub fn name(self, translational: &str) -> &str {
+        match self {
+            Self::Translational => translational,
+            Self::Rotational => rtoc_fmus::rotational::name(translational),
+        }
+    }
+}
+
 /// The two FMUs, loaded once and instantiated as often as needed (from any
 /// thread: instances share nothing).
 #[derive(Debug)]
 pub struct Fmus {
-    /// `TimeOptimalController`.
+    /// `TimeOptimalController` (or its rotational twin).
     pub controller: Fmu,
-    /// `RandomFrictionPlant`.
+    /// `RandomFrictionPlant` (or its rotational twin).
     pub plant: Fmu,
+    /// Which pair: a scenario's translational names are renamed for it.
+    pub axis: Axis,
 }
 
 impl Fmus {
@@ -35,6 +61,21 @@ impl Fmus {
         Ok(Self {
             controller: Fmu::load(dir.join("TimeOptimalController.fmu"))?,
             plant: Fmu::load(dir.join("RandomFrictionPlant.fmu"))?,
+            axis: Axis::Translational,
+        })
+    }
+
+    /// Loads the rotational twins `TimeOptimalControllerRotational.fmu` and
+    /// `RandomFrictionPlantRotational.fmu` from `dir`. Scenarios keep their
+    /// translational names (`mass`, `position_noise`, `target_position`):
+    /// the loop renames them ([`Axis::name`]), so one scenario runs on
+    /// either pair.
+    pub fn load_rotational(dir: impl AsRef<Path>) -> Result<Self> {
+        let dir = dir.as_ref();
+        Ok(Self {
+            controller: Fmu::load(dir.join("TimeOptimalControllerRotational.fmu"))?,
+            plant: Fmu::load(dir.join("RandomFrictionPlantRotational.fmu"))?,
+            axis: Axis::Rotational,
         })
     }
 
@@ -64,19 +105,20 @@ struct Refs {
 impl Refs {
     fn resolve(fmus: &Fmus) -> Result<Self> {
         let (c, p) = (&fmus.controller, &fmus.plant);
+        let n = |name: &'static str| fmus.axis.name(name);
         Ok(Self {
             plant_out: [
-                p.vr("position")?,
-                p.vr("velocity")?,
-                p.vr("nu")?,
-                p.vr("measured_position")?,
-                p.vr("measured_velocity")?,
+                p.vr(n("position"))?,
+                p.vr(n("velocity"))?,
+                p.vr(n("nu"))?,
+                p.vr(n("measured_position"))?,
+                p.vr(n("measured_velocity"))?,
             ],
-            plant_in: [p.vr("force")?],
-            controller_in: [c.vr("position")?, c.vr("velocity")?],
-            controller_real: [c.vr("u")?, c.vr("force")?],
-            controller_integer: [c.vr("region")?, c.vr("switch_count")?],
-            controller_boolean: [c.vr("reached")?],
+            plant_in: [p.vr(n("force"))?],
+            controller_in: [c.vr(n("position"))?, c.vr(n("velocity"))?],
+            controller_real: [c.vr(n("u"))?, c.vr(n("force"))?],
+            controller_integer: [c.vr(n("region"))?, c.vr(n("switch_count"))?],
+            controller_boolean: [c.vr(n("reached"))?],
         })
     }
 }
@@ -105,15 +147,21 @@ impl<'a> ClosedLoop<'a> {
         let stop = Some(scenario.stop_time);
         let mut controller = fmus.controller.instantiate("controller")?;
         controller.enter_initialization(scenario.tolerance, 0.0, stop)?;
+        let axis = fmus.axis;
         for (name, value) in &scenario.controller {
-            controller.set(name, value)?;
+            controller.set(axis.name(name), value)?;
         }
-        controller.set("target_position", &Value::Real(scenario.target_position))?;
-        controller.set("target_velocity", &Value::Real(scenario.target_velocity))?;
+        let target = [
+            (axis.name("target_position"), scenario.target_position),
+            (axis.name("target_velocity"), scenario.target_velocity),
+        ];
+        for (name, value) in target {
+            controller.set(name, &Value::Real(value))?;
+        }
         let mut plant = fmus.plant.instantiate("plant")?;
         plant.enter_initialization(scenario.tolerance, 0.0, stop)?;
         for (name, value) in &scenario.plant {
-            plant.set(name, value)?;
+            plant.set(axis.name(name), value)?;
         }
         controller.exit_initialization()?;
         plant.exit_initialization()?;

@@ -1,16 +1,22 @@
-//! The drive chain's figure (docs/guide.md, "Telling the controller about
-//! the drive chain"): one 1 m rest-to-rest move with the boundary layer and
-//! the minimax rule (no overshoot) on the uniform support `[0.2, 0.4]`, the
-//! plant's level 0.3, through a drive chain on the plant (10 ms dead time,
-//! a 50 ms current-loop lag, noisy position and velocity readings, the
-//! controller connected to the readings). Two loops: the controller not
-//! told the chain (its chain parameters 0) and told it (the plant's
-//! values). Panels: the phase plane of the true state, and the position
-//! error, the velocity and the control over time, with `T*`.
+//! The drive chain's figures: one rest-to-rest move with the boundary layer
+//! and the minimax rule (no overshoot) on the uniform support `[0.2, 0.4]`,
+//! the plant's level 0.3, through a drive chain on the plant, the
+//! controller connected to the readings. Two loops: the controller not
+//! told the chain (its chain parameters 0) and told it. Panels: the phase
+//! plane of the true state, and the position error, the velocity and the
+//! control over time, with `T*`. Two figures:
+//!
+//! * [`LINEAR`] (docs/guide.md, "Telling the controller about the drive
+//!   chain"): the paper's axis over 1 m, a 10 ms dead time, a 50 ms
+//!   current-loop lag, noisy position and velocity readings;
+//! * [`ROTARY`] (docs/guide.md, "A rotary drive"): the rotational twins on
+//!   the motor side of a geared servo axis, a 90° load move (`5π` rad at
+//!   the motor), a 4 ms dead time, a 5 ms lag, an encoder and no speed
+//!   sensor.
 
 use std::path::Path;
 
-use cosim::{ClosedLoop, Fmus, Sample, Scenario, Trajectory};
+use cosim::{ClosedLoop, Fmus, Sample, Scenario, Trajectory, Value};
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
@@ -25,89 +31,175 @@ use crate::plot::{
 use crate::setup::{Level, Setup};
 use crate::table::Row;
 
-/// File name stem.
-pub const ID: &str = "drive_chain";
 /// Pixels: taller than the other figures, for four panels.
 const SIZE: (u32, u32) = (1280, 1100);
-/// The length of both runs (s): long enough to show the untold loop's
-/// limit cycle after the told loop has settled.
-const DURATION: f64 = 4.0;
 
-/// The plant's drive chain, and what the told controller is told.
-#[derive(Debug, Clone, Copy)]
-struct Chain {
-    /// `dead_time` (s).
-    dead_time: f64,
-    /// `actuator_time_constant` (s).
-    lag: f64,
-    /// `position_noise` (m).
-    position_noise: f64,
-    /// `velocity_noise` (m/s).
-    velocity_noise: f64,
+/// One drive-chain figure.
+pub struct Drive {
+    /// File name stem.
+    pub id: &'static str,
+    /// The table's figure column.
+    paper: &'static str,
+    title: &'static str,
+    /// The move (the same for both loops).
+    setup: fn() -> Setup,
+    /// The plant's chain, in the translational names (the loop renames
+    /// them for the rotational twins).
+    plant: fn() -> Vec<(&'static str, Value)>,
+    /// What the told controller is told.
+    told: fn() -> Vec<(&'static str, Value)>,
+    /// The legend's lines on the chain.
+    chain: &'static [&'static str],
+    /// The length of both runs (s): long enough to show the untold loop's
+    /// cycle after the told loop has settled.
+    duration: f64,
+    /// The units of position, of the position error (a thousandth of it)
+    /// and of velocity.
+    units: (&'static str, &'static str, &'static str),
+    /// The position error's window in the time plot (in the thousandth
+    /// unit): the last part of the approach, the overshoot and the cycle
+    /// around the target, where the loops differ.
+    error_window: f64,
 }
 
-const CHAIN: Chain = Chain {
-    dead_time: 0.01,
-    lag: 0.05,
-    position_noise: 1e-6,
-    velocity_noise: 1e-3,
-};
-
-/// The parameters both FMUs take under the same names.
-fn parameters(c: &Chain) -> [(&'static str, f64); 4] {
-    [
-        ("dead_time", c.dead_time),
-        ("actuator_time_constant", c.lag),
-        ("position_noise", c.position_noise),
-        ("velocity_noise", c.velocity_noise),
-    ]
-}
-
-fn setup() -> Setup {
+/// The law both figures run, from `start` to rest at the origin.
+fn law(start: (f64, f64)) -> Setup {
     Setup {
         structure: Structure::BoundaryLayer,
         rule: Rule::MinimaxNoOvershoot,
         plant: Level::Known(0.3),
         offset: 0.1,
-        ..Setup::new((-1.0, 0.0))
+        ..Setup::new(start)
     }
 }
 
-/// The figure's two loops (the table's rows come from them).
-fn figure() -> Figure {
-    Figure {
-        id: ID,
-        paper: "drive chain (extension)",
-        title: "Drive chain (extension): dead time 10 ms, lag 50 ms, noisy readings; \
-                boundary layer, minimax, nu = 0.3",
-        runs: vec![
-            Run {
-                label: "controller not told the chain".to_owned(),
-                setup: setup(),
-            },
-            Run {
-                label: "controller told the chain".to_owned(),
-                setup: setup(),
-            },
-        ],
-        overlay: Overlay::default(),
+/// The linear axis: 10 ms dead time, a 50 ms lag, a position reading with
+/// 1 µm of noise, a velocity reading with 1 mm/s; told the same four.
+fn linear_chain() -> Vec<(&'static str, Value)> {
+    vec![
+        ("dead_time", 0.01.into()),
+        ("actuator_time_constant", 0.05.into()),
+        ("position_noise", 1e-6.into()),
+        ("velocity_noise", 1e-3.into()),
+    ]
+}
+
+pub const LINEAR: Drive = Drive {
+    id: "drive_chain",
+    paper: "drive chain (extension)",
+    title: "Drive chain (extension): dead time 10 ms, lag 50 ms, noisy readings; \
+            boundary layer, minimax, nu = 0.3",
+    setup: || law((-1.0, 0.0)),
+    plant: linear_chain,
+    told: linear_chain,
+    chain: &[
+        "dead time 10 ms, current-loop lag 50 ms",
+        "readings: position noise 1 µm, velocity noise 1 mm/s",
+        "told: the same four values on the controller; not told: 0",
+    ],
+    duration: 4.0,
+    units: ("m", "mm", "m/s"),
+    error_window: 50.0,
+};
+
+/// The servo axis on the motor side: gear ratio 10, rotor 2e-4 kg.m2, load
+/// 0.018 kg.m2 (`J = J_motor + J_load/n²`), peak torque 1.2 N.m.
+const GEAR: f64 = 10.0;
+const INERTIA: f64 = 2e-4 + 0.018 / (GEAR * GEAR);
+const TORQUE_MAX: f64 = 1.2;
+/// The encoder's resolution at the motor: 2^17 counts a revolution (rad).
+const ENCODER: f64 = 2.0 * std::f64::consts::PI / 131_072.0;
+
+/// 90° at the load, `n·π/2` at the motor, from rest to rest, in the motor's
+/// tolerances (1e-3 rad, 1e-2 rad/s).
+fn rotary_move() -> Setup {
+    Setup {
+        mass: INERTIA,
+        force_max: TORQUE_MAX,
+        tolerance: (1e-3, 1e-2),
+        ..law((-GEAR * std::f64::consts::FRAC_PI_2, 0.0))
     }
 }
 
-/// The loop's scenario: the plant with the chain, the controller told it
-/// or not, a fixed duration (the untold loop reports `reached` while it
-/// still cycles).
-fn scenario(run: &Run, told: bool, name: &str) -> Scenario {
-    let mut s = run.setup.scenario(name);
-    for (p, v) in parameters(&CHAIN) {
-        s = s.plant(p, v);
-        if told {
-            s = s.controller(p, v);
+/// A 4 ms fieldbus dead time, a 5 ms current loop, the encoder's rounding
+/// (the speed reading exact: the untold controller reads the plant's
+/// speed, a sensor the axis does not have).
+fn rotary_plant() -> Vec<(&'static str, Value)> {
+    vec![
+        ("dead_time", 0.004.into()),
+        ("actuator_time_constant", 0.005.into()),
+        ("encoder_resolution", ENCODER.into()),
+    ]
+}
+
+/// Told: the chain, no speed sensor, the encoder as a reading's noise.
+fn rotary_told() -> Vec<(&'static str, Value)> {
+    vec![
+        ("dead_time", 0.004.into()),
+        ("actuator_time_constant", 0.005.into()),
+        ("velocity_input", false.into()),
+        ("position_noise", (ENCODER / 12.0_f64.sqrt()).into()),
+    ]
+}
+
+pub const ROTARY: Drive = Drive {
+    id: "rotary_drive",
+    paper: "rotary drive (extension)",
+    title: "Rotary drive (extension): gear 10, 90° at the load; dead time 4 ms, lag 5 ms, \
+            encoder; minimax, nu = 0.3",
+    setup: rotary_move,
+    plant: rotary_plant,
+    told: rotary_told,
+    chain: &[
+        "motor side: J = 3.8e-4 kg.m², torque_max 1.2 N.m, move 5π rad",
+        "dead time 4 ms, current-loop lag 5 ms",
+        "encoder 2^17 counts/rev, no speed sensor",
+        "told: the chain, velocity_input = false, angle_noise = r/√12",
+        "not told: 0; it reads the plant's exact speed",
+    ],
+    duration: 0.6,
+    units: ("rad", "mrad", "rad/s"),
+    error_window: 1000.0,
+};
+
+impl Drive {
+    /// The figure's two loops (the table's rows come from them).
+    fn figure(&self) -> Figure {
+        Figure {
+            id: self.id,
+            paper: self.paper,
+            title: self.title,
+            runs: vec![
+                Run {
+                    label: "controller not told the chain".to_owned(),
+                    setup: (self.setup)(),
+                },
+                Run {
+                    label: "controller told the chain".to_owned(),
+                    setup: (self.setup)(),
+                },
+            ],
+            overlay: Overlay::default(),
         }
     }
-    s.stop_time = DURATION;
-    s.after_arrival = None;
-    s
+
+    /// The loop's scenario: the plant with the chain, the controller told
+    /// it or not, a fixed duration (the untold loop may report `reached`
+    /// while it still cycles).
+    fn scenario(&self, run: &Run, told: bool, name: &str) -> Scenario {
+        let mut s = run.setup.scenario(name);
+        for (p, v) in (self.plant)() {
+            s = s.plant(p, v);
+        }
+        if told {
+            for (p, v) in (self.told)() {
+                s = s.controller(p, v);
+            }
+        }
+        s.stop_time = self.duration;
+        s.after_arrival = None;
+        s
+    }
 }
 
 /// The controller's estimate at one communication point.
@@ -127,11 +219,11 @@ fn record(fmus: &Fmus, scenario: &Scenario) -> Result<(Trajectory, Vec<Estimate>
     let vrs = [
         lp.controller()
             .fmu()
-            .vr("position_estimate")
+            .vr(fmus.axis.name("position_estimate"))
             .map_err(fail)?,
         lp.controller()
             .fmu()
-            .vr("velocity_estimate")
+            .vr(fmus.axis.name("velocity_estimate"))
             .map_err(fail)?,
     ];
     let mut samples: Vec<Sample> = Vec::new();
@@ -163,19 +255,24 @@ fn write(path: &Path, text: &str) -> Fallible {
     std::fs::write(path, text).map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
-/// Runs, records and draws the figure; returns its table rows.
-pub fn run(fmus: &Fmus, out: &Path) -> Result<Vec<Row>, String> {
-    let fig = figure();
+/// Runs, records and draws the figure `drive` through `fmus`; returns its
+/// table rows.
+pub fn run(fmus: &Fmus, drive: &Drive, out: &Path) -> Result<Vec<Row>, String> {
+    let fig = drive.figure();
     let mut runs = Vec::new();
     let mut rows = Vec::new();
     for (i, run) in fig.runs.iter().enumerate() {
-        let name = format!("{ID}_run{}", i + 1);
-        let scenario = scenario(run, i == 1, &name);
+        let name = format!("{}_run{}", drive.id, i + 1);
+        let scenario = drive.scenario(run, i == 1, &name);
         let (tr, est) = record(fmus, &scenario)?;
         let json = serde_json::to_string_pretty(&scenario).map_err(|e| e.to_string())?;
         write(&out.join(format!("{name}.json")), &json)?;
         write(&out.join(format!("{name}.csv")), &tr.to_csv())?;
-        let mut csv = String::from("t,position_estimate,velocity_estimate\n");
+        let mut csv = format!(
+            "t,{},{}\n",
+            fmus.axis.name("position_estimate"),
+            fmus.axis.name("velocity_estimate")
+        );
         for e in &est {
             csv.push_str(&format!("{},{},{}\n", e.t, e.position, e.velocity));
         }
@@ -183,10 +280,11 @@ pub fn run(fmus: &Fmus, out: &Path) -> Result<Vec<Row>, String> {
         rows.push(Row::new(&fig, run, &tr));
         runs.push(tr);
     }
-    let stem = out.join(ID);
+    let stem = out.join(drive.id);
     let png = stem.with_extension("png");
     draw(
         BitMapBackend::new(&png, SIZE).into_drawing_area(),
+        drive,
         &fig,
         &runs,
         &rows,
@@ -195,6 +293,7 @@ pub fn run(fmus: &Fmus, out: &Path) -> Result<Vec<Row>, String> {
     let svg = stem.with_extension("svg");
     draw(
         SVGBackend::new(&svg, SIZE).into_drawing_area(),
+        drive,
         &fig,
         &runs,
         &rows,
@@ -205,13 +304,9 @@ pub fn run(fmus: &Fmus, out: &Path) -> Result<Vec<Row>, String> {
 
 /// `T*`'s mark in the time plots.
 const T_STAR: RGBColor = RGBColor(120, 120, 120);
-/// The position error's window in the time plot (mm): the last
-/// centimetres of the approach, the overshoot and the cycle around the
-/// target, where the loops differ.
-const ERROR_WINDOW_MM: f64 = 50.0;
-
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
+    drive: &Drive,
     fig: &Figure,
     runs: &[Trajectory],
     rows: &[Row],
@@ -224,35 +319,44 @@ fn draw<DB: DrawingBackend>(
     let (whole, near) = top.split_horizontally((w - LEGEND_WIDTH) / 2);
     let target = fig.reference().target;
     let all = |_: &Sample| true;
-    phase_plane(&whole, "(a) the move", target, runs, &all)?;
+    phase_plane(&whole, "(a) the move", drive, target, runs, &all)?;
     // the zoom: what happens once the told loop could have arrived
     let t_star = rows.first().and_then(|r| r.t_star).unwrap_or(0.0);
     let late = |s: &Sample| s.t >= t_star;
-    phase_plane(&near, "(b) at the target, t ≥ T*", target, runs, &late)?;
+    phase_plane(
+        &near,
+        "(b) at the target, t ≥ T*",
+        drive,
+        target,
+        runs,
+        &late,
+    )?;
     let time = bottom.split_evenly((3, 1));
-    let mm = |s: &Sample| (1e3 * (s.position - target.0)).clamp(-ERROR_WINDOW_MM, ERROR_WINDOW_MM);
+    let (_, small, speed) = drive.units;
+    let window = drive.error_window;
+    let milli = |s: &Sample| (1e3 * (s.position - target.0)).clamp(-window, window);
     let mut v = (0.0_f64, 0.0_f64);
     for s in runs.iter().flat_map(|r| &r.samples) {
         v = (v.0.min(s.velocity), v.1.max(s.velocity));
     }
     let v = crate::widen(v.0, v.1, 0.06);
-    let error_range = (-ERROR_WINDOW_MM * 1.05, ERROR_WINDOW_MM * 1.05);
+    let error_range = (-window * 1.05, window * 1.05);
     over_time(
         &time[0],
-        "(c) position error (clipped to ±50 mm)",
-        "x₁ − p_f (mm)",
+        &format!("(c) position error (clipped to ±{window} {small})"),
+        &format!("x₁ − p_f ({small})"),
         error_range,
         runs,
-        t_star,
-        &|s, _| mm(s),
+        (t_star, drive.duration),
+        &|s, _| milli(s),
     )?;
     over_time(
         &time[1],
         "(d) velocity",
-        "x₂ (m/s)",
+        &format!("x₂ ({speed})"),
         v,
         runs,
-        t_star,
+        (t_star, drive.duration),
         &|s, _| s.velocity,
     )?;
     // u is held over each step: drawn as a staircase
@@ -262,10 +366,10 @@ fn draw<DB: DrawingBackend>(
         "u (1)",
         (-1.15, 1.15),
         runs,
-        t_star,
+        (t_star, drive.duration),
         &|s, held| held.map_or(s.u, |p| p.u),
     )?;
-    draw_legend(&right, &legend(fig, runs, rows))?;
+    draw_legend(&right, &legend(drive, fig, runs, rows))?;
     root.present().map_err(err)
 }
 
@@ -294,10 +398,12 @@ fn mesh<DB: DrawingBackend>(
 fn phase_plane<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     caption: &str,
+    drive: &Drive,
     target: (f64, f64),
     runs: &[Trajectory],
     shown: &dyn Fn(&Sample) -> bool,
 ) -> Fallible {
+    let (position, _, speed) = drive.units;
     let error = |s: &Sample| s.position - target.0;
     let (mut x, mut y) = ((0.0_f64, 0.0_f64), (target.1, target.1));
     for s in runs.iter().flat_map(|r| &r.samples).filter(|s| shown(s)) {
@@ -318,8 +424,8 @@ fn phase_plane<DB: DrawingBackend>(
         .map_err(err)?;
     mesh(
         &mut chart,
-        "position error x₁ − p_f (m)",
-        "velocity x₂ (m/s)",
+        &format!("position error x₁ − p_f ({position})"),
+        &format!("velocity x₂ ({speed})"),
         8,
     )?;
     let axis = style(RGBColor(150, 150, 150), 1);
@@ -358,11 +464,10 @@ fn over_time<DB: DrawingBackend>(
     y_desc: &str,
     y: (f64, f64),
     runs: &[Trajectory],
-    t_star: f64,
+    (t_star, t_end): (f64, f64),
     value: &dyn Fn(&Sample, Option<&Sample>) -> f64,
 ) -> Fallible {
     let held = caption.contains("control");
-    let t_end = DURATION;
     let mut chart = ChartBuilder::on(area)
         .margin(8)
         .caption(caption, (FONT, 17))
@@ -399,25 +504,32 @@ fn over_time<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The largest `|x1 − p_f|` (m) over the last second of a run: the
-/// amplitude of a cycle around the target.
-fn last_second_amplitude(tr: &Trajectory, target: f64) -> f64 {
+/// The largest `|x1 − p_f|` over the last quarter of a run (the last
+/// second of the 4 s runs): the amplitude of a cycle around the target.
+fn last_quarter_amplitude(tr: &Trajectory, target: f64, duration: f64) -> f64 {
     tr.samples
         .iter()
-        .filter(|s| s.t >= DURATION - 1.0)
+        .filter(|s| s.t >= 0.75 * duration)
         .map(|s| (s.position - target).abs())
         .fold(0.0, f64::max)
 }
 
-fn legend(fig: &Figure, runs: &[Trajectory], rows: &[Row]) -> Vec<Group> {
+fn legend(drive: &Drive, fig: &Figure, runs: &[Trajectory], rows: &[Row]) -> Vec<Group> {
     let target = fig.reference().target;
+    let (position, small, speed) = drive.units;
+    let quarter = 0.25 * drive.duration;
     let mut loops = Vec::new();
     for (i, ((run, row), tr)) in fig.runs.iter().zip(rows).zip(runs).enumerate() {
         let settled = match row.settled {
             Some(Some(t)) => format!("settled from {t:.3} s"),
             _ => format!(
-                "does not settle (±{:.1} mm in the last second)",
-                1e3 * last_second_amplitude(tr, target.0)
+                "does not settle (±{:.1} {small} in the last {})",
+                1e3 * last_quarter_amplitude(tr, target.0, drive.duration),
+                if quarter == 1.0 {
+                    "second".to_owned()
+                } else {
+                    format!("{quarter} s")
+                }
             ),
         };
         let times = match (row.arrival, row.t_star) {
@@ -427,7 +539,7 @@ fn legend(fig: &Figure, runs: &[Trajectory], rows: &[Row]) -> Vec<Group> {
         loops.push((
             Swatch::Line(COLORS[i % COLORS.len()], Stroke::Solid),
             format!(
-                "{}: {times}, {settled}, overshoot {:.1} mm, {} sign changes of u",
+                "{}: {times}, {settled}, overshoot {:.1} {small}, {} sign changes of u",
                 run.label,
                 1e3 * row.overshoot.unwrap_or(0.0),
                 row.sign_changes
@@ -436,7 +548,7 @@ fn legend(fig: &Figure, runs: &[Trajectory], rows: &[Row]) -> Vec<Group> {
     }
     loops.push((
         Swatch::Cross,
-        format!("target ({} m, {} m/s)", target.0, target.1),
+        format!("target ({} {position}, {} {speed})", target.0, target.1),
     ));
     if let Some(ts) = rows.first().and_then(|r| r.t_star) {
         loops.push((
@@ -444,30 +556,12 @@ fn legend(fig: &Figure, runs: &[Trajectory], rows: &[Row]) -> Vec<Group> {
             format!("T* = {ts:.3} s (time-optimal for the true level, without the chain)"),
         ));
     }
-    let c = CHAIN;
     let none = || Swatch::Line(WHITE, Stroke::Solid);
-    let chain = vec![
-        (
-            none(),
-            format!(
-                "dead time {} ms, current-loop lag {} ms",
-                1e3 * c.dead_time,
-                1e3 * c.lag
-            ),
-        ),
-        (
-            none(),
-            format!(
-                "readings: position noise {} µm, velocity noise {} mm/s",
-                1e6 * c.position_noise,
-                1e3 * c.velocity_noise
-            ),
-        ),
-        (
-            none(),
-            "told: the same four values on the controller; not told: 0".to_owned(),
-        ),
-    ];
+    let chain = drive
+        .chain
+        .iter()
+        .map(|line| (none(), (*line).to_owned()))
+        .collect();
     vec![
         Group {
             heading: "Loops (true state; dot = start, in (b) at T*)".to_owned(),

@@ -10,7 +10,8 @@
 //! (`target/demo`): one CSV per run, `summary.md`, and a PNG and an SVG
 //! phase-plane figure per figure with the switching curves and regions,
 //! the adaptive estimate's figure (`adaptive.rs`) and the drive chain's
-//! (`drive.rs`).
+//! (`drive.rs`: the linear axis, and a rotary servo axis through the
+//! rotational twins).
 
 mod adaptive;
 mod clip;
@@ -137,7 +138,10 @@ fn run() -> Result<(), String> {
         rows.extend(figure(&fmus, &fig, &args.out)?);
     }
     rows.extend(adaptive::run(&fmus, &args.out)?);
-    rows.extend(drive::run(&fmus, &args.out)?);
+    rows.extend(drive::run(&fmus, &drive::LINEAR, &args.out)?);
+    // the rotary axis through the rotational twins
+    let twins = Fmus::load_rotational(&args.fmu_dir).map_err(|e| e.to_string())?;
+    rows.extend(drive::run(&twins, &drive::ROTARY, &args.out)?);
     print!("{}", table::text(&rows));
     write(&args.out.join("summary.md"), &table::markdown(&rows))?;
     println!(

@@ -28,8 +28,12 @@ pub enum Level {
     },
 }
 
-/// A closed loop (mass 1 kg, force limit 1 N, so `a_max = 1` as in the
-/// paper; Coulomb friction; `h` = 1 ms).
+/// The controller's default `position_tolerance` (m) and
+/// `velocity_tolerance` (m/s).
+const TOLERANCE: (f64, f64) = (1e-3, 1e-3);
+
+/// A closed loop (by default mass 1 kg, force limit 1 N, so `a_max = 1` as
+/// in the paper; Coulomb friction; `h` = 1 ms).
 #[derive(Debug, Clone)]
 pub struct Setup {
     pub structure: Structure,
@@ -49,6 +53,13 @@ pub struct Setup {
     /// `adaptation = posterior` (the rule applied to the posterior of the
     /// level; beyond the paper) instead of `none`.
     pub adaptive: bool,
+    /// `mass` (kg; `inertia`, kg.m2, on the rotational twins) and
+    /// `force_max` (N; `torque_max`, N.m) on both FMUs.
+    pub mass: f64,
+    pub force_max: f64,
+    /// The controller's `position_tolerance`, `velocity_tolerance`: also
+    /// the box a settled state stays in.
+    pub tolerance: (f64, f64),
 }
 
 impl Setup {
@@ -66,6 +77,9 @@ impl Setup {
             start,
             target: (0.0, 0.0),
             adaptive: false,
+            mass: 1.0,
+            force_max: 1.0,
+            tolerance: TOLERANCE,
         }
     }
 
@@ -74,7 +88,7 @@ impl Setup {
     }
 
     pub fn a_max(&self) -> f64 {
-        1.0
+        self.force_max / self.mass
     }
 
     fn density(&self) -> Density {
@@ -121,6 +135,18 @@ impl Setup {
             s.controller("adaptation", "posterior")
         } else {
             s
+        };
+        // the paper's axis and the default box are the FMUs' start values
+        let s = if (self.mass, self.force_max) == (1.0, 1.0) {
+            s
+        } else {
+            s.both("mass", self.mass).both("force_max", self.force_max)
+        };
+        let s = if self.tolerance == TOLERANCE {
+            s
+        } else {
+            s.controller("position_tolerance", self.tolerance.0)
+                .controller("velocity_tolerance", self.tolerance.1)
         };
         match self.plant {
             Level::Known(nu) => s.plant("nu_min", nu).plant("nu_max", nu),

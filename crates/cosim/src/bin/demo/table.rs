@@ -8,10 +8,6 @@ use rtoc::control::oracle::{Mechanics, coulomb_constant};
 
 use crate::figures::{Figure, Run};
 
-/// The controller's default `position_tolerance` (m) and
-/// `velocity_tolerance` (m/s): the box a settled state stays in.
-const TOLERANCE: (f64, f64) = (1e-3, 1e-3);
-
 /// One row.
 pub struct Row {
     pub figure: String,
@@ -56,7 +52,7 @@ impl Row {
                 .ok()
                 .map(|o| o.t_arrival),
             limited: s.limit.0 > 0.0,
-            settled: (s.target.1 == 0.0).then(|| tr.settling(s.target.0, TOLERANCE)),
+            settled: (s.target.1 == 0.0).then(|| tr.settling(s.target.0, s.tolerance)),
             overshoot: (s.target.1 == 0.0).then(|| tr.overshoot(s.target.0)),
             sign_changes: tr.sign_changes(),
             fractional: tr.fractional_steps(),
@@ -111,8 +107,9 @@ const HEADER: [&str; COLUMNS] = [
 
 const NOTE: &str = "T = first time the controller reports `reached`; T* = the time-optimal \
 oracle for the true level (rtoc::control::oracle), † = without the velocity limit (a bound, not \
-reachable); settled = from when the true state stays within 1 mm and 1 mm/s of a rest target \
-to the end of the run (no = it does not); overshoot and sign changes up to arrival (or the end).";
+reachable); settled = from when the true state stays within the controller's tolerances (1 mm and \
+1 mm/s unless stated) of a rest target to the end of the run (no = it does not); overshoot and sign \
+changes up to arrival (or the end).";
 
 /// A fixed-width text table for the terminal.
 pub fn text(rows: &[Row]) -> String {
