@@ -1,7 +1,8 @@
 //! `demo`: build the FMUs, then run the paper's closed loops through the
 //! native co-simulation master (`crates/cosim`, binary `demo`): a table of
 //! times against the time-optimal oracle, and CSVs and figures (the paper's
-//! phase planes, the adaptive estimate, the drive chain) in `target/demo/`.
+//! phase planes, the adaptive estimate, the drive chain, the rotary servo
+//! axis through the rotational twins) in `target/demo/`.
 
 use std::path::Path;
 use std::process::Command;
