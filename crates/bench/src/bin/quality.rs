@@ -262,25 +262,53 @@ fn only(filter: &str) -> Vec<(Contender, Scenario)> {
     jobs
 }
 
+/// The order of the groups in the report.
+const GROUPS: [&str; 18] = [
+    "rest-to-rest, 1 ms",
+    "moving start, 1 ms",
+    "rest-to-rest, 10 ms",
+    "moving start, 10 ms",
+    "moving target, 1 ms",
+    "ou and position processes, 1 ms",
+    "Stribeck, rest-to-rest, 1 ms",
+    "lag 5 ms",
+    "lag 20 ms",
+    "lag 50 ms",
+    "drive: velocity noise 1 mm/s, position noise 1 um",
+    "drive: encoder 10 um, no velocity sensor",
+    "drive: dead time 5 ms",
+    "drive: dead time 10 ms",
+    "drive: lag 20 ms",
+    "drive: lag 50 ms",
+    "drive: lag 50 ms, told 35 ms",
+    "drive: dead time 10 ms + lag 20 ms + noise + encoder 1 um",
+];
+
+/// One row per (group, contender), in the order of first appearance, the
+/// groups then ordered by `groups` (a group not listed goes last).
+fn rows(jobs: &[(Contender, Scenario)], outcomes: &[Outcome], groups: &[&str]) -> Vec<Row> {
+    let mut order: Vec<(String, String, bool)> = Vec::new();
+    let mut by: BTreeMap<(String, String), Vec<Outcome>> = BTreeMap::new();
+    for ((c, s), o) in jobs.iter().zip(outcomes) {
+        let k = (s.group.to_string(), c.name.clone());
+        if !by.contains_key(&k) {
+            order.push((k.0.clone(), k.1.clone(), c.peer));
+        }
+        by.entry(k).or_default().push(o.clone());
+    }
+    order.sort_by_key(|(g, _, _)| groups.iter().position(|x| x == g).unwrap_or(groups.len()));
+    order
+        .iter()
+        .map(|(g, c, peer)| row(g, c, *peer, &by[&(g.clone(), c.clone())]))
+        .collect()
+}
+
 fn main() {
     let started = Instant::now();
     if let Ok(filter) = std::env::var("QUALITY_ONLY") {
         let jobs = only(&filter);
         let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
-        let mut order: Vec<(String, String)> = Vec::new();
-        let mut by: BTreeMap<(String, String), Vec<Outcome>> = BTreeMap::new();
-        for ((c, s), o) in jobs.iter().zip(&outcomes) {
-            let k = (s.group.to_string(), c.name.clone());
-            if !by.contains_key(&k) {
-                order.push(k.clone());
-            }
-            by.entry(k).or_default().push(o.clone());
-        }
-        let rows: Vec<Row> = order
-            .iter()
-            .map(|(g, c)| row(g, c, false, &by[&(g.clone(), c.clone())]))
-            .collect();
-        println!("{}", markdown(&rows));
+        println!("{}", markdown(&rows(&jobs, &outcomes, &[])));
         if std::env::var("QUALITY_WORST").is_ok() {
             for ((c, s), o) in jobs.iter().zip(&outcomes) {
                 if o.ratio().is_none_or(|r| r > 1.01) || o.overshoot > 0.0 {
@@ -302,20 +330,7 @@ fn main() {
             })
             .collect();
         let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
-        let mut order: Vec<(String, String, bool)> = Vec::new();
-        let mut by: BTreeMap<(String, String), Vec<Outcome>> = BTreeMap::new();
-        for ((c, s), o) in jobs.iter().zip(&outcomes) {
-            let k = (s.group.to_string(), c.name.clone());
-            if !by.contains_key(&k) {
-                order.push((k.0.clone(), k.1.clone(), c.peer));
-            }
-            by.entry(k).or_default().push(o.clone());
-        }
-        let rows: Vec<Row> = order
-            .iter()
-            .map(|(g, c, peer)| row(g, c, *peer, &by[&(g.clone(), c.clone())]))
-            .collect();
-        println!("{}", markdown(&rows));
+        println!("{}", markdown(&rows(&jobs, &outcomes, &[])));
         if let Ok(name) = std::env::var("QUALITY_WORST") {
             for ((c, s), o) in jobs.iter().zip(&outcomes) {
                 if c.name.contains(&name) && o.ratio().is_none_or(|r| r > 1.01) {
@@ -357,43 +372,7 @@ fn main() {
     }
     println!("{} manoeuvres", jobs.len());
     let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
-    // aggregate in the order of first appearance
-    let mut order: Vec<(String, String, bool)> = Vec::new();
-    let mut by: BTreeMap<(String, String), Vec<Outcome>> = BTreeMap::new();
-    for ((c, s), o) in jobs.iter().zip(&outcomes) {
-        let k = (s.group.to_string(), c.name.clone());
-        if !by.contains_key(&k) {
-            order.push((k.0.clone(), k.1.clone(), c.peer));
-        }
-        by.entry(k).or_default().push(o.clone());
-    }
-    order.sort_by_key(|(g, _, _)| {
-        let groups = [
-            "rest-to-rest, 1 ms",
-            "moving start, 1 ms",
-            "rest-to-rest, 10 ms",
-            "moving start, 10 ms",
-            "moving target, 1 ms",
-            "ou and position processes, 1 ms",
-            "Stribeck, rest-to-rest, 1 ms",
-            "lag 5 ms",
-            "lag 20 ms",
-            "lag 50 ms",
-            "drive: velocity noise 1 mm/s, position noise 1 um",
-            "drive: encoder 10 um, no velocity sensor",
-            "drive: dead time 5 ms",
-            "drive: dead time 10 ms",
-            "drive: lag 20 ms",
-            "drive: lag 50 ms",
-            "drive: lag 50 ms, told 35 ms",
-            "drive: dead time 10 ms + lag 20 ms + noise + encoder 1 um",
-        ];
-        groups.iter().position(|x| x == g).unwrap_or(groups.len())
-    });
-    let rows: Vec<Row> = order
-        .iter()
-        .map(|(g, c, peer)| row(g, c, *peer, &by[&(g.clone(), c.clone())]))
-        .collect();
+    let rows = rows(&jobs, &outcomes, &GROUPS);
     let md = markdown(&rows);
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/bench");
     std::fs::create_dir_all(&dir).expect("target/bench");
