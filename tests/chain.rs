@@ -45,6 +45,12 @@ fn normal(rng: &mut impl Rng) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
+/// The plant's parameters at the constant level `nu` (start values
+/// otherwise).
+fn plant_params(nu: f64) -> PlantParams {
+    PlantParams::new(Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap())
+}
+
 fn closed_loop(
     structure: Structure,
     offset: f64,
@@ -129,9 +135,7 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         velocity_limit,
         shape,
     } = m;
-    let mut params = PlantParams::new(
-        Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap(),
-    );
+    let mut params = plant_params(nu);
     params.actuator_time_constant = drive.lag;
     params.friction = shape;
     let mut plant = Plant::new(&params).unwrap();
@@ -368,9 +372,7 @@ fn the_lead_state_is_a_double_integrator_under_the_command() {
 #[test]
 fn the_prediction_over_the_dead_time_is_the_plant_later() {
     let (nu, lag, d) = (0.3, 0.03, 0.01);
-    let mut params = PlantParams::new(
-        Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap(),
-    );
+    let mut params = plant_params(nu);
     params.actuator_time_constant = lag;
     let mut plant = Plant::new(&params).unwrap();
     let axis = Axis {
@@ -554,9 +556,7 @@ fn stribeck_friction_through_the_chain() {
 #[test]
 fn a_point_to_pass_is_not_moved_by_the_dead_time() {
     let (nu, p_f, w, d) = (0.2, 1.0, 0.3, 0.01);
-    let mut params = PlantParams::new(
-        Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap(),
-    );
+    let mut params = plant_params(nu);
     params.dead_time = d;
     let mut plant = Plant::new(&params).unwrap();
     let mut closed = closed_loop(Structure::BoundaryLayer, 0.1, None, FrictionShape::Coulomb);
@@ -601,9 +601,7 @@ fn the_adaptive_estimate_on_noisy_readings() {
         ..IDEAL
     };
     for (nu, distance) in [(0.2, 1.0), (0.4, -0.2), (0.3, 3.0)] {
-        let mut params = PlantParams::new(
-            Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap(),
-        );
+        let mut params = plant_params(nu);
         params.position_noise = drive.position_noise;
         params.velocity_noise = drive.velocity_noise;
         params.seed = 7;
