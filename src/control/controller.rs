@@ -313,8 +313,9 @@ impl ClosedLoop {
         self.switch_count = 0;
     }
 
+    /// Every input finite, else an error naming the first that is not.
     #[inline]
-    fn check(inputs: &Inputs) -> Result<(), InputError> {
+    pub(crate) fn check(inputs: &Inputs) -> Result<(), InputError> {
         let Inputs {
             position,
             velocity,

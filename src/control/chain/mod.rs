@@ -81,6 +81,21 @@ impl ChainParams {
         *self == Self::IDEAL
     }
 
+    /// The parameters not at their ideal value, in the order of the table,
+    /// with their values as a message shows them.
+    pub fn non_ideal(&self) -> impl Iterator<Item = (&'static str, String)> {
+        [
+            ("dead_time", self.dead_time),
+            ("actuator_time_constant", self.actuator_time_constant),
+            ("position_noise", self.position_noise),
+            ("velocity_noise", self.velocity_noise),
+        ]
+        .into_iter()
+        .filter(|(_, x)| *x != 0.0)
+        .map(|(name, x)| (name, x.to_string()))
+        .chain((!self.velocity_input).then(|| ("velocity_input", "false".to_string())))
+    }
+
     /// `true` when the readings need a filter.
     pub fn needs_filter(&self) -> bool {
         self.position_noise > 0.0 || self.velocity_noise > 0.0 || !self.velocity_input
@@ -280,19 +295,7 @@ impl Chain {
         inputs: &Inputs,
         h: Option<f64>,
     ) -> Result<Step, InputError> {
-        for (name, v) in [
-            ("position", inputs.position),
-            ("velocity", inputs.velocity),
-            ("target_position", inputs.target_position),
-            ("target_velocity", inputs.target_velocity),
-        ] {
-            if !v.is_finite() && (name != "velocity" || self.params.velocity_input) {
-                return Err(InputError(ParamError::new(name, v, "a finite number")));
-            }
-        }
-        if let Some(h) = h {
-            self.check_step(h)?;
-        }
+        // without a velocity sensor the velocity input is ignored
         let inputs = Inputs {
             velocity: if self.params.velocity_input {
                 inputs.velocity
@@ -301,6 +304,10 @@ impl Chain {
             },
             ..*inputs
         };
+        ClosedLoop::check(&inputs)?;
+        if let Some(h) = h {
+            self.check_step(h)?;
+        }
         let estimate = self.estimate(closed, time, &inputs);
         let d = self.params.dead_time;
         let axis = self.axis(closed, estimate.level_correction);

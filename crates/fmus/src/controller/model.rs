@@ -285,22 +285,9 @@ impl Controller {
         if params.is_ideal() {
             return Ok(None);
         }
-        let named = [
-            ("dead_time", params.dead_time),
-            ("actuator_time_constant", params.actuator_time_constant),
-            ("position_noise", params.position_noise),
-            ("velocity_noise", params.velocity_noise),
-        ];
-        let (name, value) = named
-            .into_iter()
-            .find(|(_, x)| *x != 0.0)
-            .unwrap_or(("velocity_input", 0.0));
-        let value = if name == "velocity_input" {
-            "false".to_string()
-        } else {
-            value.to_string()
-        };
-        if matches!(kind, Kind::Open(_)) {
+        if matches!(kind, Kind::Open(_))
+            && let Some((name, value)) = params.non_ideal().next()
+        {
             return Err(ParamError::new(
                 name,
                 value,
@@ -312,25 +299,19 @@ impl Controller {
             // the adaptive estimate reads noisy readings itself (its
             // likelihood is of the velocity readings, with velocity_noise);
             // a dead time, a lag or no velocity sensor it cannot model
-            let (name, value) = if params.dead_time != 0.0 {
-                ("dead_time", params.dead_time.to_string())
-            } else if params.actuator_time_constant != 0.0 {
-                (
-                    "actuator_time_constant",
-                    params.actuator_time_constant.to_string(),
-                )
-            } else if !params.velocity_input {
-                ("velocity_input", "false".to_string())
-            } else {
-                return Ok(None);
+            let mut unmodelled = params
+                .non_ideal()
+                .filter(|(name, _)| !matches!(*name, "position_noise" | "velocity_noise"));
+            return match unmodelled.next() {
+                None => Ok(None),
+                Some((name, value)) => Err(ParamError::new(
+                    name,
+                    value,
+                    "0 (true for velocity_input) with adaptation = posterior: the adaptive \
+                     estimate takes noisy readings (velocity_noise, position_noise), not a dead \
+                     time, a lag or an axis without a velocity sensor",
+                )),
             };
-            return Err(ParamError::new(
-                name,
-                value,
-                "0 (true for velocity_input) with adaptation = posterior: the adaptive estimate \
-                 takes noisy readings (velocity_noise, position_noise), not a dead time, a lag \
-                 or an axis without a velocity sensor",
-            ));
         }
         Chain::new(params, closed).map(Some)
     }
