@@ -113,18 +113,25 @@ impl Adaptive {
     /// Commits the reading of `inputs` at `time` and the control `u` (world
     /// frame) applied from it: returns the new estimate `ν̂`. `frame`: the
     /// state in the target frame `(x1, x2, w)` for the horizon of the
-    /// predicted braking level and the braking latch.
+    /// predicted braking level and the braking latch. `impulse`: behind a
+    /// drive chain, `∫F dt` of the force that reached the body over the
+    /// step that ends at this reading (`None`: the control applied at the
+    /// last reading, over the step).
     pub fn commit(
         &mut self,
         time: f64,
         inputs: &Inputs,
+        impulse: Option<f64>,
         u: f64,
         frame: (f64, f64, f64),
         a_max: f64,
     ) -> f64 {
         let est = &self.estimator;
         let (y, x) = (inputs.velocity, inputs.position);
-        est.observe(&mut self.evidence, time, y, x);
+        match impulse {
+            None => est.observe(&mut self.evidence, time, y, x),
+            Some(i) => est.observe_impulse(&mut self.evidence, time, y, x, i),
+        }
         let (x1, x2, w) = frame;
         let horizon = match est.params().memory {
             super::posterior::Memory::Constant => 0.0,

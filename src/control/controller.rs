@@ -420,14 +420,27 @@ impl ClosedLoop {
         h: Option<f64>,
     ) -> Result<Decision, InputError> {
         // adapting: the law sees the model-fitted velocity
-        let fitted;
-        let (inputs, se) = match &self.adaptive {
-            None => (inputs, 0.0),
+        match &self.adaptive {
+            None => self.decide(time, inputs, 0.0, h),
             Some(a) => {
-                fitted = Self::fit(a, time, inputs)?;
-                (&fitted.0, fitted.1)
+                let (fitted, se) = Self::fit(a, time, inputs)?;
+                self.decide(time, &fitted, se, h)
             }
-        };
+        }
+    }
+
+    /// The control at `time` for a state that is already an estimate
+    /// (`inputs`; `se` the standard error of its velocity, 0 for an exact
+    /// one): [`evaluate`](Self::evaluate) after the adaptive estimate's fit,
+    /// or behind a drive chain, whose filter made the estimate.
+    #[inline(always)]
+    pub(crate) fn decide(
+        &self,
+        time: f64,
+        inputs: &Inputs,
+        se: f64,
+        h: Option<f64>,
+    ) -> Result<Decision, InputError> {
         let f = self.frame_with(inputs, se)?;
         let in_box =
             f.x1.abs() <= self.position_tolerance && (f.x2 - f.w).abs() <= self.velocity_tolerance;
@@ -530,8 +543,35 @@ impl ClosedLoop {
     #[inline]
     pub fn commit(&mut self, time: f64, inputs: &Inputs, decision: &Decision) {
         if self.adaptive.is_some() {
-            self.learn(time, inputs, decision.u);
+            self.learn(time, inputs, None, decision.u, inputs);
         }
+        self.commit_decision(time, inputs, decision);
+    }
+
+    /// [`commit`](Self::commit) behind a drive chain: the decision was made
+    /// for the chain's estimate `fed` at `time` (see [`decide`](Self::decide)),
+    /// and the adaptive estimate, if any, learns from the `readings` taken
+    /// at `read_at`, with `impulse` = `∫F dt` of the force that reached the
+    /// body since the last readings (`fed` gives the frame of its braking
+    /// latch and horizon).
+    pub(crate) fn commit_behind_chain(
+        &mut self,
+        time: f64,
+        fed: &Inputs,
+        decision: &Decision,
+        read_at: f64,
+        readings: &Inputs,
+        impulse: f64,
+    ) {
+        if self.adaptive.is_some() {
+            self.learn(read_at, readings, Some(impulse), decision.u, fed);
+        }
+        self.commit_decision(time, fed, decision);
+    }
+
+    /// The latch and the sign-change counter of a committed decision.
+    #[inline(always)]
+    fn commit_decision(&mut self, time: f64, inputs: &Inputs, decision: &Decision) {
         self.switch_count = decision.switch_count;
         let sign = sign_of(decision.u);
         if sign != 0.0 {
@@ -561,13 +601,16 @@ impl ClosedLoop {
 
     /// Adds the step's reading and control to the adaptive estimate and
     /// moves the law's estimate to the new `ν̂` (out of line, as [`fit`](Self::fit)).
+    /// `frame`: the state of the braking latch and horizon (the readings'
+    /// own, or a drive chain's estimate).
     #[inline(never)]
-    fn learn(&mut self, time: f64, inputs: &Inputs, u: f64) {
+    fn learn(&mut self, time: f64, inputs: &Inputs, impulse: Option<f64>, u: f64, frame: &Inputs) {
         let Some(a) = self.adaptive.as_deref_mut() else {
             return;
         };
-        let f = Self::frame_of(inputs);
-        let nu_hat = a.commit(time, inputs, u, (f.x1, f.x2, f.w), self.law.params().a_max);
+        let f = Self::frame_of(frame);
+        let a_max = self.law.params().a_max;
+        let nu_hat = a.commit(time, inputs, impulse, u, (f.x1, f.x2, f.w), a_max);
         // copies the law only while an FMU state shares it
         Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat);
     }

@@ -321,6 +321,29 @@ impl Estimator {
     /// evidence (the control applied over it was recorded by
     /// [`applied`](Self::applied)).
     pub fn observe(&self, e: &mut Evidence, time: f64, y: f64, x: f64) {
+        self.observe_with(e, time, y, x, |dt, u| self.params.a_max * dt * u);
+    }
+
+    /// As [`observe`](Self::observe), for a body driven through a drive
+    /// chain: `impulse` is `∫F dt` over the step, the force `F` (a fraction
+    /// of `force_max`) that reached the body after the dead time and the
+    /// lag, in place of the control recorded by [`applied`](Self::applied)
+    /// times the step.
+    pub fn observe_impulse(&self, e: &mut Evidence, time: f64, y: f64, x: f64, impulse: f64) {
+        self.observe_with(e, time, y, x, |_, _| self.params.a_max * impulse);
+    }
+
+    /// The step's evidence; `pushed(dt, u)`: the velocity the force added
+    /// over the step of `dt` seconds after the control `u` was applied.
+    #[inline(always)]
+    fn observe_with(
+        &self,
+        e: &mut Evidence,
+        time: f64,
+        y: f64,
+        x: f64,
+        pushed: impl Fn(f64, f64) -> f64,
+    ) {
         let Some(r) = e.last else {
             return;
         };
@@ -330,7 +353,7 @@ impl Estimator {
         }
         let keep = self.params.memory.forgetting(dt, x - r.position);
         if self.params.memory.varies() {
-            self.filter(e, r, dt, y, keep);
+            self.filter(e, r, dt, y, keep, pushed(dt, r.u));
             return;
         }
         if keep < 1.0 {
@@ -349,14 +372,15 @@ impl Estimator {
             seg.add(r.velocity, 0.0);
         }
         let mean_f = self.step_shape(&mut e.shape_at, r.velocity, y);
-        seg.a += self.params.a_max * dt * r.u;
+        seg.a += pushed(dt, r.u);
         seg.b += self.params.a_max * dt * mean_f;
         seg.add(y - seg.a, seg.b);
     }
 
     /// The filter's step for time-varying levels (`keep`: the level's
-    /// autocorrelation over the step).
-    fn filter(&self, e: &mut Evidence, r: Reading, dt: f64, y: f64, keep: f64) {
+    /// autocorrelation over the step; `pushed`: the velocity the force
+    /// added over it).
+    fn filter(&self, e: &mut Evidence, r: Reading, dt: f64, y: f64, keep: f64, pushed: f64) {
         let (mu, var) = (self.prior_mean, self.prior_std * self.prior_std);
         let k = &mut e.filter;
         if !k.started {
@@ -382,7 +406,7 @@ impl Estimator {
             0.0
         };
         // predict: v += a·dt·u − g·ν, ν ← μ + keep·(ν − μ)
-        k.v += self.params.a_max * dt * r.u - g * k.nu;
+        k.v += pushed - g * k.nu;
         k.nu = mu + keep * (k.nu - mu);
         let pvv = k.pvv - 2.0 * g * k.pvn + g * g * k.pnn;
         let pvn = keep * (k.pvn - g * k.pnn);

@@ -255,8 +255,11 @@ impl Contender {
         if sc.told.is_ideal() || !self.told {
             return policy;
         }
-        if matches!(self.kind, Kind::Adaptive { .. }) {
-            // the adaptive estimate reads the noisy readings itself (its
+        if matches!(self.kind, Kind::Adaptive { .. })
+            && sc.told.dead_time == 0.0
+            && sc.told.actuator_time_constant == 0.0
+        {
+            // the adaptive estimate fits noisy readings alone itself (its
             // likelihood is of the velocity readings), without the chain
             return policy;
         }

@@ -60,6 +60,17 @@ impl Axis {
         }
     }
 
+    /// `∫F dt` over `t` from the force `f0` with `u` held (the force
+    /// settled within 1e-12 of `u` counts as `u`, as in
+    /// [`advance`](Self::advance)).
+    pub fn impulse(&self, f0: f64, u: f64, t: f64) -> f64 {
+        if self.lag == 0.0 || (f0 - u).abs() <= 1e-12 {
+            u * t
+        } else {
+            u * t - (f0 - u) * self.lag * (-t / self.lag).exp_m1()
+        }
+    }
+
     /// The level that holds the body at rest.
     #[inline]
     fn hold(&self) -> f64 {

@@ -176,6 +176,11 @@ pub struct Step {
     releasing: bool,
     /// The target input it was evaluated for.
     target_position: f64,
+    /// The readings (for the adaptive estimate's evidence).
+    readings: Inputs,
+    /// `∫F dt` of the force that reached the body since the last
+    /// communication point (computed only for the adaptive estimate).
+    impulse: f64,
 }
 
 impl Chain {
@@ -237,28 +242,50 @@ impl Chain {
         }
     }
 
-    /// Runs `s` from `t0` to `t1` under the commands in effect there (each
-    /// issued command acts `d` later); returns the state and the velocity
-    /// at the start of the longest piece (for the covariance).
-    fn run(&self, axis: &Axis, mut s: AxisState, t0: f64, t1: f64) -> AxisState {
+    /// The commands in effect from `t0` to `t1` (each issued command acts
+    /// `d` later), as `(u, duration)` pieces in order.
+    fn pieces(&self, t0: f64, t1: f64) -> impl Iterator<Item = (f64, f64)> + '_ {
         let d = self.params.dead_time;
         let issued = &self.memory.issued;
         let mut t = t0;
         // the command in effect at t: the last issued at or before t − d
         let mut i = issued.partition_point(|&(ti, _)| ti <= t - d);
-        while t < t1 {
-            let u = if i == 0 { 0.0 } else { issued[i - 1].1 };
-            let until = issued.get(i).map_or(t1, |&(ti, _)| (ti + d).min(t1));
-            if until > t {
-                s = axis.advance(s, u, until - t);
-                t = until;
+        std::iter::from_fn(move || {
+            while t < t1 && i <= issued.len() {
+                let u = if i == 0 { 0.0 } else { issued[i - 1].1 };
+                let until = issued.get(i).map_or(t1, |&(ti, _)| (ti + d).min(t1));
+                i += 1;
+                if until > t {
+                    let piece = (u, until - t);
+                    t = until;
+                    return Some(piece);
+                }
             }
-            i += 1;
-            if i > issued.len() {
-                break;
-            }
+            None
+        })
+    }
+
+    /// Runs `s` from `t0` to `t1` under the commands in effect there.
+    fn run(&self, axis: &Axis, mut s: AxisState, t0: f64, t1: f64) -> AxisState {
+        for (u, dt) in self.pieces(t0, t1) {
+            s = axis.advance(s, u, dt);
         }
         s
+    }
+
+    /// `∫F dt` from `t0` to `t1` of the force that reaches the body, from
+    /// the force `f0` at `t0`.
+    fn impulse(&self, axis: &Axis, mut f0: f64, t0: f64, t1: f64) -> f64 {
+        let mut total = 0.0;
+        for (u, dt) in self.pieces(t0, t1) {
+            total += axis.impulse(f0, u, dt);
+            f0 = if (f0 - u).abs() <= 1e-12 {
+                u
+            } else {
+                axis.force_after(f0, u, dt)
+            };
+        }
+        total
     }
 
     /// The estimate at `time` from the readings `inputs`.
@@ -309,6 +336,12 @@ impl Chain {
             self.check_step(h)?;
         }
         let estimate = self.estimate(closed, time, &inputs);
+        let impulse = match (closed.posterior(), self.memory.estimate) {
+            (Some(_), Some(last)) if last.time <= time => {
+                self.impulse(&self.axis(closed, 0.0), last.state.force, last.time, time)
+            }
+            _ => 0.0,
+        };
         let d = self.params.dead_time;
         let axis = self.axis(closed, estimate.level_correction);
         let predicted = self.run(&axis, estimate.state, time, time + d);
@@ -341,7 +374,7 @@ impl Chain {
         let decision = if releasing {
             self.release(closed, predicted.v.signum())
         } else {
-            let decision = closed.evaluate(fed_time, &fed, h)?;
+            let decision = closed.decide(fed_time, &fed, 0.0, h)?;
             if lag > 0.0
                 && w == 0.0
                 && predicted.v != 0.0
@@ -364,6 +397,8 @@ impl Chain {
             estimate,
             releasing,
             target_position: inputs.target_position,
+            readings: inputs,
+            impulse,
         })
     }
 
@@ -447,9 +482,23 @@ impl Chain {
     /// Makes `step` (evaluated at `time`) the memory of this communication
     /// point, and the closed loop's.
     pub fn commit(&mut self, closed: &mut ClosedLoop, time: f64, step: &Step) {
-        closed.commit(step.fed_time, &step.fed, &step.decision);
+        let before = closed.nu_hat();
+        closed.commit_behind_chain(
+            step.fed_time,
+            &step.fed,
+            &step.decision,
+            time,
+            &step.readings,
+            step.impulse,
+        );
+        let mut estimate = step.estimate;
+        if closed.posterior().is_some() {
+            // the model runs at ν̂ + δν: the correction keeps the level it
+            // found when the adaptive estimate moves ν̂
+            estimate.level_correction += before - closed.nu_hat();
+        }
         let m = &mut self.memory;
-        m.estimate = Some(step.estimate);
+        m.estimate = Some(estimate);
         m.releasing = step.releasing;
         m.target = Some((time, step.target_position));
         if m.issued.back().is_some_and(|&(t, _)| t >= time) {

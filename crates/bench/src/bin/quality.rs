@@ -209,11 +209,11 @@ fn drive_contenders(t: Tuned) -> Vec<Contender> {
     ]
 }
 
-/// The drive loop's contenders for a scenario: with noisy readings alone
-/// also the adaptive estimate (it refuses a dead time or a lag).
+/// The drive loop's contenders for a scenario: with a velocity sensor also
+/// the adaptive estimate (its likelihood is of the velocity readings).
 fn drive_contenders_for(t: Tuned, sc: &Scenario) -> Vec<Contender> {
     let mut cs = drive_contenders(t);
-    if sc.group.starts_with("drive: velocity noise") {
+    if sc.told.velocity_input {
         cs.extend(
             Contender::standard()
                 .into_iter()

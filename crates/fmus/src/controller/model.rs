@@ -296,22 +296,19 @@ impl Controller {
             ));
         }
         if closed.posterior().is_some() {
-            // the adaptive estimate reads noisy readings itself (its
-            // likelihood is of the velocity readings, with velocity_noise);
-            // a dead time, a lag or no velocity sensor it cannot model
-            let mut unmodelled = params
-                .non_ideal()
-                .filter(|(name, _)| !matches!(*name, "position_noise" | "velocity_noise"));
-            return match unmodelled.next() {
-                None => Ok(None),
-                Some((name, value)) => Err(ParamError::new(
-                    name,
-                    value,
-                    "0 (true for velocity_input) with adaptation = posterior: the adaptive \
-                     estimate takes noisy readings (velocity_noise, position_noise), not a dead \
-                     time, a lag or an axis without a velocity sensor",
-                )),
-            };
+            // the adaptive estimate's likelihood is of the velocity readings
+            if !params.velocity_input {
+                return Err(ParamError::new(
+                    "velocity_input",
+                    "false",
+                    "true with adaptation = posterior: the adaptive estimate's likelihood is of \
+                     the velocity readings",
+                ));
+            }
+            // noisy readings alone it fits itself, without the chain
+            if params.dead_time == 0.0 && params.actuator_time_constant == 0.0 {
+                return Ok(None);
+            }
         }
         Chain::new(params, closed).map(Some)
     }
