@@ -22,9 +22,16 @@
 //!    law acts on `(y, y')`, `y' = v + T_a·v'`, and its switch lands where
 //!    the lagged force has to switch. The target becomes `p_f + T_a·w_f`.
 //! 4. **Release** (lag, rest targets): when `y` has arrived the body still
-//!    moves (`v = T_a·|v'|`); the command goes to zero and the force decays
-//!    while the body stops, then the law takes over again on the resting
-//!    state (which holds it, or corrects what is left).
+//!    moves (`v = T_a·|v'|`); at the last step from which the body still
+//!    stops short of the target, the command drops to a braking force
+//!    inside the holding band (a fraction of the lowest plausible level),
+//!    the force decays to it while the body stops, then the law takes over
+//!    again on the resting state (which holds it, or corrects what is left).
+//! 5. **Adaptive estimate** (`adaptation = posterior`): its evidence is the
+//!    readings themselves, not the estimate, with the impulse `∫F dt` of
+//!    the delayed and lagged force over each step in place of the command
+//!    ([`ClosedLoop::commit_behind_chain`]); the filter's level correction
+//!    is kept relative to the moving `ν̂`.
 //!
 //! With no dead time, no lag and exact readings the chain is not used at
 //! all: the closed loop is exactly the ideal one.
@@ -48,6 +55,9 @@ pub const CHAIN_TIME_MAX: f64 = 1.0;
 /// (the stop comes sooner; the rest of the tolerance absorbs the model's
 /// error).
 const RELEASE_SHORT: f64 = 0.5;
+/// The braking force a release keeps, as a fraction of the lowest
+/// plausible holding force (the margin keeps the resting body held).
+const RELEASE_HOLD: f64 = 0.8;
 /// The most communication steps a dead time may span.
 pub const DEAD_TIME_STEPS_MAX: f64 = 1000.0;
 
@@ -434,11 +444,19 @@ impl Chain {
         later.v == 0.0 && (later.x - target) * dir < -RELEASE_SHORT * tol
     }
 
-    /// The command of a release: the lowest level of the support along the
-    /// motion, so that the force leaves the braking level quickly and ends
-    /// where any plausible friction holds the body.
-    fn release_u(_closed: &ClosedLoop, _dir: f64) -> f64 {
-        0.0
+    /// The command of a release: a braking force of [`RELEASE_HOLD`] times
+    /// the lowest plausible holding force (the support's lowest level, or
+    /// the adaptive estimate's lower credible bound). The force leaves the
+    /// full braking level, so that it is inside the holding band when the
+    /// body stops, and it keeps braking meanwhile: the stop comes sooner
+    /// than with no force at all (lag 50 ms: about 5 ms a move).
+    fn release_u(closed: &ClosedLoop, dir: f64) -> f64 {
+        let law = closed.law().params();
+        let lower = closed
+            .posterior()
+            .map_or(law.support.nu_min, |s| s.lower)
+            .max(0.0);
+        -dir * RELEASE_HOLD * lower * law.shape.limit_at_zero()
     }
 
     /// `true` when the target input moved with its velocity since the
