@@ -11,6 +11,8 @@ use rand_core::{Rng, SeedableRng};
 use rtoc::control::chain::axis::{Axis, AxisState};
 use rtoc::control::chain::{Chain, ChainParams};
 use rtoc::control::controller::{Actuator, ClosedLoop, ControllerParams, Inputs};
+use rtoc::control::decision::Rule;
+use rtoc::control::posterior::{AdaptationParams, Estimator, Memory};
 use rtoc::control::law::{LawParams, Structure, VelocityLimit};
 use rtoc::control::oracle::{Mechanics, ShootingOptions, coulomb_constant, shoot};
 use rtoc::density::{Density, DensityKind, Support};
@@ -51,6 +53,22 @@ fn plant_params(nu: f64) -> PlantParams {
     PlantParams::new(Density::new(Support::new(nu, nu).unwrap(), DensityKind::Uniform).unwrap())
 }
 
+/// The adaptive estimate on the support [0.2, 0.4], uniform, with the lower
+/// credible bound of 0.999; `noise`: the velocity readings' (0: exact
+/// readings, a model noise of 1e-4 m/s).
+fn estimator(noise: f64, shape: FrictionShape) -> Estimator {
+    Estimator::new(AdaptationParams {
+        prior: Density::new(Support::new(0.2, 0.4).unwrap(), DensityKind::Uniform).unwrap(),
+        rule: Rule::MinimaxNoOvershoot,
+        credibility: 0.999,
+        noise: if noise > 0.0 { noise } else { 1e-4 },
+        memory: Memory::Constant,
+        a_max: 1.0,
+        shape,
+    })
+    .unwrap()
+}
+
 fn closed_loop(
     structure: Structure,
     offset: f64,
@@ -88,6 +106,8 @@ struct Run {
     arrival: Option<f64>,
     /// The largest position error after the arrival (m).
     after: f64,
+    /// The adaptive estimate's posterior mean and `ν̂` at the end.
+    posterior: Option<(f64, f64)>,
 }
 
 /// A move from rest at 0 to `distance`, the target moving at
@@ -103,6 +123,9 @@ struct Move {
     velocity_limit: Option<(f64, f64)>,
     /// The friction shape of the plant and of the controller's model.
     shape: FrictionShape,
+    /// With the adaptive estimate (`adaptation = posterior`, the lower
+    /// credible bound; its noise the told `velocity_noise`, else 1e-4 m/s).
+    adaptive: bool,
 }
 
 /// A rest-to-rest move of `distance` at level `nu` through `drive`, the
@@ -121,6 +144,7 @@ fn run(
         target_velocity: 0.0,
         velocity_limit: None,
         shape: FrictionShape::Coulomb,
+        adaptive: false,
     };
     run_move(m, drive, told).0
 }
@@ -134,6 +158,7 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         target_velocity: w,
         velocity_limit,
         shape,
+        adaptive,
     } = m;
     let mut params = plant_params(nu);
     params.actuator_time_constant = drive.lag;
@@ -166,6 +191,10 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         0.1
     };
     let mut closed = closed_loop(structure, offset, velocity_limit, shape);
+    if adaptive {
+        let noise = told.map_or(0.0, |t| t.velocity_noise);
+        closed = closed.with_adaptation(estimator(noise, shape)).unwrap();
+    }
     let mut chain = told.map(|p| Chain::new(p, &closed).unwrap());
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(distance.to_bits() ^ nu.to_bits());
     let mut line: VecDeque<f64> = vec![0.0; (drive.dead_time / H).round() as usize].into();
@@ -245,6 +274,7 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         kicks,
         arrival: first.map(|t| t / t_star),
         after,
+        posterior: closed.posterior().map(|s| (s.mean, s.nu_hat)),
     };
     (run, top_speed)
 }
@@ -432,6 +462,7 @@ fn the_continuous_law_is_compensated_too() {
             target_velocity: 0.0,
             velocity_limit: None,
             shape: FrictionShape::Coulomb,
+            adaptive: false,
         };
         let (ideal, _) = run_move(m, IDEAL, None);
         let (good, _) = run_move(m, drive, Some(told(drive)));
@@ -467,6 +498,7 @@ fn the_velocity_limit_holds_through_the_chain() {
             target_velocity: 0.0,
             velocity_limit: Some(limit),
             shape: FrictionShape::Coulomb,
+            adaptive: false,
         };
         let (ideal, _) = run_move(m, IDEAL, None);
         let (good, top) = run_move(m, drive, Some(told(drive)));
@@ -504,6 +536,7 @@ fn a_moving_target_is_followed_through_the_chain() {
             target_velocity: 0.3,
             velocity_limit: None,
             shape: FrictionShape::Coulomb,
+            adaptive: false,
         };
         let (ideal, _) = run_move(m, IDEAL, None);
         for drive in chains {
@@ -538,6 +571,7 @@ fn stribeck_friction_through_the_chain() {
                 target_velocity: 0.0,
                 velocity_limit: None,
                 shape: FrictionShape::stribeck(0.5, 0.05, 2.0).unwrap(),
+                adaptive: false,
             };
             let (ideal, _) = run_move(m, IDEAL, None);
             let (good, _) = run_move(m, drive, Some(told(drive)));
@@ -593,8 +627,6 @@ fn a_point_to_pass_is_not_moved_by_the_dead_time() {
 /// overshoot, and does not push a held body.
 #[test]
 fn the_adaptive_estimate_on_noisy_readings() {
-    use rtoc::control::decision::Rule;
-    use rtoc::control::posterior::{AdaptationParams, Estimator, Memory};
     let drive = Drive {
         position_noise: 1e-6,
         velocity_noise: 1e-3,
@@ -614,16 +646,7 @@ fn the_adaptive_estimate_on_noisy_readings() {
         let t_star = coulomb_constant(&mech, nu, (0.0, 0.0), (distance, 0.0))
             .unwrap()
             .t_arrival;
-        let estimator = Estimator::new(AdaptationParams {
-            prior: Density::new(Support::new(0.2, 0.4).unwrap(), DensityKind::Uniform).unwrap(),
-            rule: Rule::MinimaxNoOvershoot,
-            credibility: 0.999,
-            noise: drive.velocity_noise,
-            memory: Memory::Constant,
-            a_max: 1.0,
-            shape: FrictionShape::Coulomb,
-        })
-        .unwrap();
+        let estimator = estimator(drive.velocity_noise, FrictionShape::Coulomb);
         let mut closed = closed_loop(Structure::BoundaryLayer, 0.1, None, FrictionShape::Coulomb)
             .with_adaptation(estimator)
             .unwrap();
@@ -658,5 +681,51 @@ fn the_adaptive_estimate_on_noisy_readings() {
             r <= 1.01 && overshoot <= TOL && kicks == 0,
             "nu {nu}, {distance} m: T/T* {r}, overshoot {overshoot}, {kicks} pushes"
         );
+    }
+}
+
+/// Behind a dead time and a lag the adaptive estimate learns from the
+/// readings with the delayed and lagged force: its posterior mean ends at
+/// the true level, `ν̂` (the lower credible bound) stays at or below it,
+/// and the move is no slower than the non-adaptive minimax (which assumes
+/// the lowest level), clearly faster at the higher levels, within the
+/// bounds of the benchmark's targets, without overshoot and without
+/// pushing a held body.
+#[test]
+fn the_adaptive_estimate_behind_the_chain() {
+    let lag = Drive { lag: 0.05, ..IDEAL };
+    let combined = Drive {
+        dead_time: 0.01,
+        lag: 0.02,
+        position_noise: 1e-6,
+        velocity_noise: 1e-3,
+        encoder: 1e-6,
+    };
+    for (drive, ratio_max, signs_max) in [(lag, 1.12, 1), (combined, 1.07, 6)] {
+        for structure in [Structure::BoundaryLayer, Structure::BangBang] {
+            for (nu, distance) in [(0.2, 1.0), (0.4, 0.2), (0.3, -1.0)] {
+                let m = Move {
+                    structure,
+                    nu,
+                    distance,
+                    target_velocity: 0.0,
+                    velocity_limit: None,
+                    shape: FrictionShape::Coulomb,
+                    adaptive: true,
+                };
+                let (a, _) = run_move(m, drive, Some(told(drive)));
+                let fixed = run(structure, nu, distance, drive, Some(told(drive)));
+                let case = format!("{structure:?} nu {nu} {distance} m, {drive:?}: {a:?}");
+                let (r, r_fixed) = (a.ratio.unwrap_or(f64::INFINITY), fixed.ratio.unwrap());
+                assert!(r <= ratio_max && a.sign_changes <= signs_max, "{case}");
+                assert!(a.kicks == 0 && a.after <= TOL, "{case}");
+                assert!(r <= r_fixed + 1e-3, "{case}: the non-adaptive {fixed:?}");
+                if nu >= 0.3 {
+                    assert!(r <= r_fixed - 0.005, "{case}: the non-adaptive {fixed:?}");
+                }
+                let (mean, nu_hat) = a.posterior.unwrap();
+                assert!((mean - nu).abs() <= 0.005 && nu_hat <= nu + 1e-3, "{case}");
+            }
+        }
     }
 }

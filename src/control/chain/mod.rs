@@ -23,9 +23,9 @@
 //!    the lagged force has to switch. The target becomes `p_f + T_a·w_f`.
 //! 4. **Release** (lag, rest targets): when `y` has arrived the body still
 //!    moves (`v = T_a·|v'|`); at the last step from which the body still
-//!    stops short of the target, the command drops to a braking force
-//!    inside the holding band (a fraction of the lowest plausible level),
-//!    the force decays to it while the body stops, then the law takes over
+//!    stops short of the target, the command drops to zero (with the
+//!    adaptive estimate, to a braking force inside the holding band), the
+//!    force decays to it while the body stops, then the law takes over
 //!    again on the resting state (which holds it, or corrects what is left).
 //! 5. **Adaptive estimate** (`adaptation = posterior`): its evidence is the
 //!    readings themselves, not the estimate, with the impulse `∫F dt` of
@@ -55,8 +55,9 @@ pub const CHAIN_TIME_MAX: f64 = 1.0;
 /// (the stop comes sooner; the rest of the tolerance absorbs the model's
 /// error).
 const RELEASE_SHORT: f64 = 0.5;
-/// The braking force a release keeps, as a fraction of the lowest
-/// plausible holding force (the margin keeps the resting body held).
+/// The braking force a release keeps with the adaptive estimate, as a
+/// fraction of the lower credible bound of the holding force (the margin
+/// keeps the resting body held).
 const RELEASE_HOLD: f64 = 0.8;
 /// The most communication steps a dead time may span.
 pub const DEAD_TIME_STEPS_MAX: f64 = 1000.0;
@@ -152,8 +153,9 @@ pub struct ChainMemory {
     issued: VecDeque<(f64, f64)>,
     /// The estimate at the last communication point.
     estimate: Option<Estimate>,
-    /// Releasing the force after the lead state arrived (lag, rest target).
-    releasing: bool,
+    /// Releasing the force after the lead state arrived (lag, rest target):
+    /// the direction of the motion it stops (±1), 0 when not releasing.
+    releasing: f64,
     /// The target input at the last communication point, `(time,
     /// target_position)`: whether the target moves with its velocity or is
     /// a point to pass.
@@ -183,7 +185,7 @@ pub struct Step {
     /// The time the closed loop was given (`t + d`).
     fed_time: f64,
     estimate: Estimate,
-    releasing: bool,
+    releasing: f64,
     /// The target input it was evaluated for.
     target_position: f64,
     /// The readings (for the adaptive estimate's evidence).
@@ -220,7 +222,7 @@ impl Chain {
             memory: ChainMemory {
                 issued: VecDeque::new(),
                 estimate: None,
-                releasing: false,
+                releasing: 0.0,
                 target: None,
             },
         })
@@ -380,9 +382,15 @@ impl Chain {
             }
         };
         let fed_time = time + d;
-        let mut releasing = self.memory.releasing && predicted.v != 0.0;
-        let decision = if releasing {
-            self.release(closed, predicted.v.signum())
+        // a release lasts while the body moves the way it did when the
+        // release began (a velocity that turns with noise has stopped)
+        let mut releasing = if predicted.v * self.memory.releasing > 0.0 {
+            self.memory.releasing
+        } else {
+            0.0
+        };
+        let decision = if releasing != 0.0 {
+            self.release(closed, releasing)
         } else {
             let decision = closed.decide(fed_time, &fed, 0.0, h)?;
             if lag > 0.0
@@ -393,8 +401,8 @@ impl Chain {
                         self.release_now(closed, &axis, &predicted, target, decision.u, h)
                     }))
             {
-                releasing = true;
-                self.release(closed, predicted.v.signum())
+                releasing = predicted.v.signum();
+                self.release(closed, releasing)
             } else {
                 decision
             }
@@ -435,28 +443,29 @@ impl Chain {
         // with no force the body stops within |v|/(a·ν) after the force
         // has decayed (a few T_a)
         let horizon = 6.0 * lag + s.v.abs() / (axis.a_max * axis.nu);
-        let later = axis.advance(
-            axis.advance(*s, u, h),
-            Self::release_u(closed, dir),
-            horizon,
-        );
+        let release = Self::release_u(closed, dir);
+        let next = axis.advance(*s, u, h);
+        let later = axis.advance(next, release, horizon);
         let (tol, _) = closed.tolerances();
         later.v == 0.0 && (later.x - target) * dir < -RELEASE_SHORT * tol
     }
 
-    /// The command of a release: a braking force of [`RELEASE_HOLD`] times
-    /// the lowest plausible holding force (the support's lowest level, or
-    /// the adaptive estimate's lower credible bound). The force leaves the
-    /// full braking level, so that it is inside the holding band when the
-    /// body stops, and it keeps braking meanwhile: the stop comes sooner
-    /// than with no force at all (lag 50 ms: about 5 ms a move).
+    /// The command of a release. With the adaptive estimate, a braking
+    /// force of [`RELEASE_HOLD`] times the lower credible bound of the
+    /// holding force: the force leaves the full braking level, so that it
+    /// is inside the holding band when the body stops, and keeps braking
+    /// meanwhile, so that the stop comes sooner than with no force (lag
+    /// 50 ms: about 5 ms a move). Without it, no force: a level known only
+    /// to lie in the support leaves the stop too uncertain for a force that
+    /// still brakes (it stops short, and the correction costs sign changes).
     fn release_u(closed: &ClosedLoop, dir: f64) -> f64 {
-        let law = closed.law().params();
-        let lower = closed
-            .posterior()
-            .map_or(law.support.nu_min, |s| s.lower)
-            .max(0.0);
-        -dir * RELEASE_HOLD * lower * law.shape.limit_at_zero()
+        match closed.posterior() {
+            None => 0.0,
+            Some(s) => {
+                let shape = closed.law().params().shape;
+                -dir * RELEASE_HOLD * s.lower.max(0.0) * shape.limit_at_zero()
+            }
+        }
     }
 
     /// `true` when the target input moved with its velocity since the
