@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{d6a375c2-9169-8928-b623-2c545b7b19f0}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{33b30014-595a-81e6-b673-50419756e444}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TimeOptimalController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -313,11 +313,11 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="position_estimate" valueReference="56" description="The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop and with adaptation = posterior)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="position_estimate" valueReference="56" description="The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop and with adaptation = posterior on noisy readings alone)." causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="velocity_estimate" valueReference="57" description="The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop and with adaptation = posterior, whose fitted velocity is internal)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="velocity_estimate" valueReference="57" description="The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop and with adaptation = posterior on noisy readings alone, whose fitted velocity is internal)." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
   </ModelVariables>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalControllerRotational" guid="{adb82a96-45de-86c9-920d-da9550cfee02}" description="Random time-optimal control (Kulczycki) of a rotary axis with uncertain friction: a sampled feedback law with direct feedthrough from angle and angular velocity to the torque demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalControllerRotational" guid="{1ed512be-c559-8799-98ed-430348dbd094}" description="Random time-optimal control (Kulczycki) of a rotary axis with uncertain friction: a sampled feedback law with direct feedthrough from angle and angular velocity to the torque demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TimeOptimalControllerRotational" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -273,7 +273,7 @@
       <Integer min="0" start="1"/>
     </ScalarVariable>
     <!-- index 47 -->
-    <ScalarVariable name="adaptation" valueReference="46" description="Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper&apos;s method) or posterior (the rule applied to the posterior of the level given the angular velocity readings, every step; closed-loop structures, any rule but fixed)." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="adaptation" valueReference="46" description="Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper&apos;s method) or posterior (the rule applied to the posterior of the level given the angular velocity readings, every step; closed-loop structures, any rule but fixed; behind a dead time or a lag it models the torque that reaches the shaft; it needs a speed sensor, velocity_input = true)." causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="adaptation" start="1"/>
     </ScalarVariable>
     <!-- index 48 -->
@@ -313,11 +313,11 @@
       <Boolean start="true"/>
     </ScalarVariable>
     <!-- index 57 -->
-    <ScalarVariable name="angle_estimate" valueReference="56" description="The angle (rad) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angle input itself in the ideal loop and with adaptation = posterior)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="angle_estimate" valueReference="56" description="The angle (rad) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angle input itself in the ideal loop and with adaptation = posterior on noisy readings alone)." causality="output" variability="continuous" initial="calculated">
       <Real unit="rad"/>
     </ScalarVariable>
     <!-- index 58 -->
-    <ScalarVariable name="angular_velocity_estimate" valueReference="57" description="The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop and with adaptation = posterior, whose fitted angular_velocity is internal)." causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="angular_velocity_estimate" valueReference="57" description="The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop and with adaptation = posterior on noisy readings alone, whose fitted angular_velocity is internal)." causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
   </ModelVariables>

@@ -36,6 +36,7 @@ SUPPORT = dict(nu_min=0.2, nu_max=0.4)
 A_MAX = 1.0  # force_max/mass at the start values
 BOX = 1e-3  # the box around the target: 1 mm and 1 mm/s
 RECORD = ("position_estimate", "velocity_estimate")
+ADAPTIVE_RECORD = ("nu_hat", "nu_mean", "nu_std")
 STRUCTURES = {
     "boundary_layer": dict(structure="closed_loop_boundary_layer", nu_tilde_offset=0.1),
     "bang_bang": dict(structure="closed_loop_bang_bang"),
@@ -266,37 +267,43 @@ def test_the_fmi3_build_and_the_rotational_twins_run_the_chain_bit_for_bit(
             assert np.array_equal(base.outputs[name], other.outputs[name]), (controller.path, name)
 
 
-def test_the_chain_rolls_back_and_replays_bit_for_bit(controller, plant):
-    """The commands in flight and the filter are part of the controller's
-    FMU state: the combined chain saved in the middle of the move (during
-    the dead time of a switch's command), rolled back and replayed, in
-    memory and serialised, gives the same loop bit for bit."""
+@pytest.mark.parametrize("adaptation", ["none", "posterior"])
+def test_the_chain_rolls_back_and_replays_bit_for_bit(controller, plant, adaptation):
+    """The commands in flight, the filter and the adaptive estimate's
+    evidence are part of the controller's FMU state: the combined chain
+    saved in the middle of the move (during the dead time of a switch's
+    command), rolled back and replayed, in memory and serialised, gives the
+    same loop bit for bit."""
     from master import enumerated, run, start
 
     combined = next(c for c in CONDITIONS if c.name == "combined")
-    ctrl = dict(rule="minimax_no_overshoot", target_position=0.2, **SUPPORT,
-                **STRUCTURES["boundary_layer"], **combined.told)
+    ctrl = dict(rule="minimax_no_overshoot", target_position=0.2, adaptation=adaptation,
+                **SUPPORT, **STRUCTURES["boundary_layer"], **combined.told)
     plnt = dict(nu_min=0.4, nu_max=0.4, **combined.plant)
-    stop, save = stop_time(0.4, 0.2), 0.68  # u changes sign at 0.674 s
+    stop = stop_time(0.4, 0.2)
+    record = RECORD + (ADAPTIVE_RECORD if adaptation == "posterior" else ())
+    probe = closed_loop(controller, plant, h=H, stop=stop, ctrl=ctrl, plnt=plnt)
+    # saved 5 ms after u changes sign: the switched command is in flight
+    save = round(probe.t[np.flatnonzero(probe.u < 0.0)[0]] + 0.005, 3)
     c = start(controller, "c", stop, enumerated(controller, ctrl))
     p = start(plant, "p", stop, plnt)
     try:
-        before = run(controller, plant, c, p, h=H, stop=save, record=RECORD)
+        before = run(controller, plant, c, p, h=H, stop=save, record=record)
         switch = before.t[np.flatnonzero(before.u < 0.0)[0]]
         assert save - combined.dead_time < switch < save, "the switched command in flight"
         saved = [s.getFMUstate() for s in (c, p)]
         blobs = [s.serializeFMUstate(state) for s, state in zip((c, p), saved)]
-        first = run(controller, plant, c, p, h=H, t0=save, stop=stop, record=RECORD)
+        first = run(controller, plant, c, p, h=H, t0=save, stop=stop, record=record)
         for s, state in zip((c, p), saved):
             s.setFMUstate(state)
-        again = run(controller, plant, c, p, h=H, t0=save, stop=stop, record=RECORD)
+        again = run(controller, plant, c, p, h=H, t0=save, stop=stop, record=record)
         for s, blob in zip((c, p), blobs):
             s.setFMUstate(s.deSerializeFMUstate(blob))
-        serialised = run(controller, plant, c, p, h=H, t0=save, stop=stop, record=RECORD)
+        serialised = run(controller, plant, c, p, h=H, t0=save, stop=stop, record=record)
         for other in (again, serialised):
             for name in ("t", "x1", "x2", "u", "region", "reached", "switches"):
                 assert np.array_equal(getattr(first, name), getattr(other, name)), name
-            for name in RECORD:
+            for name in record:
                 assert np.array_equal(first.outputs[name], other.outputs[name]), name
         assert settling_time(first, 0.2) is not None
     finally:
@@ -322,3 +329,40 @@ def test_the_adaptive_estimate_on_noisy_readings(controller, plant, structure, l
     settled = settling_time(tr, distance)
     assert settled is not None and settled / t_star(level, distance) <= 1.01
     assert np.max((tr.x1 - distance) * np.sign(distance)) <= BOX
+
+
+# Behind a dead time and a lag the adaptive estimate models the force that
+# reaches the body (delayed and lagged), and learns from the readings.
+ADAPTIVE_CHAIN = {"lag_50ms": dict(ratio=1.12, sign_changes=1),
+                  "combined": dict(ratio=1.07, sign_changes=6)}
+ADAPTIVE_CASES = [pytest.param(c, s, nu, d, id=f"{c.name}-{s}-nu{nu}-{d}m")
+                  for c in CONDITIONS if c.name in ADAPTIVE_CHAIN for s, nu, d in RUNS]
+
+
+@pytest.mark.parametrize("condition,structure,level,distance", ADAPTIVE_CASES)
+def test_the_adaptive_estimate_behind_the_chain(runs, controller, plant, condition, structure,
+                                                level, distance):
+    """The benchmark's bounds for each run (lag 50 ms: 1.12 of T*; the
+    combined chain: 1.07, at most 6 sign changes), no overshoot beyond the
+    tolerance; the posterior mean ends at the true level and nu_hat (the
+    lower credible bound) at or below it; no slower than the non-adaptive
+    minimax told the same chain, and clearly faster at the upper level."""
+    bounds = ADAPTIVE_CHAIN[condition.name]
+    ctrl = dict(rule="minimax_no_overshoot", target_position=distance, adaptation="posterior",
+                **SUPPORT, **STRUCTURES[structure], **condition.told)
+    plnt = dict(nu_min=level, nu_max=level, **condition.plant)
+    tr = closed_loop(controller, plant, h=H, stop=stop_time(level, distance), ctrl=ctrl,
+                     plnt=plnt, record=RECORD + ADAPTIVE_RECORD)
+    settled = settling_time(tr, distance)
+    ratio = settled / t_star(level, distance)
+    assert ratio <= bounds["ratio"]
+    assert tr.sign_changes(until=settled) <= bounds["sign_changes"]
+    assert np.max((tr.x1 - distance) * np.sign(distance)) <= BOX
+    assert abs(tr.outputs["nu_mean"][-1] - level) <= 0.005
+    assert tr.outputs["nu_hat"][-1] <= level + 1e-3
+    fixed = runs(condition, structure, level, distance)
+    fixed_ratio = settling_time(fixed, distance) / t_star(level, distance)
+    assert ratio <= fixed_ratio + 1e-3
+    if level == 0.4:
+        assert ratio <= fixed_ratio - 0.005, (ratio, fixed_ratio)
+

@@ -243,7 +243,7 @@ pub const ROTARY: &[Rotary] = &[
         "adaptation",
         "adaptation",
         "",
-        "Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper's method) or posterior (the rule applied to the posterior of the level given the angular velocity readings, every step; closed-loop structures, any rule but fixed).",
+        "Adaptive estimate: none (nu_hat fixed before the manoeuvre by the rule, the paper's method) or posterior (the rule applied to the posterior of the level given the angular velocity readings, every step; closed-loop structures, any rule but fixed; behind a dead time or a lag it models the torque that reaches the shaft; it needs a speed sensor, velocity_input = true).",
     ),
     rotary(
         "adaptation_noise",
@@ -307,13 +307,13 @@ pub const ROTARY: &[Rotary] = &[
         "position_estimate",
         "angle_estimate",
         "rad",
-        "The angle (rad) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angle input itself in the ideal loop and with adaptation = posterior).",
+        "The angle (rad) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angle input itself in the ideal loop and with adaptation = posterior on noisy readings alone).",
     ),
     rotary(
         "velocity_estimate",
         "angular_velocity_estimate",
         "rad/s",
-        "The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop and with adaptation = posterior, whose fitted angular_velocity is internal).",
+        "The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop and with adaptation = posterior on noisy readings alone, whose fitted angular_velocity is internal).",
     ),
     chain(
         "position_noise",

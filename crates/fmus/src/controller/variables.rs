@@ -245,12 +245,12 @@ pub const VARIABLES: &[Variable] = &[
     Variable::output_real(
         "position_estimate",
         "m",
-        "The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop and with adaptation = posterior).",
+        "The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop and with adaptation = posterior on noisy readings alone).",
     ),
     Variable::output_real(
         "velocity_estimate",
         "m/s",
-        "The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop and with adaptation = posterior, whose fitted velocity is internal).",
+        "The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop and with adaptation = posterior on noisy readings alone, whose fitted velocity is internal).",
     ),
 ];
 
