@@ -420,13 +420,15 @@ impl ClosedLoop {
         h: Option<f64>,
     ) -> Result<Decision, InputError> {
         // adapting: the law sees the model-fitted velocity
-        match &self.adaptive {
-            None => self.decide(time, inputs, 0.0, h),
+        let fitted;
+        let (inputs, se) = match &self.adaptive {
+            None => (inputs, 0.0),
             Some(a) => {
-                let (fitted, se) = Self::fit(a, time, inputs)?;
-                self.decide(time, &fitted, se, h)
+                fitted = Self::fit(a, time, inputs)?;
+                (&fitted.0, fitted.1)
             }
-        }
+        };
+        self.decide(time, inputs, se, h)
     }
 
     /// The control at `time` for a state that is already an estimate

@@ -7,7 +7,7 @@ use std::process::Command;
 use crate::util::{Result, cargo, output, root, run, target_dir};
 
 /// The cases of the per-step cost, with their targets (instructions).
-const CASES: [(&str, &str, u64); 8] = [
+const CASES: [(&str, &str, u64); 9] = [
     (
         "controller_coulomb_bang_bang",
         "controller, Coulomb, bang-bang",
@@ -37,6 +37,11 @@ const CASES: [(&str, &str, u64); 8] = [
         "controller_coulomb_boundary_layer_drive_chain",
         "controller, Coulomb, boundary layer, drive chain (10 ms dead time, 20 ms lag, filter)",
         4000,
+    ),
+    (
+        "controller_coulomb_bang_bang_adaptive_drive_chain",
+        "controller, Coulomb, bang-bang, adaptive, drive chain (10 ms dead time, 20 ms lag, filter)",
+        8000,
     ),
     (
         "plant_coulomb_constant",

@@ -200,7 +200,8 @@ fn main() {
         | "controller_coulomb_bang_bang_adaptive"
         | "controller_stribeck_boundary_layer_adaptive"
         | "controller_coulomb_bang_bang_drive_chain"
-        | "controller_coulomb_boundary_layer_drive_chain" => {
+        | "controller_coulomb_boundary_layer_drive_chain"
+        | "controller_coulomb_bang_bang_adaptive_drive_chain" => {
             let lib = format!("{dir}/libfmu_controller.so");
             let stribeck = case.contains("stribeck");
             let structure = if stribeck || case.contains("boundary_layer") {
@@ -215,10 +216,10 @@ fn main() {
                     FrictionModel::Stribeck.value(),
                 ));
             }
-            if stribeck || case.ends_with("adaptive") {
+            if stribeck || case.contains("adaptive") {
                 enums.push((cv::RULE.vr(), Rule::MinimaxNoOvershoot.value()));
             }
-            if case.ends_with("adaptive") {
+            if case.contains("adaptive") {
                 enums.push((cv::ADAPTATION.vr(), Adaptation::Posterior.value()));
             }
             let chain = case.ends_with("drive_chain");
