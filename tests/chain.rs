@@ -195,7 +195,7 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         let noise = told.map_or(0.0, |t| t.velocity_noise);
         closed = closed.with_adaptation(estimator(noise, shape)).unwrap();
     }
-    let mut chain = told.map(|p| Chain::new(p, &closed).unwrap());
+    let mut chain = told.map(|p| Chain::new(p, &mut closed).unwrap());
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(distance.to_bits() ^ nu.to_bits());
     let mut line: VecDeque<f64> = vec![0.0; (drive.dead_time / H).round() as usize].into();
     let n = ((4.0 * t_star + 2.0) / H) as usize;
@@ -598,7 +598,7 @@ fn a_point_to_pass_is_not_moved_by_the_dead_time() {
         dead_time: d,
         ..ChainParams::IDEAL
     };
-    let mut chain = Chain::new(told, &closed).unwrap();
+    let mut chain = Chain::new(told, &mut closed).unwrap();
     let mut crossing = None;
     for k in 0..5000 {
         let t = k as f64 * H;

@@ -178,6 +178,8 @@ pub struct ClosedLoop {
     switch_count: u64,
     /// The adaptive estimate (docs/design.md section 9), if any.
     adaptive: Option<Box<Adaptive>>,
+    /// Behind a drive chain ([`set_behind_chain`](Self::set_behind_chain)).
+    behind_chain: bool,
 }
 
 /// The memory of a [`ClosedLoop`] ([`ClosedLoop::memory`]).
@@ -223,6 +225,7 @@ impl ClosedLoop {
             last_sign: 0.0,
             switch_count: 0,
             adaptive: None,
+            behind_chain: false,
         })
     }
 
@@ -249,6 +252,14 @@ impl ClosedLoop {
         }
         self.adaptive = Some(Box::new(adaptive));
         Ok(self)
+    }
+
+    /// Puts the closed loop behind a drive chain (docs/design.md section
+    /// 10): its inputs are the chain's estimate, and the adaptive estimate,
+    /// if any, no longer fits the inputs but learns from the readings the
+    /// chain gives it ([`commit_behind_chain`](Self::commit_behind_chain)).
+    pub(crate) fn set_behind_chain(&mut self) {
+        self.behind_chain = true;
     }
 
     /// The adaptive estimate's posterior summary, if adapting.
@@ -419,30 +430,16 @@ impl ClosedLoop {
         inputs: &Inputs,
         h: Option<f64>,
     ) -> Result<Decision, InputError> {
-        // adapting: the law sees the model-fitted velocity
+        // adapting: the law sees the model-fitted velocity (behind a drive
+        // chain the inputs are the chain's estimate already)
         let fitted;
         let (inputs, se) = match &self.adaptive {
-            None => (inputs, 0.0),
-            Some(a) => {
+            Some(a) if !self.behind_chain => {
                 fitted = Self::fit(a, time, inputs)?;
                 (&fitted.0, fitted.1)
             }
+            _ => (inputs, 0.0),
         };
-        self.decide(time, inputs, se, h)
-    }
-
-    /// The control at `time` for a state that is already an estimate
-    /// (`inputs`; `se` the standard error of its velocity, 0 for an exact
-    /// one): [`evaluate`](Self::evaluate) after the adaptive estimate's fit,
-    /// or behind a drive chain, whose filter made the estimate.
-    #[inline(always)]
-    pub(crate) fn decide(
-        &self,
-        time: f64,
-        inputs: &Inputs,
-        se: f64,
-        h: Option<f64>,
-    ) -> Result<Decision, InputError> {
         let f = self.frame_with(inputs, se)?;
         let in_box =
             f.x1.abs() <= self.position_tolerance && (f.x2 - f.w).abs() <= self.velocity_tolerance;
@@ -551,7 +548,7 @@ impl ClosedLoop {
     }
 
     /// [`commit`](Self::commit) behind a drive chain: the decision was made
-    /// for the chain's estimate `fed` at `time` (see [`decide`](Self::decide)),
+    /// for the chain's estimate `fed` at `time`,
     /// and the adaptive estimate, if any, learns from the `readings` taken
     /// at `read_at`, with `impulse` = `∫F dt` of the force that reached the
     /// body since the last readings (`fed` gives the frame of its braking

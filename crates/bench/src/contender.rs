@@ -264,14 +264,14 @@ impl Contender {
             return policy;
         }
         match policy {
-            Policy::Closed(c) if !self.peer => {
-                let chain = Chain::new(sc.told, &c).expect("valid chain");
+            Policy::Closed(mut c) if !self.peer => {
+                let chain = Chain::new(sc.told, &mut c).expect("valid chain");
                 Policy::Chained(c, Box::new(chain))
             }
             _ if sc.told.needs_filter() => {
                 // the peers get the estimator alone, its model the Bayes
                 // estimate's
-                let Policy::Closed(model) = Self::closed(
+                let Policy::Closed(mut model) = Self::closed(
                     "",
                     Structure::BangBang,
                     Actuator::Proportional,
@@ -286,7 +286,7 @@ impl Contender {
                     actuator_time_constant: 0.0,
                     ..sc.told
                 };
-                let chain = Chain::new(readings, &model).expect("valid chain");
+                let chain = Chain::new(readings, &mut model).expect("valid chain");
                 Policy::Filtered(Box::new(policy), model, Box::new(chain))
             }
             _ => policy,

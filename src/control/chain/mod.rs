@@ -197,9 +197,11 @@ pub struct Step {
 
 impl Chain {
     /// A chain for the closed loop `closed` (its `a_max` gives the filter's
-    /// scales).
-    pub fn new(params: ChainParams, closed: &ClosedLoop) -> ParamResult<Self> {
+    /// scales), which it puts behind itself: the closed loop's inputs are
+    /// then the chain's estimate.
+    pub fn new(params: ChainParams, closed: &mut ClosedLoop) -> ParamResult<Self> {
         params.validate()?;
+        closed.set_behind_chain();
         let law = closed.law().params();
         let width = law.support.nu_max - law.support.nu_min;
         let a = law.a_max;
@@ -392,7 +394,7 @@ impl Chain {
         let decision = if releasing != 0.0 {
             self.release(closed, releasing)
         } else {
-            let decision = closed.decide(fed_time, &fed, 0.0, h)?;
+            let decision = closed.evaluate(fed_time, &fed, h)?;
             if lag > 0.0
                 && w == 0.0
                 && predicted.v != 0.0

@@ -273,7 +273,7 @@ impl Controller {
     }
 
     /// The drive chain the parameters describe: `None` for the ideal one.
-    fn chain(v: &Values, kind: &Kind, closed: &ClosedLoop) -> Result<Option<Chain>, ParamError> {
+    fn chain(v: &Values, kind: &Kind, closed: &mut ClosedLoop) -> Result<Option<Chain>, ParamError> {
         let params = ChainParams {
             dead_time: v.real(var::DEAD_TIME),
             actuator_time_constant: v.real(var::ACTUATOR_TIME_CONSTANT),
@@ -471,7 +471,7 @@ impl Model for Controller {
             position_tolerance: v.real(var::POSITION_TOLERANCE),
             velocity_tolerance: v.real(var::VELOCITY_TOLERANCE),
         })?;
-        let closed = match estimator {
+        let mut closed = match estimator {
             None => closed,
             Some(e) => {
                 log.event("adaptation: nu_hat follows the posterior of the level");
@@ -492,7 +492,7 @@ impl Model for Controller {
                 )?)
             }
         };
-        let chain = Self::chain(v, &kind, &closed)?;
+        let chain = Self::chain(v, &kind, &mut closed)?;
         log.event(&format!("nu_hat = {nu_hat}"));
         Ok(Self {
             force_max,
