@@ -30,7 +30,7 @@
 //! 5. **Adaptive estimate** (`adaptation = posterior`): its evidence is the
 //!    readings themselves, not the estimate, with the impulse `∫F dt` of
 //!    the delayed and lagged force over each step in place of the command
-//!    ([`ClosedLoop::commit_behind_chain`]); the filter's level correction
+//!    (`ClosedLoop::commit_behind_chain`); the filter's level correction
 //!    is kept relative to the moving `ν̂`.
 //!
 //! With no dead time, no lag and exact readings the chain is not used at
