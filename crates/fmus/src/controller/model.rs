@@ -273,7 +273,11 @@ impl Controller {
     }
 
     /// The drive chain the parameters describe: `None` for the ideal one.
-    fn chain(v: &Values, kind: &Kind, closed: &mut ClosedLoop) -> Result<Option<Chain>, ParamError> {
+    fn chain(
+        v: &Values,
+        kind: &Kind,
+        closed: &mut ClosedLoop,
+    ) -> Result<Option<Chain>, ParamError> {
         let params = ChainParams {
             dead_time: v.real(var::DEAD_TIME),
             actuator_time_constant: v.real(var::ACTUATOR_TIME_CONSTANT),
