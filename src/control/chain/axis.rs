@@ -60,14 +60,27 @@ impl Axis {
         }
     }
 
-    /// `∫F dt` over `t` from the force `f0` with `u` held (the force
-    /// settled within 1e-12 of `u` counts as `u`, as in
-    /// [`advance`](Self::advance)).
-    pub fn impulse(&self, f0: f64, u: f64, t: f64) -> f64 {
+    /// The force to start from under the command `u`: a force within 1e-12
+    /// of `u` has settled (the lag's exponential no longer changes anything
+    /// a motion can show), and without a lag the force is the command.
+    #[inline]
+    fn settled(&self, f0: f64, u: f64) -> f64 {
         if self.lag == 0.0 || (f0 - u).abs() <= 1e-12 {
-            u * t
+            u
         } else {
-            u * t - (f0 - u) * self.lag * (-t / self.lag).exp_m1()
+            f0
+        }
+    }
+
+    /// `(∫F dt, F(t))` over `t` from the force `f0` with `u` held (a force
+    /// settled as in [`advance`](Self::advance)).
+    pub fn impulse(&self, f0: f64, u: f64, t: f64) -> (f64, f64) {
+        let f0 = self.settled(f0, u);
+        if f0 == u {
+            (u * t, u)
+        } else {
+            let integral = u * t - (f0 - u) * self.lag * (-t / self.lag).exp_m1();
+            (integral, self.force_after(f0, u, t))
         }
     }
 
@@ -100,14 +113,10 @@ impl Axis {
 
     /// The state after `dt >= 0` with the command `u` held.
     pub fn advance(&self, s: AxisState, u: f64, dt: f64) -> AxisState {
-        // a force within 1e-12 of the command has settled (the lag's
-        // exponential no longer changes anything a motion can show)
-        let f0 = if self.lag == 0.0 || (s.force - u).abs() <= 1e-12 {
-            u
-        } else {
-            s.force
+        let mut s = AxisState {
+            force: self.settled(s.force, u),
+            ..s
         };
-        let mut s = AxisState { force: f0, ..s };
         let mut t = 0.0;
         // a stop and a breakaway at most per monotone piece of F
         for _ in 0..4 {

@@ -292,12 +292,9 @@ impl Chain {
     fn impulse(&self, axis: &Axis, mut f0: f64, t0: f64, t1: f64) -> f64 {
         let mut total = 0.0;
         for (u, dt) in self.pieces(t0, t1) {
-            total += axis.impulse(f0, u, dt);
-            f0 = if (f0 - u).abs() <= 1e-12 {
-                u
-            } else {
-                axis.force_after(f0, u, dt)
-            };
+            let (piece, f1) = axis.impulse(f0, u, dt);
+            total += piece;
+            f0 = f1;
         }
         total
     }
