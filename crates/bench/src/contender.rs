@@ -255,10 +255,7 @@ impl Contender {
         if sc.told.is_ideal() || !self.told {
             return policy;
         }
-        if matches!(self.kind, Kind::Adaptive { .. })
-            && sc.told.dead_time == 0.0
-            && sc.told.actuator_time_constant == 0.0
-        {
+        if matches!(self.kind, Kind::Adaptive { .. }) && !sc.told.delays_the_force() {
             // the adaptive estimate fits noisy readings alone itself (its
             // likelihood is of the velocity readings), without the chain
             return policy;

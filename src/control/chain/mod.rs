@@ -107,6 +107,13 @@ impl ChainParams {
         .chain((!self.velocity_input).then(|| ("velocity_input", "false".to_string())))
     }
 
+    /// `true` when the force reaches the body late or lagged (a dead time
+    /// or a lag): noisy readings alone the adaptive estimate fits itself,
+    /// this needs the chain.
+    pub fn delays_the_force(&self) -> bool {
+        self.dead_time > 0.0 || self.actuator_time_constant > 0.0
+    }
+
     /// `true` when the readings need a filter.
     pub fn needs_filter(&self) -> bool {
         self.position_noise > 0.0 || self.velocity_noise > 0.0 || !self.velocity_input

@@ -310,7 +310,7 @@ impl Controller {
                 ));
             }
             // noisy readings alone it fits itself, without the chain
-            if params.dead_time == 0.0 && params.actuator_time_constant == 0.0 {
+            if !params.delays_the_force() {
                 return Ok(None);
             }
         }
