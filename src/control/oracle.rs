@@ -20,6 +20,10 @@
 //! `|u| <= max(s, f(0+))·max(ν, 0)`; a manoeuvre that must restart from rest
 //! against a level that holds `|u| = 1` is unreachable.
 
+mod bound;
+
+pub use bound::{ChainBound, chain_bound};
+
 use crate::friction::FrictionShape;
 use crate::numerics::ode::{Direction, Options, Stop, integrate};
 use crate::numerics::root::brent;
