@@ -523,6 +523,29 @@ impl ClosedLoop {
         Ok(self.decision(u, region, reached, Mode::Law))
     }
 
+    /// The decision for a command `u` a drive chain's law chose for the
+    /// state `inputs` (its region, and the sign-change count of `u`).
+    pub(crate) fn decided(
+        &self,
+        inputs: &Inputs,
+        u: f64,
+        reached: bool,
+        mode: Mode,
+    ) -> Result<Decision, InputError> {
+        let f = self.frame(inputs)?;
+        let region = if reached {
+            Region::Target
+        } else {
+            self.region_of(&f)
+        };
+        Ok(self.decision(u, region, reached, mode))
+    }
+
+    /// The actuator.
+    pub fn actuator(&self) -> Actuator {
+        self.actuator
+    }
+
     fn decision(&self, u: f64, region: Region, reached: bool, mode: Mode) -> Decision {
         // A sign change: `sign_of(u)` and the last sign (−1, 0 or +1) both
         // non-zero and opposite, which is one product: `|u| > 1e-12` with

@@ -38,6 +38,7 @@
 
 pub mod axis;
 pub mod filter;
+pub mod law;
 
 use std::collections::VecDeque;
 
@@ -45,7 +46,8 @@ use serde::{Deserialize, Serialize};
 
 use self::axis::{Axis, AxisState};
 use self::filter::{Estimate, Noise, Readings};
-use super::controller::{ClosedLoop, Decision, InputError, Inputs, Mode};
+use self::law::StopLaw;
+use super::controller::{Actuator, ClosedLoop, Decision, InputError, Inputs, Mode};
 use super::region::Region;
 use crate::error::{ParamError, ParamResult, non_negative};
 
@@ -167,12 +169,19 @@ pub struct ChainMemory {
     /// target_position)`: whether the target moves with its velocity or is
     /// a point to pass.
     target: Option<(f64, f64)>,
+    /// The level a body seen at rest has proved (exact readings): at rest
+    /// over a step the friction held the largest force of that step,
+    /// `ν >= max|F| / max(s, f(0+))`.
+    proved_level: f64,
 }
 
 /// The chain between the readings and the closed loop.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain {
     params: ChainParams,
+    /// `max(s, f(0+))`: a body at rest is held while `|F|` is at most this
+    /// times the level.
+    hold_ratio: f64,
     noise: Noise,
     /// The variance of the level correction at the start: the support's.
     level_variance: f64,
@@ -200,6 +209,11 @@ pub struct Step {
     /// `∫F dt` of the force that reached the body since the last
     /// communication point (computed only for the adaptive estimate).
     impulse: f64,
+    /// The level proved by a body seen at rest, this step included.
+    proved_level: f64,
+    /// The level the chain's model believes (`ν̂` raised to the proved
+    /// level, plus the filter's correction).
+    pub level: f64,
 }
 
 impl Chain {
@@ -226,6 +240,7 @@ impl Chain {
         };
         Ok(Self {
             params,
+            hold_ratio: law.shape.limit_at_zero().max(1.0),
             noise,
             level_variance: (width.max(0.01)).powi(2) / 12.0,
             memory: ChainMemory {
@@ -233,8 +248,18 @@ impl Chain {
                 estimate: None,
                 releasing: 0.0,
                 target: None,
+                proved_level: 0.0,
             },
         })
+    }
+
+    /// The chain of a plant whose stiction factor is `stiction` (`s >= 0`,
+    /// the plant's default `1`): a body at rest is held while `|F| <=
+    /// max(s, f(0+))·ν`, which is what a body seen at rest proves.
+    pub fn with_stiction(mut self, stiction: f64) -> ParamResult<Self> {
+        non_negative("stiction", stiction)?;
+        self.hold_ratio = self.hold_ratio.max(stiction);
+        Ok(self)
     }
 
     /// The parameters.
@@ -252,13 +277,15 @@ impl Chain {
         self.memory = memory;
     }
 
-    /// The chain's model at the closed loop's estimate `ν̂ + δν`.
-    fn axis(&self, closed: &ClosedLoop, correction: f64) -> Axis {
+    /// The chain's model at the level it believes, `ν̂ + δν`, with `ν̂`
+    /// the closed loop's estimate raised to the level `proved` by a body
+    /// seen at rest.
+    fn axis(&self, closed: &ClosedLoop, correction: f64, proved: f64) -> Axis {
         let law = closed.law().params();
         Axis {
             a_max: law.a_max,
             shape: law.shape,
-            nu: closed.nu_hat() + correction,
+            nu: closed.nu_hat().max(proved) + correction,
             lag: self.params.actuator_time_constant,
         }
     }
@@ -294,20 +321,23 @@ impl Chain {
         s
     }
 
-    /// `∫F dt` from `t0` to `t1` of the force that reaches the body, from
-    /// the force `f0` at `t0`.
-    fn impulse(&self, axis: &Axis, mut f0: f64, t0: f64, t1: f64) -> f64 {
-        let mut total = 0.0;
+    /// `(∫F dt, max |F|)` from `t0` to `t1` of the force that reaches the
+    /// body, from the force `f0` at `t0` (the force is monotone within a
+    /// piece).
+    fn impulse(&self, axis: &Axis, mut f0: f64, t0: f64, t1: f64) -> (f64, f64) {
+        let (mut total, mut peak) = (0.0, f0.abs());
         for (u, dt) in self.pieces(t0, t1) {
             let (piece, f1) = axis.impulse(f0, u, dt);
             total += piece;
+            peak = peak.max(f1.abs());
             f0 = f1;
         }
-        total
+        (total, peak)
     }
 
-    /// The estimate at `time` from the readings `inputs`.
-    fn estimate(&self, closed: &ClosedLoop, time: f64, inputs: &Inputs) -> Estimate {
+    /// The estimate at `time` from the readings `inputs`, the model at the
+    /// level `proved` by a body seen at rest or above.
+    fn estimate(&self, closed: &ClosedLoop, time: f64, inputs: &Inputs, proved: f64) -> Estimate {
         let readings = Readings {
             position: inputs.position,
             velocity: self.params.velocity_input.then_some(inputs.velocity),
@@ -315,8 +345,21 @@ impl Chain {
         let Some(last) = self.memory.estimate.filter(|e| e.time <= time) else {
             return Estimate::first(time, readings, &self.noise, self.level_variance);
         };
-        let axis = self.axis(closed, last.level_correction);
+        let axis = self.axis(closed, last.level_correction, proved);
         let state = self.run(&axis, last.state, last.time, time);
+        if !self.params.needs_filter() {
+            // exact readings are the state; the force is the model's
+            return Estimate {
+                time,
+                state: AxisState {
+                    x: inputs.position,
+                    v: inputs.velocity,
+                    force: state.force,
+                },
+                level_correction: 0.0,
+                covariance: [[0.0; 3]; 3],
+            };
+        }
         let prior = Estimate {
             time,
             state,
@@ -353,15 +396,33 @@ impl Chain {
         if let Some(h) = h {
             self.check_step(h)?;
         }
-        let estimate = self.estimate(closed, time, &inputs);
-        let impulse = match (closed.posterior(), self.memory.estimate) {
-            (Some(_), Some(last)) if last.time <= time => {
-                self.impulse(&self.axis(closed, 0.0), last.state.force, last.time, time)
-            }
-            _ => 0.0,
+        let last = self.memory.estimate.filter(|e| e.time <= time);
+        let (impulse, peak) = match last {
+            Some(last) => self.impulse(
+                &self.axis(closed, 0.0, 0.0),
+                last.state.force,
+                last.time,
+                time,
+            ),
+            None => (0.0, 0.0),
         };
+        // exact readings at rest at both ends of the step: the friction held
+        // the largest force of the step
+        let at_rest = last.is_some_and(|l| {
+            !self.params.needs_filter()
+                && l.time < time
+                && l.state.v == 0.0
+                && inputs.velocity == 0.0
+                && inputs.position == l.state.x
+        });
+        let proved_level = if at_rest {
+            self.memory.proved_level.max(peak / self.hold_ratio)
+        } else {
+            self.memory.proved_level
+        };
+        let estimate = self.estimate(closed, time, &inputs, proved_level);
         let d = self.params.dead_time;
-        let axis = self.axis(closed, estimate.level_correction);
+        let axis = self.axis(closed, estimate.level_correction, proved_level);
         let predicted = self.run(&axis, estimate.state, time, time + d);
         let w = inputs.target_velocity;
         // a target that moves with its velocity is where it will be when the
@@ -372,46 +433,74 @@ impl Chain {
             inputs.target_position
         };
         let lag = self.params.actuator_time_constant;
-        let fed = if lag > 0.0 {
-            Inputs {
-                position: predicted.x + lag * predicted.v,
-                velocity: predicted.v + lag * axis.acceleration(predicted.v, predicted.force),
-                target_position: target + lag * w,
-                target_velocity: w,
-            }
-        } else {
-            Inputs {
+        let fed_time = time + d;
+        let stop_law = h.filter(|_| {
+            lag > 0.0
+                && w == 0.0
+                && axis.shape.is_coulomb()
+                && closed.actuator() == Actuator::Proportional
+        });
+        let mut releasing = 0.0;
+        let (fed, decision) = if let Some(h) = stop_law {
+            // the chain's own law on the predicted state
+            let (tolerance, _) = closed.tolerances();
+            let law = StopLaw {
+                axis,
+                target,
+                tolerance,
+                h,
+                last: self.memory.issued.back().map_or(0.0, |&(_, u)| u),
+            };
+            let c = law.command(&predicted);
+            let fed = Inputs {
                 position: predicted.x,
                 velocity: predicted.v,
                 target_position: target,
-                target_velocity: w,
-            }
-        };
-        let fed_time = time + d;
-        // a release lasts while the body moves the way it did when the
-        // release began (a velocity that turns with noise has stopped)
-        let mut releasing = if predicted.v * self.memory.releasing > 0.0 {
-            self.memory.releasing
+                target_velocity: 0.0,
+            };
+            (fed, closed.decided(&fed, c.u, c.reached, c.mode)?)
         } else {
-            0.0
-        };
-        let decision = if releasing != 0.0 {
-            self.release(closed, releasing)
-        } else {
-            let decision = closed.evaluate(fed_time, &fed, h)?;
-            if lag > 0.0
-                && w == 0.0
-                && predicted.v != 0.0
-                && (decision.reached
-                    || h.is_some_and(|h| {
-                        self.release_now(closed, &axis, &predicted, target, decision.u, h)
-                    }))
-            {
-                releasing = predicted.v.signum();
+            let fed = if lag > 0.0 {
+                Inputs {
+                    position: predicted.x + lag * predicted.v,
+                    velocity: predicted.v + lag * axis.acceleration(predicted.v, predicted.force),
+                    target_position: target + lag * w,
+                    target_velocity: w,
+                }
+            } else {
+                Inputs {
+                    position: predicted.x,
+                    velocity: predicted.v,
+                    target_position: target,
+                    target_velocity: w,
+                }
+            };
+            // a release lasts while the body moves the way it did when the
+            // release began (a velocity that turns with noise has stopped)
+            releasing = if predicted.v * self.memory.releasing > 0.0 {
+                self.memory.releasing
+            } else {
+                0.0
+            };
+            let decision = if releasing != 0.0 {
                 self.release(closed, releasing)
             } else {
-                decision
-            }
+                let decision = closed.evaluate(fed_time, &fed, h)?;
+                if lag > 0.0
+                    && w == 0.0
+                    && predicted.v != 0.0
+                    && (decision.reached
+                        || h.is_some_and(|h| {
+                            self.release_now(closed, &axis, &predicted, target, decision.u, h)
+                        }))
+                {
+                    releasing = predicted.v.signum();
+                    self.release(closed, releasing)
+                } else {
+                    decision
+                }
+            };
+            (fed, decision)
         };
         Ok(Step {
             decision,
@@ -423,6 +512,8 @@ impl Chain {
             target_position: inputs.target_position,
             readings: inputs,
             impulse,
+            proved_level,
+            level: axis.nu,
         })
     }
 
@@ -525,7 +616,7 @@ impl Chain {
             step.impulse,
         );
         let mut estimate = step.estimate;
-        if closed.posterior().is_some() {
+        if closed.posterior().is_some() && self.params.needs_filter() {
             // the model runs at ν̂ + δν: the correction keeps the level it
             // found when the adaptive estimate moves ν̂
             estimate.level_correction += before - closed.nu_hat();
@@ -534,6 +625,7 @@ impl Chain {
         m.estimate = Some(estimate);
         m.releasing = step.releasing;
         m.target = Some((time, step.target_position));
+        m.proved_level = step.proved_level;
         if m.issued.back().is_some_and(|&(t, _)| t >= time) {
             // the same instant again (a repeated step): the newest decision
             m.issued.retain(|&(t, _)| t < time);

@@ -1,0 +1,249 @@
+//! The drive chain's own time-optimal law (docs/design.md section 11):
+//! for a lagged drive with Coulomb friction and a rest target, the command
+//! that steers the body's *stop point*.
+//!
+//! The stop point of a state `(x, v, F)` is where the body comes to rest
+//! under the fastest stop that leaves it held ([`Lagged::held_stop`]):
+//! full braking, then a release timed so that the force reaches the
+//! holding level `H` exactly when the body stops. It rises with each of
+//! `x`, `v` and `F`, so the stop point `S(u)` after one step of the command
+//! `u` rises with `u`, and each step's command is the root in `[−1, 1]` of
+//! `S(u) = target`:
+//!
+//! * `+1` while even a full `+1` step leaves the stop short of the target,
+//!   `−1` while even a full `−1` step leaves it past, and a fractional
+//!   command on the one step in between. That one rule makes both
+//!   switches of the time-optimal arcs `+1, −1, +1` — the start of the
+//!   braking and the release — and no timer decides the release.
+//! * **The arrival step.** On the step in which the body comes to rest,
+//!   the root would leave the force wherever the last arc had taken it by
+//!   the end of the step; instead the command is the one of a grid over
+//!   `[−1, 1]` that leaves the body at rest with the force inside the
+//!   holding band by a margin, nearest the target.
+//! * **The hold.** At rest within the position tolerance with the force
+//!   inside the band, `u = 0`: the force decays into the band and stays.
+//!
+//! The state is the one predicted at the instant the command takes effect
+//! (the dead time behind it), and the level `ν` is the one the controller
+//! believes (its rule's estimate, the adaptive estimate's, raised by what
+//! a body seen at rest proves: [`super::Chain`]).
+
+use super::super::controller::Mode;
+use super::axis::{Axis, AxisState};
+use crate::control::lagged::Lagged;
+use crate::numerics::root::brent_with;
+
+/// The margin (in level) by which the force at the stop stays inside the
+/// holding band the law believes: the stop policy's `H = ν − STOP_MARGIN`.
+pub const STOP_MARGIN: f64 = 0.01;
+/// The margin by which the arrival step leaves the force inside the band.
+pub const ARRIVAL_MARGIN: f64 = 0.005;
+/// Candidates of the arrival step: `−1, −1 + 2/N, …, 1`.
+const ARRIVAL_GRID: usize = 40;
+
+/// One step's law.
+#[derive(Debug, Clone, Copy)]
+pub struct StopLaw {
+    /// The model at the believed level.
+    pub axis: Axis,
+    /// The rest target (m).
+    pub target: f64,
+    /// `position_tolerance` (m).
+    pub tolerance: f64,
+    /// The step (s).
+    pub h: f64,
+    /// The last command issued.
+    pub last: f64,
+}
+
+/// The law's command for one step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Command {
+    /// `u ∈ [−1, 1]`.
+    pub u: f64,
+    /// What the step does.
+    pub mode: Mode,
+    /// `true` when holding the reached target.
+    pub reached: bool,
+}
+
+impl StopLaw {
+    /// The level that holds the body at rest in the model.
+    fn band(&self) -> f64 {
+        self.axis.nu.max(0.0)
+    }
+
+    /// The closed forms at the model's level.
+    fn lagged(&self) -> Lagged {
+        Lagged {
+            a_max: self.axis.a_max,
+            nu: self.axis.nu,
+            lag: self.axis.lag,
+        }
+    }
+
+    /// Where the body comes to rest from `s` under the fastest held stop.
+    pub fn stop_point(&self, s: &AxisState) -> f64 {
+        let (dir, speed) = if s.v != 0.0 {
+            (s.v.signum(), s.v.abs())
+        } else if s.force.abs() <= self.band() {
+            return s.x;
+        } else {
+            // about to break away in the direction of the force
+            (s.force.signum(), f64::MIN_POSITIVE)
+        };
+        let hold = (self.band() - STOP_MARGIN).max(0.5 * self.band());
+        let stop = self.lagged().held_stop(speed, dir * s.force, hold);
+        s.x + dir * stop.distance
+    }
+
+    /// The stop point after one step of `u` from `s`, less the target.
+    fn miss(&self, s: &AxisState, u: f64) -> f64 {
+        self.stop_point(&self.axis.advance(*s, u, self.h)) - self.target
+    }
+
+    /// The command for the predicted state `s`.
+    pub fn command(&self, s: &AxisState) -> Command {
+        let at_rest = s.v == 0.0 && s.force.abs() <= self.band();
+        if at_rest && (s.x - self.target).abs() <= self.tolerance {
+            return Command {
+                u: 0.0,
+                mode: Mode::Hold,
+                reached: true,
+            };
+        }
+        let up = self.miss(s, 1.0);
+        let (u, mode) = if up <= 0.0 {
+            (1.0, Mode::Law)
+        } else {
+            let down = self.miss(s, -1.0);
+            if down >= 0.0 {
+                (-1.0, Mode::Law)
+            } else {
+                let mut g = |u: f64| self.miss(s, u);
+                let u = brent_with(&mut g, -1.0, 1.0, down, up, 1e-12, 100).unwrap_or(0.0);
+                (u, Mode::Switch)
+            }
+        };
+        let end = self.axis.advance(*s, u, self.h);
+        // the body comes to rest inside the step (and may be pushed off
+        // again by a force beyond the band)
+        let stops = if s.v != 0.0 {
+            end.v * s.v <= 0.0
+        } else {
+            end.v == 0.0 && end.x != s.x
+        };
+        if stops {
+            if let Some(u) = self.arrival(s) {
+                return Command {
+                    u,
+                    mode: Mode::Arrive,
+                    reached: false,
+                };
+            }
+        }
+        Command {
+            u,
+            mode,
+            reached: false,
+        }
+    }
+
+    /// The arrival step: the command of the grid that leaves the body at
+    /// rest with the force inside the band by [`ARRIVAL_MARGIN`], nearest
+    /// the target, if any does; of those within a quarter of the position
+    /// tolerance of the nearest, one that keeps the sign of the last
+    /// command (no sign change for a few µm).
+    fn arrival(&self, s: &AxisState) -> Option<f64> {
+        let limit = self.band() - ARRIVAL_MARGIN;
+        let candidates = (0..=ARRIVAL_GRID)
+            .map(|i| -1.0 + 2.0 * i as f64 / ARRIVAL_GRID as f64)
+            .filter_map(|u| {
+                let end = self.axis.advance(*s, u, self.h);
+                (end.v == 0.0 && end.force.abs() <= limit).then(|| (u, (end.x - self.target).abs()))
+            });
+        let nearest = |a: &(f64, f64), b: &(f64, f64)| a.1.total_cmp(&b.1);
+        let best = candidates.clone().min_by(nearest)?;
+        let keeps_sign = |u: f64| u * self.last >= 0.0;
+        let kept = candidates
+            .filter(|&(u, miss)| keeps_sign(u) && miss <= best.1 + 0.25 * self.tolerance)
+            .min_by(nearest);
+        Some(kept.unwrap_or(best).0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::friction::FrictionShape;
+
+    fn law(lag: f64, nu: f64, target: f64) -> StopLaw {
+        StopLaw {
+            axis: Axis {
+                a_max: 1.0,
+                shape: FrictionShape::Coulomb,
+                nu,
+                lag,
+            },
+            target,
+            tolerance: 1e-3,
+            h: 1e-3,
+            last: 0.0,
+        }
+    }
+
+    /// The law run on its own model from rest: `(settle time, sign changes,
+    /// largest excursion past the target)`.
+    fn run(l: &StopLaw) -> (f64, u32, f64) {
+        let mut l = *l;
+        let mut s = AxisState {
+            x: 0.0,
+            v: 0.0,
+            force: 0.0,
+        };
+        let (mut sign, mut changes, mut past) = (0.0, 0, 0.0f64);
+        let mut settled = None;
+        for k in 0..20_000 {
+            let c = l.command(&s);
+            if c.u.abs() > 1e-12 {
+                if sign != 0.0 && c.u.signum() != sign {
+                    changes += 1;
+                }
+                sign = c.u.signum();
+            }
+            let inside = (s.x - l.target).abs() <= 1e-3 && s.v.abs() <= 1e-3;
+            match (inside, settled) {
+                (true, None) => settled = Some(k as f64 * l.h),
+                (false, _) => settled = None,
+                _ => {}
+            }
+            past = past.max((s.x - l.target) * l.target.signum());
+            s = l.axis.advance(s, c.u, l.h);
+            l.last = c.u;
+        }
+        (settled.expect("settles"), changes, past)
+    }
+
+    #[test]
+    fn on_its_own_model_the_law_is_within_a_step_of_the_bound() {
+        use crate::control::oracle::{Mechanics, chain_bound};
+        let mech = Mechanics {
+            a_max: 1.0,
+            shape: FrictionShape::Coulomb,
+            stiction: 1.0,
+        };
+        for (lag, nu, target) in [(0.02, 0.3, 1.0), (0.05, 0.2, -0.2), (0.05, 0.4, 3.0)] {
+            let l = law(lag, nu, target);
+            let (t, changes, past) = run(&l);
+            let bound = chain_bound(&mech, nu, lag, 0.0, target).unwrap().t_bound;
+            // the stop comes with the force a margin inside the band, and
+            // the tolerance box is entered before the stop
+            assert!(
+                t >= bound - 0.005 && t <= bound + 0.002,
+                "{lag} {nu}: {t} vs {bound}"
+            );
+            assert!(changes <= 2, "{changes} sign changes");
+            assert!(past <= 1e-3, "{past} past the target");
+        }
+    }
+}
