@@ -234,15 +234,15 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         let u = match chain.as_mut() {
             Some(chain) => {
                 let step = chain.evaluate(&closed, t, &inputs, Some(H)).unwrap();
-                if std::env::var("CHAIN_TRACE").is_ok() && k % 10 == 0 {
+                if std::env::var("CHAIN_TRACE").is_ok() && (k % 10 == 0 || std::env::var("CHAIN_ALL").is_ok()) {
                     eprintln!(
-                        "t {t:.3} x-p {:.5} v {:.4} u {:.3} {:?} pred v {:.4} F {:.3}",
+                        "t {t:.3} x-p {:.5} v {:.4} u {:.3} {:?} pred v {:.4} F {:.3} level {:.4}",
                         x - target,
                         v,
                         step.decision.u,
                         step.decision.mode,
                         step.predicted.v,
-                        step.predicted.force
+                        step.predicted.force, step.level
                     );
                 }
                 chain.commit(&mut closed, t, &step);

@@ -22,6 +22,15 @@
 //!   holding band by a margin, nearest the target.
 //! * **The hold.** At rest within the position tolerance with the force
 //!   inside the band, `u = 0`: the force decays into the band and stays.
+//! * **The phases** ([`Phase`]). Noisy estimates make the root flip sign
+//!   near a switch. Once braking has begun, the command does not push
+//!   again until the stop is within two steps of braking (the release);
+//!   once released, it does not brake again before the body has stopped
+//!   (but for the arrival step). With exact readings the root never
+//!   flips, and the phases change nothing.
+//! * **A velocity limit** `b`: the command is capped so that the speed
+//!   would not pass `b` if the drive were then set to hold the speed
+//!   (`u = ν`): after the step, `|v| + a·T_a·(|F| − ν) <= b`.
 //!
 //! The state is the one predicted at the instant the command takes effect
 //! (the dead time behind it), and the level `ν` is the one the controller
@@ -40,6 +49,22 @@ pub const STOP_MARGIN: f64 = 0.01;
 pub const ARRIVAL_MARGIN: f64 = 0.005;
 /// Candidates of the arrival step: `−1, −1 + 2/N, …, 1`.
 const ARRIVAL_GRID: usize = 40;
+/// The release may begin once the fastest held stop brakes for at most
+/// this many steps.
+const RELEASE_WINDOW: f64 = 2.0;
+
+/// Where a move is, along its direction of motion (for the latch against
+/// noisy sign flips).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+pub enum Phase {
+    /// Accelerating, at rest, or anything else: the root as it is.
+    #[default]
+    Free,
+    /// Braking: no push before the release.
+    Braking,
+    /// Released: no braking before the stop.
+    Released,
+}
 
 /// One step's law.
 #[derive(Debug, Clone, Copy)]
@@ -54,6 +79,10 @@ pub struct StopLaw {
     pub h: f64,
     /// The last command issued.
     pub last: f64,
+    /// The phase of the move in the direction `phase_dir` (±1).
+    pub phase: (Phase, f64),
+    /// The velocity limit `b` (m/s), if any.
+    pub speed_limit: Option<f64>,
 }
 
 /// The law's command for one step.
@@ -65,6 +94,8 @@ pub struct Command {
     pub mode: Mode,
     /// `true` when holding the reached target.
     pub reached: bool,
+    /// The phase after this step, and its direction.
+    pub phase: (Phase, f64),
 }
 
 impl StopLaw {
@@ -110,10 +141,11 @@ impl StopLaw {
                 u: 0.0,
                 mode: Mode::Hold,
                 reached: true,
+                phase: (Phase::Free, 0.0),
             };
         }
         let up = self.miss(s, 1.0);
-        let (u, mode) = if up <= 0.0 {
+        let (mut u, mut mode) = if up <= 0.0 {
             (1.0, Mode::Law)
         } else {
             let down = self.miss(s, -1.0);
@@ -125,6 +157,32 @@ impl StopLaw {
                 (u, Mode::Switch)
             }
         };
+        let dir = s.v.signum();
+        let toward = s.v != 0.0 && (self.target - s.x) * dir > 0.0;
+        let mut phase = match self.phase {
+            (p, d) if toward && d == dir => p,
+            _ => Phase::Free,
+        };
+        if toward {
+            let along = u * dir;
+            let latched = match phase {
+                Phase::Braking if along > 0.0 && !self.may_release(s) => Some(0.0),
+                Phase::Released if along < 0.0 => Some(0.0),
+                _ => None,
+            };
+            if let Some(along) = latched {
+                u = along * dir;
+                mode = Mode::Law;
+            }
+            phase = match phase {
+                Phase::Free if u * dir < 0.0 => Phase::Braking,
+                Phase::Braking if u * dir > 0.0 => Phase::Released,
+                p => p,
+            };
+        }
+        if let Some(b) = self.speed_limit {
+            u = self.capped(s, u, b);
+        }
         let end = self.axis.advance(*s, u, self.h);
         // the body comes to rest inside the step (and may be pushed off
         // again by a force beyond the band)
@@ -133,20 +191,51 @@ impl StopLaw {
         } else {
             end.v == 0.0 && end.x != s.x
         };
-        if stops {
-            if let Some(u) = self.arrival(s) {
-                return Command {
-                    u,
-                    mode: Mode::Arrive,
-                    reached: false,
-                };
-            }
+        if stops && let Some(u) = self.arrival(s) {
+            return Command {
+                u,
+                mode: Mode::Arrive,
+                reached: false,
+                phase: (Phase::Free, 0.0),
+            };
         }
         Command {
             u,
             mode,
             reached: false,
+            phase: (phase, dir),
         }
+    }
+
+    /// `true` when the fastest held stop from `s` brakes for at most
+    /// [`RELEASE_WINDOW`] steps: the release may begin.
+    fn may_release(&self, s: &AxisState) -> bool {
+        let dir = s.v.signum();
+        let hold = (self.band() - STOP_MARGIN).max(0.5 * self.band());
+        let stop = self.lagged().held_stop(s.v.abs(), dir * s.force, hold);
+        stop.brake <= RELEASE_WINDOW * self.h
+    }
+
+    /// `u` capped so that the speed after the step, and the peak it rises
+    /// to if the drive is then set to hold the speed, stays within `b`.
+    fn capped(&self, s: &AxisState, u: f64, b: f64) -> f64 {
+        let dir = if s.v != 0.0 { s.v.signum() } else { u.signum() };
+        let peak = |u: f64| {
+            let end = self.axis.advance(*s, u, self.h);
+            let over = (dir * end.force - self.axis.nu).max(0.0);
+            dir * end.v + self.axis.a_max * self.axis.lag * over - b
+        };
+        if dir == 0.0 || peak(u) <= 0.0 {
+            return u;
+        }
+        let floor = -dir;
+        if peak(floor) >= 0.0 {
+            return floor;
+        }
+        let mut g = |along: f64| peak(dir * along);
+        let (lo, hi) = (-1.0, dir * u);
+        let along = brent_with(&mut g, lo, hi, peak(floor), peak(u), 1e-12, 100).unwrap_or(lo);
+        dir * along
     }
 
     /// The arrival step: the command of the grid that leaves the body at
@@ -189,6 +278,8 @@ mod tests {
             tolerance: 1e-3,
             h: 1e-3,
             last: 0.0,
+            phase: (Phase::Free, 0.0),
+            speed_limit: None,
         }
     }
 
@@ -220,6 +311,7 @@ mod tests {
             past = past.max((s.x - l.target) * l.target.signum());
             s = l.axis.advance(s, c.u, l.h);
             l.last = c.u;
+            l.phase = c.phase;
         }
         (settled.expect("settles"), changes, past)
     }

@@ -46,7 +46,7 @@ use serde::{Deserialize, Serialize};
 
 use self::axis::{Axis, AxisState};
 use self::filter::{Estimate, Noise, Readings};
-use self::law::StopLaw;
+use self::law::{Phase, StopLaw};
 use super::controller::{Actuator, ClosedLoop, Decision, InputError, Inputs, Mode};
 use super::region::Region;
 use crate::error::{ParamError, ParamResult, non_negative};
@@ -61,6 +61,10 @@ const RELEASE_SHORT: f64 = 0.5;
 /// fraction of the lower credible bound of the holding force (the margin
 /// keeps the resting body held).
 const RELEASE_HOLD: f64 = 0.8;
+/// Exact readings of a speed at most this (m/s) are a body at rest (the
+/// plant's velocity creeps to zero when the force is a hair below the
+/// level).
+const REST_SPEED: f64 = 4e-9;
 /// The most communication steps a dead time may span.
 pub const DEAD_TIME_STEPS_MAX: f64 = 1000.0;
 
@@ -169,6 +173,11 @@ pub struct ChainMemory {
     /// target_position)`: whether the target moves with its velocity or is
     /// a point to pass.
     target: Option<(f64, f64)>,
+    /// The phase of the chain's law and its direction of motion.
+    phase: (Phase, f64),
+    /// The readings at the last communication point, `(time, position,
+    /// velocity)`.
+    readings: Option<(f64, f64, f64)>,
     /// The level a body seen at rest has proved (exact readings): at rest
     /// over a step the friction held the largest force of that step,
     /// `ν >= max|F| / max(s, f(0+))`.
@@ -211,6 +220,8 @@ pub struct Step {
     impulse: f64,
     /// The level proved by a body seen at rest, this step included.
     proved_level: f64,
+    /// The phase of the chain's law after this step.
+    phase: (Phase, f64),
     /// The level the chain's model believes (`ν̂` raised to the proved
     /// level, plus the filter's correction).
     pub level: f64,
@@ -248,6 +259,8 @@ impl Chain {
                 estimate: None,
                 releasing: 0.0,
                 target: None,
+                phase: (Phase::Free, 0.0),
+                readings: None,
                 proved_level: 0.0,
             },
         })
@@ -277,15 +290,15 @@ impl Chain {
         self.memory = memory;
     }
 
-    /// The chain's model at the level it believes, `ν̂ + δν`, with `ν̂`
-    /// the closed loop's estimate raised to the level `proved` by a body
+    /// The chain's model at the closed loop's estimate `ν̂` plus the
+    /// filter's correction `δν`, and at least the level `proved` by a body
     /// seen at rest.
     fn axis(&self, closed: &ClosedLoop, correction: f64, proved: f64) -> Axis {
         let law = closed.law().params();
         Axis {
             a_max: law.a_max,
             shape: law.shape,
-            nu: closed.nu_hat().max(proved) + correction,
+            nu: (closed.nu_hat() + correction).max(proved),
             lag: self.params.actuator_time_constant,
         }
     }
@@ -347,19 +360,6 @@ impl Chain {
         };
         let axis = self.axis(closed, last.level_correction, proved);
         let state = self.run(&axis, last.state, last.time, time);
-        if !self.params.needs_filter() {
-            // exact readings are the state; the force is the model's
-            return Estimate {
-                time,
-                state: AxisState {
-                    x: inputs.position,
-                    v: inputs.velocity,
-                    force: state.force,
-                },
-                level_correction: 0.0,
-                covariance: [[0.0; 3]; 3],
-            };
-        }
         let prior = Estimate {
             time,
             state,
@@ -372,7 +372,12 @@ impl Chain {
             ),
             ..last
         };
-        filter::update(&prior, readings, &self.noise)
+        let mut estimate = filter::update(&prior, readings, &self.noise);
+        if !self.params.needs_filter() && inputs.velocity.abs() <= REST_SPEED {
+            // exact readings of a resting body
+            estimate.state.v = 0.0;
+        }
+        estimate
     }
 
     /// The decision at `time` for the readings `inputs` (pure).
@@ -406,25 +411,53 @@ impl Chain {
             ),
             None => (0.0, 0.0),
         };
-        // exact readings at rest at both ends of the step: the friction held
-        // the largest force of the step
-        let at_rest = last.is_some_and(|l| {
-            !self.params.needs_filter()
-                && l.time < time
-                && l.state.v == 0.0
-                && inputs.velocity == 0.0
-                && inputs.position == l.state.x
-        });
-        let proved_level = if at_rest {
-            self.memory.proved_level.max(peak / self.hold_ratio)
-        } else {
-            self.memory.proved_level
+        // exact readings at rest at both ends of the step (to REST_SPEED,
+        // and a position that moved no more): the friction held the largest
+        // force of the step, but for what a change of the velocity by up to
+        // twice REST_SPEED would have taken
+        let at_rest = last.is_some_and(|l| l.time < time)
+            && self.memory.readings.is_some_and(|(t, x, v)| {
+                !self.params.needs_filter()
+                    && t < time
+                    && v.abs() <= REST_SPEED
+                    && inputs.velocity.abs() <= REST_SPEED
+                    && (inputs.position - x).abs() <= REST_SPEED * (time - t)
+            });
+        // (the adaptive estimate learns the level itself; and no proof
+        // goes beyond the support, which a mis-told chain could give)
+        let proved_level = match last {
+            Some(l) if at_rest && closed.posterior().is_none() => {
+                let law = closed.law().params();
+                let slack = 2.0 * REST_SPEED / (law.a_max * (time - l.time));
+                self.memory
+                    .proved_level
+                    .max(((peak - slack) / self.hold_ratio).min(law.support.nu_max))
+            }
+            _ => self.memory.proved_level,
         };
         let estimate = self.estimate(closed, time, &inputs, proved_level);
         let d = self.params.dead_time;
-        let axis = self.axis(closed, estimate.level_correction, proved_level);
-        let predicted = self.run(&axis, estimate.state, time, time + d);
         let w = inputs.target_velocity;
+        let lag = self.params.actuator_time_constant;
+        let stop_law = h.filter(|_| {
+            lag > 0.0
+                && w == 0.0
+                && closed.law().params().shape.is_coulomb()
+                && closed.actuator() == Actuator::Proportional
+        });
+        // The prediction takes the best estimate of the level: the
+        // posterior's mean where the level is learnt, else the filter's
+        // correction of the rule's estimate. The chain's law steers at the
+        // level of the rule (a lower credible bound with the adaptive
+        // estimate), at least the level proved.
+        let axis = match closed.posterior() {
+            Some(p) if stop_law.is_some() => Axis {
+                nu: p.mean.max(proved_level),
+                ..self.axis(closed, 0.0, proved_level)
+            },
+            _ => self.axis(closed, estimate.level_correction, proved_level),
+        };
+        let predicted = self.run(&axis, estimate.state, time, time + d);
         // a target that moves with its velocity is where it will be when the
         // command acts; a fixed point to pass at `w` stays where it is
         let target = if self.target_moves(closed, time, &inputs) {
@@ -432,26 +465,23 @@ impl Chain {
         } else {
             inputs.target_position
         };
-        let lag = self.params.actuator_time_constant;
         let fed_time = time + d;
-        let stop_law = h.filter(|_| {
-            lag > 0.0
-                && w == 0.0
-                && axis.shape.is_coulomb()
-                && closed.actuator() == Actuator::Proportional
-        });
         let mut releasing = 0.0;
+        let mut phase = (Phase::Free, 0.0);
         let (fed, decision) = if let Some(h) = stop_law {
             // the chain's own law on the predicted state
             let (tolerance, _) = closed.tolerances();
             let law = StopLaw {
-                axis,
+                axis: self.axis(closed, 0.0, proved_level),
                 target,
                 tolerance,
                 h,
                 last: self.memory.issued.back().map_or(0.0, |&(_, u)| u),
+                phase: self.memory.phase,
+                speed_limit: closed.law().params().velocity_limit.map(|l| l.b),
             };
             let c = law.command(&predicted);
+            phase = c.phase;
             let fed = Inputs {
                 position: predicted.x,
                 velocity: predicted.v,
@@ -513,6 +543,7 @@ impl Chain {
             readings: inputs,
             impulse,
             proved_level,
+            phase,
             level: axis.nu,
         })
     }
@@ -616,7 +647,7 @@ impl Chain {
             step.impulse,
         );
         let mut estimate = step.estimate;
-        if closed.posterior().is_some() && self.params.needs_filter() {
+        if closed.posterior().is_some() {
             // the model runs at ν̂ + δν: the correction keeps the level it
             // found when the adaptive estimate moves ν̂
             estimate.level_correction += before - closed.nu_hat();
@@ -626,6 +657,8 @@ impl Chain {
         m.releasing = step.releasing;
         m.target = Some((time, step.target_position));
         m.proved_level = step.proved_level;
+        m.phase = step.phase;
+        m.readings = Some((time, step.readings.position, step.readings.velocity));
         if m.issued.back().is_some_and(|&(t, _)| t >= time) {
             // the same instant again (a repeated step): the newest decision
             m.issued.retain(|&(t, _)| t < time);
