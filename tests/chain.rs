@@ -13,7 +13,7 @@ use rtoc::control::chain::{Chain, ChainParams};
 use rtoc::control::controller::{Actuator, ClosedLoop, ControllerParams, Inputs};
 use rtoc::control::decision::Rule;
 use rtoc::control::law::{LawParams, Structure, VelocityLimit};
-use rtoc::control::oracle::{Mechanics, ShootingOptions, coulomb_constant, shoot};
+use rtoc::control::oracle::{Mechanics, ShootingOptions, chain_bound, coulomb_constant, shoot};
 use rtoc::control::posterior::{AdaptationParams, Estimator, Memory};
 use rtoc::density::{Density, DensityKind, Support};
 use rtoc::friction::FrictionShape;
@@ -108,6 +108,9 @@ struct Run {
     after: f64,
     /// The adaptive estimate's posterior mean and `ν̂` at the end.
     posterior: Option<(f64, f64)>,
+    /// The physical bound `T_bound` of the chain over `T*` (rest targets,
+    /// Coulomb friction).
+    bound: Option<f64>,
 }
 
 /// A move from rest at 0 to `distance`, the target moving at
@@ -234,15 +237,15 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         let u = match chain.as_mut() {
             Some(chain) => {
                 let step = chain.evaluate(&closed, t, &inputs, Some(H)).unwrap();
-                if std::env::var("CHAIN_TRACE").is_ok() && (k % 10 == 0 || std::env::var("CHAIN_ALL").is_ok()) {
+                if std::env::var("CHAIN_TRACE").is_ok() && k % 10 == 0 {
                     eprintln!(
-                        "t {t:.3} x-p {:.5} v {:.4} u {:.3} {:?} pred v {:.4} F {:.3} level {:.4}",
+                        "t {t:.3} x-p {:.5} v {:.4} u {:.3} {:?} pred v {:.4} F {:.3}",
                         x - target,
                         v,
                         step.decision.u,
                         step.decision.mode,
                         step.predicted.v,
-                        step.predicted.force, step.level
+                        step.predicted.force
                     );
                 }
                 chain.commit(&mut closed, t, &step);
@@ -275,6 +278,12 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         arrival: first.map(|t| t / t_star),
         after,
         posterior: closed.posterior().map(|s| (s.mean, s.nu_hat)),
+        bound: (w == 0.0 && shape.is_coulomb()).then(|| {
+            chain_bound(&mech, nu, drive.lag, drive.dead_time, distance)
+                .unwrap()
+                .t_bound
+                / t_star
+        }),
     };
     (run, top_speed)
 }
@@ -688,9 +697,9 @@ fn the_adaptive_estimate_on_noisy_readings() {
 /// readings with the delayed and lagged force: its posterior mean ends at
 /// the true level, `ν̂` (the lower credible bound) stays at or below it,
 /// and the move is no slower than the non-adaptive minimax (which assumes
-/// the lowest level), clearly faster at the higher levels, within the
-/// bounds of the benchmark's targets, without overshoot and without
-/// pushing a held body.
+/// the lowest level, or what a body at rest proved), clearly faster at the
+/// higher levels under noise, within a step or two of the physical bound
+/// with exact readings, without overshoot and without pushing a held body.
 #[test]
 fn the_adaptive_estimate_behind_the_chain() {
     let lag = Drive { lag: 0.05, ..IDEAL };
@@ -701,7 +710,9 @@ fn the_adaptive_estimate_behind_the_chain() {
         velocity_noise: 1e-3,
         encoder: 1e-6,
     };
-    for (drive, ratio_max, signs_max) in [(lag, 1.12, 1), (combined, 1.07, 6)] {
+    // exact readings: within a step or two of the physical bound, with
+    // the two sign changes of its arcs (+1, −1, +1)
+    for (drive, ratio_max, signs_max) in [(lag, 1.12, 2), (combined, 1.07, 6)] {
         for structure in [Structure::BoundaryLayer, Structure::BangBang] {
             for (nu, distance) in [(0.2, 1.0), (0.4, 0.2), (0.3, -1.0)] {
                 let m = Move {
@@ -718,9 +729,16 @@ fn the_adaptive_estimate_behind_the_chain() {
                 let case = format!("{structure:?} nu {nu} {distance} m, {drive:?}: {a:?}");
                 let (r, r_fixed) = (a.ratio.unwrap_or(f64::INFINITY), fixed.ratio.unwrap());
                 assert!(r <= ratio_max && a.sign_changes <= signs_max, "{case}");
+                if drive.position_noise == 0.0 {
+                    let bound = a.bound.unwrap();
+                    assert!(r >= bound - 1e-3 && r <= 1.01 * bound + 2.0 * H, "{case}");
+                }
                 assert!(a.kicks == 0 && a.after <= TOL, "{case}");
                 assert!(r <= r_fixed + 1e-3, "{case}: the non-adaptive {fixed:?}");
-                if nu >= 0.3 {
+                // with exact readings a body at rest under the rising force
+                // proves the level to the non-adaptive law too: both reach
+                // the bound; under noise only the adaptive estimate learns it
+                if nu >= 0.3 && drive.position_noise > 0.0 {
                     assert!(r <= r_fixed - 0.005, "{case}: the non-adaptive {fixed:?}");
                 }
                 let (mean, nu_hat) = a.posterior.unwrap();

@@ -573,7 +573,7 @@ impl ClosedLoop {
     /// [`commit`](Self::commit) behind a drive chain: the decision was made
     /// for the chain's estimate `fed` at `time`,
     /// and the adaptive estimate, if any, learns from the `readings` taken
-    /// at `read_at`, with `impulse` = `∫F dt` of the force that reached the
+    /// at `read_at` (none without a velocity sensor), with `impulse` = `∫F dt` of the force that reached the
     /// body since the last readings (`fed` gives the frame of its braking
     /// latch and horizon).
     pub(crate) fn commit_behind_chain(
@@ -582,10 +582,10 @@ impl ClosedLoop {
         fed: &Inputs,
         decision: &Decision,
         read_at: f64,
-        readings: &Inputs,
+        readings: Option<&Inputs>,
         impulse: f64,
     ) {
-        if self.adaptive.is_some() {
+        if let Some(readings) = readings.filter(|_| self.adaptive.is_some()) {
             self.learn(read_at, readings, Some(impulse), decision.u, fed);
         }
         self.commit_decision(time, fed, decision);

@@ -39,6 +39,7 @@
 pub mod axis;
 pub mod filter;
 pub mod law;
+pub mod membership;
 
 use std::collections::VecDeque;
 
@@ -47,6 +48,7 @@ use serde::{Deserialize, Serialize};
 use self::axis::{Axis, AxisState};
 use self::filter::{Estimate, Noise, Readings};
 use self::law::{Phase, StopLaw};
+use self::membership::{Anchor, Membership, READING_BOUND, narrow};
 use super::controller::{Actuator, ClosedLoop, Decision, InputError, Inputs, Mode};
 use super::region::Region;
 use crate::error::{ParamError, ParamResult, non_negative};
@@ -175,6 +177,9 @@ pub struct ChainMemory {
     target: Option<(f64, f64)>,
     /// The phase of the chain's law and its direction of motion.
     phase: (Phase, f64),
+    /// The levels the position readings leave (the adaptive estimate with
+    /// noisy or quantised positions), if in use.
+    membership: Option<Membership>,
     /// The readings at the last communication point, `(time, position,
     /// velocity)`.
     readings: Option<(f64, f64, f64)>,
@@ -222,6 +227,8 @@ pub struct Step {
     proved_level: f64,
     /// The phase of the chain's law after this step.
     phase: (Phase, f64),
+    /// The levels the position readings leave, after this step.
+    membership: Option<Membership>,
     /// The level the chain's model believes (`ν̂` raised to the proved
     /// level, plus the filter's correction).
     pub level: f64,
@@ -249,6 +256,11 @@ impl Chain {
             acceleration: (0.01 * a).powi(2) * 1e-2,
             level: (0.02 * width.max(0.01)).powi(2),
         };
+        let membership = (closed.posterior().is_some()
+            && params.position_noise > 0.0
+            && params.actuator_time_constant > 0.0
+            && law.shape.is_coulomb())
+        .then(|| Membership::new(law.support.nu_min, law.support.nu_max));
         Ok(Self {
             params,
             hold_ratio: law.shape.limit_at_zero().max(1.0),
@@ -260,6 +272,7 @@ impl Chain {
                 releasing: 0.0,
                 target: None,
                 phase: (Phase::Free, 0.0),
+                membership,
                 readings: None,
                 proved_level: 0.0,
             },
@@ -380,6 +393,74 @@ impl Chain {
         estimate
     }
 
+    /// The set of levels after the position reading at `time`, and the
+    /// model's state at its lowest level (`None` before a rest to start
+    /// from, or once the readings contradicted the model): `None` when
+    /// not in use.
+    fn membership(
+        &self,
+        closed: &ClosedLoop,
+        time: f64,
+        inputs: &Inputs,
+        estimate: &Estimate,
+    ) -> Option<(Membership, Option<AxisState>)> {
+        let mut m = self.memory.membership?;
+        if m.failed {
+            return Some((m, None));
+        }
+        let Some(anchor) = m.anchor.filter(|a| a.time <= time) else {
+            // a rest to start from: the filter's
+            if estimate.state.v == 0.0 {
+                m.anchor = Some(Anchor {
+                    time,
+                    position: inputs.position,
+                    force: estimate.state.force,
+                });
+            }
+            return Some((m, None));
+        };
+        let base = self.axis(closed, 0.0, 0.0);
+        let start = AxisState {
+            x: anchor.position,
+            v: 0.0,
+            force: anchor.force,
+        };
+        let at = |nu: f64| self.run(&Axis { nu, ..base }, start, anchor.time, time);
+        // the direction of the motion: the lowest level moves first
+        let first = at(m.levels.lo);
+        let dir = if first.x != anchor.position {
+            (first.x - anchor.position).signum()
+        } else {
+            (inputs.position - anchor.position).signum()
+        };
+        let window = 2.0 * READING_BOUND * self.params.position_noise;
+        let kept = if dir == 0.0 {
+            Some(m.levels)
+        } else {
+            narrow(m.levels, dir * inputs.position, window, |nu| dir * at(nu).x)
+        };
+        let Some(levels) = kept else {
+            m.failed = true;
+            return Some((m, None));
+        };
+        m.levels = levels;
+        let tracked = if levels.lo == self.memory.membership?.levels.lo {
+            first
+        } else {
+            at(levels.lo)
+        };
+        if tracked.v == 0.0 {
+            // at rest (and every higher level with it): the next motion
+            // starts here
+            m.anchor = Some(Anchor {
+                time,
+                position: inputs.position,
+                force: tracked.force,
+            });
+        }
+        Some((m, Some(tracked)))
+    }
+
     /// The decision at `time` for the readings `inputs` (pure).
     pub fn evaluate(
         &self,
@@ -450,14 +531,33 @@ impl Chain {
         // correction of the rule's estimate. The chain's law steers at the
         // level of the rule (a lower credible bound with the adaptive
         // estimate), at least the level proved.
-        let axis = match closed.posterior() {
-            Some(p) if stop_law.is_some() => Axis {
-                nu: p.mean.max(proved_level),
-                ..self.axis(closed, 0.0, proved_level)
-            },
-            _ => self.axis(closed, estimate.level_correction, proved_level),
+        // With the position readings' set of levels, both run on its lowest
+        // level, from the model's state at that level.
+        let membership = self.membership(closed, time, &inputs, &estimate);
+        let tracked = membership.and_then(|(m, s)| s.map(|s| (m, s)));
+        let (axis, law_axis, state) = match (tracked, closed.posterior()) {
+            (Some((m, s)), _) => {
+                let axis = Axis {
+                    nu: m.braking_level(),
+                    ..self.axis(closed, 0.0, 0.0)
+                };
+                (axis, axis, s)
+            }
+            (None, Some(p)) if stop_law.is_some() => (
+                Axis {
+                    nu: p.mean.max(proved_level),
+                    ..self.axis(closed, 0.0, proved_level)
+                },
+                self.axis(closed, 0.0, proved_level),
+                estimate.state,
+            ),
+            _ => (
+                self.axis(closed, estimate.level_correction, proved_level),
+                self.axis(closed, 0.0, proved_level),
+                estimate.state,
+            ),
         };
-        let predicted = self.run(&axis, estimate.state, time, time + d);
+        let predicted = self.run(&axis, state, time, time + d);
         // a target that moves with its velocity is where it will be when the
         // command acts; a fixed point to pass at `w` stays where it is
         let target = if self.target_moves(closed, time, &inputs) {
@@ -472,7 +572,7 @@ impl Chain {
             // the chain's own law on the predicted state
             let (tolerance, _) = closed.tolerances();
             let law = StopLaw {
-                axis: self.axis(closed, 0.0, proved_level),
+                axis: law_axis,
                 target,
                 tolerance,
                 h,
@@ -544,7 +644,8 @@ impl Chain {
             impulse,
             proved_level,
             phase,
-            level: axis.nu,
+            membership: membership.map(|(m, _)| m),
+            level: law_axis.nu,
         })
     }
 
@@ -638,12 +739,14 @@ impl Chain {
     /// point, and the closed loop's.
     pub fn commit(&mut self, closed: &mut ClosedLoop, time: f64, step: &Step) {
         let before = closed.nu_hat();
+        // the adaptive estimate's likelihood is of the velocity readings
+        let readings = self.params.velocity_input.then_some(&step.readings);
         closed.commit_behind_chain(
             step.fed_time,
             &step.fed,
             &step.decision,
             time,
-            &step.readings,
+            readings,
             step.impulse,
         );
         let mut estimate = step.estimate;
@@ -658,6 +761,7 @@ impl Chain {
         m.target = Some((time, step.target_position));
         m.proved_level = step.proved_level;
         m.phase = step.phase;
+        m.membership = step.membership;
         m.readings = Some((time, step.readings.position, step.readings.velocity));
         if m.issued.back().is_some_and(|&(t, _)| t >= time) {
             // the same instant again (a repeated step): the newest decision
@@ -671,7 +775,10 @@ impl Chain {
         {
             m.issued.push_back((time, step.decision.u));
         }
-        let horizon = time - self.params.dead_time;
+        // the commands since the membership's anchor stay: its model runs
+        // from there
+        let anchored = m.membership.and_then(|s| s.anchor).map(|a| a.time);
+        let horizon = (time - self.params.dead_time).min(anchored.unwrap_or(f64::INFINITY));
         while m.issued.len() >= 2 && m.issued[1].0 <= horizon {
             m.issued.pop_front();
         }
