@@ -13,10 +13,9 @@ use rtoc::plant::process::{FrictionProcess, ProcessKind};
 use serde::Serialize;
 
 use crate::peers::{Pid, Ptos};
+pub use crate::scenario::TOLERANCE;
 use crate::scenario::{LevelSpec, SUPPORT, Scenario};
 
-/// Position and velocity tolerances of every manoeuvre (m, m/s).
-pub const TOLERANCE: (f64, f64) = (1e-3, 1e-3);
 /// The reading noise the adaptive contenders assume (m/s): the plant's
 /// readings are exact, this is the controller's `adaptation_noise`.
 pub const ADAPTATION_NOISE: f64 = 1e-4;
@@ -305,15 +304,15 @@ impl Contender {
                     law: LawParams {
                         structure,
                         shape: sc.shape,
-                        a_max: 1.0,
+                        a_max: sc.a_max(),
                         support: d.support(),
                         nu_hat,
                         nu_tilde_offset: offset,
                         velocity_limit: None,
                     },
                     actuator,
-                    position_tolerance: TOLERANCE.0,
-                    velocity_tolerance: TOLERANCE.1,
+                    position_tolerance: sc.tolerance.0,
+                    velocity_tolerance: sc.tolerance.1,
                 })
                 .expect("valid controller");
                 Policy::Closed(Box::new(c))
@@ -343,7 +342,7 @@ impl Contender {
                         ADAPTATION_NOISE
                     },
                     memory,
-                    a_max: 1.0,
+                    a_max: sc.a_max(),
                     shape: sc.shape,
                 })
                 .expect("valid adaptation");
@@ -377,7 +376,7 @@ impl Contender {
                     &OpenLoopParams {
                         kind,
                         mechanics: Mechanics {
-                            a_max: 1.0,
+                            a_max: sc.a_max(),
                             shape: sc.shape,
                             stiction: 1.0,
                         },

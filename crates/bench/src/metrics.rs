@@ -1,9 +1,9 @@
 //! One manoeuvre and what is measured on it.
 
-use rtoc::control::oracle::{Mechanics, ShootingOptions, coulomb_constant, shoot};
+use rtoc::control::oracle::{Mechanics, ShootingOptions, chain_bound, coulomb_constant, shoot};
 use serde::Serialize;
 
-use crate::contender::{Contender, TOLERANCE};
+use crate::contender::Contender;
 use crate::scenario::{LevelSpec, Scenario};
 
 /// What one manoeuvre gave.
@@ -11,6 +11,9 @@ use crate::scenario::{LevelSpec, Scenario};
 pub struct Outcome {
     /// The time-optimal time `T*` of this realisation (s).
     pub t_star: f64,
+    /// The physical bound `T_bound` of the plant's drive chain for this
+    /// realisation (s): rest-to-rest moves at a constant level, Coulomb.
+    pub t_bound: Option<f64>,
     /// The first time inside the tolerances (s), if any.
     pub arrival: Option<f64>,
     /// The time from which the state stays inside the tolerances until the
@@ -31,12 +34,36 @@ impl Outcome {
     pub fn ratio(&self) -> Option<f64> {
         self.settling.map(|t| t / self.t_star)
     }
+
+    /// `T / T_bound`, if it settled and the bound is known.
+    pub fn bound_ratio(&self) -> Option<f64> {
+        self.settling.zip(self.t_bound).map(|(t, b)| t / b)
+    }
+}
+
+/// The physical bound `T_bound` of the scenario's realisation behind the
+/// plant's dead time and lag (rest-to-rest, constant level, Coulomb).
+pub fn t_bound(sc: &Scenario) -> Option<f64> {
+    let LevelSpec::Constant(nu) = sc.level else {
+        return None;
+    };
+    if sc.start.1 != 0.0 || sc.target.1 != 0.0 || !sc.shape.is_coulomb() {
+        return None;
+    }
+    let mech = Mechanics {
+        a_max: sc.a_max(),
+        shape: sc.shape,
+        stiction: 1.0,
+    };
+    chain_bound(&mech, nu, sc.lag, sc.dead_time, sc.target.0 - sc.start.0)
+        .ok()
+        .map(|b| b.t_bound)
 }
 
 /// The oracle's `T*` for the scenario's realisation.
 pub fn t_star(sc: &Scenario) -> f64 {
     let mech = Mechanics {
-        a_max: 1.0,
+        a_max: sc.a_max(),
         shape: sc.shape,
         stiction: 1.0,
     };
@@ -85,6 +112,7 @@ pub fn run(contender: &Contender, sc: &Scenario, t_star: f64) -> Outcome {
     };
     let mut out = Outcome {
         t_star,
+        t_bound: t_bound(sc),
         arrival: None,
         settling: None,
         settled: false,
@@ -100,8 +128,8 @@ pub fn run(contender: &Contender, sc: &Scenario, t_star: f64) -> Outcome {
         // readings (the true state itself with the sensors off)
         let x = (plant.position(), plant.velocity());
         let measured = plant.measured();
-        let inside =
-            (x.0 - sc.target.0).abs() <= TOLERANCE.0 && (x.1 - sc.target.1).abs() <= TOLERANCE.1;
+        let inside = (x.0 - sc.target.0).abs() <= sc.tolerance.0
+            && (x.1 - sc.target.1).abs() <= sc.tolerance.1;
         if inside && !was_inside {
             out.settling = Some(t);
         }
@@ -137,12 +165,14 @@ pub fn run(contender: &Contender, sc: &Scenario, t_star: f64) -> Outcome {
             }
             last_u = u;
         }
-        plant.step_to(u, (k + 1) as f64 * sc.h).expect("plant step");
+        plant
+            .step_to(u * sc.force_max, (k + 1) as f64 * sc.h)
+            .expect("plant step");
     }
     if !out.settled {
         out.settling = None;
     }
-    out.overshoot = (out.overshoot - TOLERANCE.0).max(0.0);
+    out.overshoot = (out.overshoot - sc.tolerance.0).max(0.0);
     out
 }
 
@@ -174,7 +204,7 @@ mod tests {
         assert_ne!(o, exact);
         // the readings are on the 5 cm grid, the overshoot is not: it is
         // the true position's (an excursion of 1 mm + overshoot)
-        let excursion = (o.overshoot + TOLERANCE.0) / 0.05;
+        let excursion = (o.overshoot + sc.tolerance.0) / 0.05;
         assert!(o.overshoot > 0.0 && (excursion - excursion.round()).abs() > 0.01);
         // the drive chain off: the same outcome, bit for bit
         let off = Scenario {

@@ -33,12 +33,22 @@ pub struct Row {
     pub max_sign_changes: u32,
     /// Mean total variation of `u` per manoeuvre.
     pub mean_total_variation: f64,
+    /// `true` when the drive chain makes the physical bound differ from
+    /// `T*` (a dead time or a lag in the plant).
+    pub chain: bool,
+    /// Mean `T/T_bound` over the settled manoeuvres whose bound is known.
+    pub mean_bound_ratio: f64,
+    /// Worst `T/T_bound`.
+    pub worst_bound_ratio: f64,
+    /// The unit of length (`m`, or `rad` for the rotary axis).
+    pub unit: String,
 }
 
 /// Aggregates the outcomes of one contender on one group.
-pub fn row(group: &str, contender: &str, peer: bool, outcomes: &[Outcome]) -> Row {
+pub fn row(group: &str, contender: &str, peer: bool, unit: &str, outcomes: &[Outcome]) -> Row {
     let n = outcomes.len();
     let arrived: Vec<f64> = outcomes.iter().filter_map(Outcome::ratio).collect();
+    let bounded: Vec<f64> = outcomes.iter().filter_map(Outcome::bound_ratio).collect();
     let over: Vec<f64> = outcomes
         .iter()
         .map(|o| o.overshoot)
@@ -69,6 +79,12 @@ pub fn row(group: &str, contender: &str, peer: bool, outcomes: &[Outcome]) -> Ro
             / n as f64,
         max_sign_changes: outcomes.iter().map(|o| o.sign_changes).max().unwrap_or(0),
         mean_total_variation: outcomes.iter().map(|o| o.total_variation).sum::<f64>() / n as f64,
+        chain: outcomes
+            .iter()
+            .any(|o| o.t_bound.is_some_and(|b| b != o.t_star)),
+        mean_bound_ratio: mean(&bounded),
+        worst_bound_ratio: bounded.iter().copied().fold(f64::NAN, f64::max),
+        unit: unit.into(),
     }
 }
 
@@ -80,19 +96,37 @@ fn num(x: f64, digits: usize) -> String {
     }
 }
 
-/// The markdown tables, one per group, in the order of `rows`.
+/// The markdown tables, one per group, in the order of `rows`; groups
+/// behind a drive chain also show `T/T_bound`.
 pub fn markdown(rows: &[Row]) -> String {
     let mut out = String::new();
     let mut group = "";
+    let mut chain = false;
     for r in rows {
         if r.group != group {
             group = &r.group;
+            chain = rows.iter().any(|x| x.group == r.group && x.chain);
+            let (bound, bound_align) = if chain {
+                (" mean T/T_bound | worst T/T_bound |", " --: | --: |")
+            } else {
+                ("", "")
+            };
             out.push_str(&format!(
-                "\n### {group}\n\n| contender | runs | failures | mean T/T* | worst T/T* | P(overshoot) | max overshoot (mm) | sign changes mean / max | total variation of u |\n| --- | --: | --: | --: | --: | --: | --: | --: | --: |\n"
+                "\n### {group}\n\n| contender | runs | failures | mean T/T* | worst T/T* |{bound} P(overshoot) | max overshoot (m{}) | sign changes mean / max | total variation of u |\n| --- | --: | --: | --: | --: |{bound_align} --: | --: | --: | --: |\n",
+                r.unit
             ));
         }
+        let bound = if chain {
+            format!(
+                " {} | {} |",
+                num(r.mean_bound_ratio, 4),
+                num(r.worst_bound_ratio, 4)
+            )
+        } else {
+            String::new()
+        };
         out.push_str(&format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} / {} | {} |\n",
+            "| {} | {} | {} | {} | {} |{bound} {} | {} | {} / {} | {} |\n",
             r.contender,
             r.runs,
             r.failures,

@@ -19,6 +19,8 @@ use rtoc::plant::process::ProcessKind;
 use rtoc::plant::{Plant, PlantParams};
 use serde::Serialize;
 
+/// Position and velocity tolerances of the standard scenarios (m, m/s).
+pub const TOLERANCE: (f64, f64) = (1e-3, 1e-3);
 /// The support every controller is told.
 pub const SUPPORT: (f64, f64) = (0.2, 0.4);
 /// Constant levels spread across the support.
@@ -73,9 +75,23 @@ pub struct Scenario {
     /// What the controller is told about the chain (dead time, lag,
     /// readings): the ideal chain everywhere but in the drive-loop groups.
     pub told: ChainParams,
+    /// `mass` (kg; the rotary servo axis: its inertia, kg·m²).
+    pub mass: f64,
+    /// `force_max` (N; the rotary servo axis: its torque, N·m).
+    pub force_max: f64,
+    /// Position and velocity tolerances (m, m/s).
+    pub tolerance: (f64, f64),
+    /// The unit of length in the report (`m`, or `rad`: the rotary servo
+    /// axis, whose quantities map one to one onto the translational ones).
+    pub unit: &'static str,
 }
 
 impl Scenario {
+    /// `a_max = force_max / mass` (m/s²).
+    pub fn a_max(&self) -> f64 {
+        self.force_max / self.mass
+    }
+
     /// The plant of this scenario.
     pub fn plant(&self) -> ParamResult<Plant> {
         let (lo, hi) = SUPPORT;
@@ -87,6 +103,8 @@ impl Scenario {
             }
         };
         let mut p = PlantParams::new(Density::new(support, DensityKind::Uniform)?);
+        p.mass = self.mass;
+        p.force_max = self.force_max;
         p.friction = self.shape;
         p.position_start = self.start.0;
         p.velocity_start = self.start.1;
@@ -191,6 +209,10 @@ fn product(
                 position_noise: 0.0,
                 velocity_noise: 0.0,
                 told: ChainParams::IDEAL,
+                mass: 1.0,
+                force_max: 1.0,
+                tolerance: TOLERANCE,
+                unit: "m",
             });
         }
     }
@@ -388,3 +410,141 @@ pub fn drive_loop() -> Vec<Scenario> {
     }
     v
 }
+
+/// One condition of the servo axis: the chain and the readings.
+#[derive(Debug, Clone, Copy)]
+struct ServoCondition {
+    group: &'static str,
+    lag: f64,
+    dead_time: f64,
+    /// The lag the controller is told, if not the plant's.
+    told_lag: Option<f64>,
+    /// `true`: an encoder (2π/2^17 rad).
+    encoder: bool,
+    /// `false`: no velocity sensor.
+    velocity_input: bool,
+    /// The speed sensor's noise (rad/s), 0 = exact.
+    velocity_noise: f64,
+}
+
+/// The servo axis' encoder: 17 bits a turn (rad).
+pub const SERVO_ENCODER: f64 = 2.0 * std::f64::consts::PI / 131_072.0;
+/// The servo axis' inertia (kg·m²) and torque (N·m).
+pub const SERVO_MECHANICS: (f64, f64) = (3.8e-4, 1.2);
+/// The servo axis' tolerances (rad, rad/s).
+pub const SERVO_TOLERANCE: (f64, f64) = (1e-3, 1e-2);
+
+/// The servo axis (docs/benchmarks.md, "The servo axis"): a rotary axis
+/// of inertia 3.8e-4 kg·m² and torque 1.2 N·m (`a_max` 3158 rad/s²),
+/// moves of 3.9, 15.7 and 62.8 rad both ways at the levels 0.2, 0.3 and
+/// 0.4, 1 ms, behind chains of (lag, dead time) (2, 2), (5, 4), (20, 10)
+/// and (50, 10) ms, with exact readings, an encoder alone, or an encoder
+/// and a speed sensor; and the (50, 10) chain told a lag of 35 ms.
+pub fn servo_axis() -> Vec<Scenario> {
+    let exact = ServoCondition {
+        group: "",
+        lag: 0.0,
+        dead_time: 0.0,
+        told_lag: None,
+        encoder: false,
+        velocity_input: true,
+        velocity_noise: 0.0,
+    };
+    let mut conditions = Vec::new();
+    for (lag, dead_time, names) in [
+        (2e-3, 2e-3, SERVO_GROUPS[0]),
+        (5e-3, 4e-3, SERVO_GROUPS[1]),
+        (20e-3, 10e-3, SERVO_GROUPS[2]),
+        (50e-3, 10e-3, SERVO_GROUPS[3]),
+    ] {
+        let chain = ServoCondition {
+            lag,
+            dead_time,
+            ..exact
+        };
+        conditions.push(ServoCondition {
+            group: names[0],
+            ..chain
+        });
+        conditions.push(ServoCondition {
+            group: names[1],
+            encoder: true,
+            velocity_input: false,
+            ..chain
+        });
+        conditions.push(ServoCondition {
+            group: names[2],
+            encoder: true,
+            velocity_noise: 0.01,
+            ..chain
+        });
+    }
+    conditions.push(ServoCondition {
+        group: SERVO_MISTOLD,
+        lag: 50e-3,
+        dead_time: 10e-3,
+        told_lag: Some(35e-3),
+        ..exact
+    });
+    let moves: Vec<Move> = [3.9, 15.7, 62.8]
+        .into_iter()
+        .flat_map(|d| [((0.0, 0.0), (d, 0.0)), ((0.0, 0.0), (-d, 0.0))])
+        .collect();
+    let levels: Vec<LevelSpec> = [0.2, 0.3, 0.4].map(LevelSpec::Constant).to_vec();
+    let mut v = Vec::new();
+    for c in conditions {
+        let encoder = if c.encoder { SERVO_ENCODER } else { 0.0 };
+        let told = ChainParams {
+            dead_time: c.dead_time,
+            actuator_time_constant: c.told_lag.unwrap_or(c.lag),
+            position_noise: encoder / 12f64.sqrt(),
+            velocity_noise: if c.velocity_input {
+                c.velocity_noise
+            } else {
+                0.0
+            },
+            velocity_input: c.velocity_input,
+        };
+        for sc in product(c.group, &moves, &levels, 1e-3, c.lag) {
+            v.push(Scenario {
+                dead_time: c.dead_time,
+                encoder_resolution: encoder,
+                velocity_noise: c.velocity_noise,
+                told,
+                mass: SERVO_MECHANICS.0,
+                force_max: SERVO_MECHANICS.1,
+                tolerance: SERVO_TOLERANCE,
+                unit: "rad",
+                ..sc
+            });
+        }
+    }
+    v
+}
+
+/// The servo axis' groups per chain: exact readings, an encoder alone, an
+/// encoder and a speed sensor.
+pub const SERVO_GROUPS: [[&str; 3]; 4] = [
+    [
+        "servo: lag 2 ms + dead time 2 ms, exact readings",
+        "servo: lag 2 ms + dead time 2 ms, encoder only",
+        "servo: lag 2 ms + dead time 2 ms, encoder + speed sensor",
+    ],
+    [
+        "servo: lag 5 ms + dead time 4 ms, exact readings",
+        "servo: lag 5 ms + dead time 4 ms, encoder only",
+        "servo: lag 5 ms + dead time 4 ms, encoder + speed sensor",
+    ],
+    [
+        "servo: lag 20 ms + dead time 10 ms, exact readings",
+        "servo: lag 20 ms + dead time 10 ms, encoder only",
+        "servo: lag 20 ms + dead time 10 ms, encoder + speed sensor",
+    ],
+    [
+        "servo: lag 50 ms + dead time 10 ms, exact readings",
+        "servo: lag 50 ms + dead time 10 ms, encoder only",
+        "servo: lag 50 ms + dead time 10 ms, encoder + speed sensor",
+    ],
+];
+/// The servo axis' group with a mis-told lag.
+pub const SERVO_MISTOLD: &str = "servo: lag 50 ms told 35 ms + dead time 10 ms, exact readings";

@@ -229,9 +229,17 @@ pub struct Step {
     phase: (Phase, f64),
     /// The levels the position readings leave, after this step.
     membership: Option<Membership>,
-    /// The level the chain's model believes (`ν̂` raised to the proved
-    /// level, plus the filter's correction).
+    /// The level the chain's law steers by: the closed loop's `ν̂` raised
+    /// to the level a body at rest proved, or the lowest level the
+    /// position readings leave (less a margin).
     pub level: f64,
+}
+
+impl Step {
+    /// The levels the position readings leave, if they are in use.
+    pub fn levels(&self) -> Option<membership::Interval> {
+        self.membership.filter(|m| !m.failed).map(|m| m.levels)
+    }
 }
 
 impl Chain {
@@ -256,11 +264,8 @@ impl Chain {
             acceleration: (0.01 * a).powi(2) * 1e-2,
             level: (0.02 * width.max(0.01)).powi(2),
         };
-        let membership = (closed.posterior().is_some()
-            && params.position_noise > 0.0
-            && params.actuator_time_constant > 0.0
-            && law.shape.is_coulomb())
-        .then(|| Membership::new(law.support.nu_min, law.support.nu_max));
+        let membership = Self::learns_from_positions(&params, closed)
+            .then(|| Membership::new(law.support.nu_min, law.support.nu_max));
         Ok(Self {
             params,
             hold_ratio: law.shape.limit_at_zero().max(1.0),
@@ -277,6 +282,18 @@ impl Chain {
                 proved_level: 0.0,
             },
         })
+    }
+
+    /// `true` when the adaptive estimate of `closed` learns the level from
+    /// the position readings behind this chain (docs/design.md section 11):
+    /// noisy or quantised positions, a lag and Coulomb friction, the chain's
+    /// own law. Without a velocity sensor it is the only way to learn it.
+    pub fn learns_from_positions(params: &ChainParams, closed: &ClosedLoop) -> bool {
+        closed.posterior().is_some()
+            && params.position_noise > 0.0
+            && params.actuator_time_constant > 0.0
+            && closed.law().params().shape.is_coulomb()
+            && closed.actuator() == Actuator::Proportional
     }
 
     /// The chain of a plant whose stiction factor is `stiction` (`s >= 0`,

@@ -10,7 +10,9 @@ use bench::metrics::{Outcome, run, t_star};
 use bench::peers::{Pid, Ptos};
 
 use bench::report::{Row, markdown, row};
-use bench::scenario::{LevelSpec, Scenario, drive_loop, lagged, standard};
+use bench::scenario::{
+    LevelSpec, SERVO_GROUPS, SERVO_MISTOLD, Scenario, drive_loop, lagged, servo_axis, standard,
+};
 use rayon::prelude::*;
 use rtoc::control::controller::Actuator;
 use rtoc::control::decision::Rule;
@@ -287,19 +289,68 @@ const GROUPS: [&str; 18] = [
 /// One row per (group, contender), in the order of first appearance, the
 /// groups then ordered by `groups` (a group not listed goes last).
 fn rows(jobs: &[(Contender, Scenario)], outcomes: &[Outcome], groups: &[&str]) -> Vec<Row> {
-    let mut order: Vec<(String, String, bool)> = Vec::new();
+    let mut order: Vec<(String, String, bool, &str)> = Vec::new();
     let mut by: BTreeMap<(String, String), Vec<Outcome>> = BTreeMap::new();
     for ((c, s), o) in jobs.iter().zip(outcomes) {
         let k = (s.group.to_string(), c.name.clone());
         if !by.contains_key(&k) {
-            order.push((k.0.clone(), k.1.clone(), c.peer));
+            order.push((k.0.clone(), k.1.clone(), c.peer, s.unit));
         }
         by.entry(k).or_default().push(o.clone());
     }
-    order.sort_by_key(|(g, _, _)| groups.iter().position(|x| x == g).unwrap_or(groups.len()));
+    order.sort_by_key(|(g, ..)| groups.iter().position(|x| x == g).unwrap_or(groups.len()));
     order
         .iter()
-        .map(|(g, c, peer)| row(g, c, *peer, &by[&(g.clone(), c.clone())]))
+        .map(|(g, c, peer, unit)| row(g, c, *peer, unit, &by[&(g.clone(), c.clone())]))
+        .collect()
+}
+
+/// The servo axis' contenders: the adaptive estimate (bang-bang and the
+/// boundary layer, minimax no overshoot; Bayes) and, with exact readings,
+/// the minimax estimate without adaptation.
+fn servo_contenders(sc: &Scenario) -> Vec<Contender> {
+    let mut cs: Vec<Contender> = Contender::standard()
+        .into_iter()
+        .filter(|c| matches!(c.kind, Kind::Adaptive { .. }))
+        .collect();
+    if !sc.told.needs_filter() {
+        cs.push(Contender::closed(
+            "boundary layer, minimax no overshoot, offset 0.1",
+            Structure::BoundaryLayer,
+            Actuator::Proportional,
+            Rule::MinimaxNoOvershoot,
+            0.1,
+        ));
+        cs.push(Contender::closed(
+            "bang-bang, minimax no overshoot",
+            Structure::BangBang,
+            Actuator::Proportional,
+            Rule::MinimaxNoOvershoot,
+            0.0,
+        ));
+    }
+    cs
+}
+
+/// Every servo-axis job.
+fn servo_jobs() -> Vec<(Contender, Scenario)> {
+    servo_axis()
+        .into_iter()
+        .flat_map(|sc| {
+            servo_contenders(&sc)
+                .into_iter()
+                .map(move |c| (c, sc.clone()))
+        })
+        .collect()
+}
+
+/// The servo axis' groups in the report's order.
+fn servo_groups() -> Vec<&'static str> {
+    SERVO_GROUPS
+        .iter()
+        .flatten()
+        .copied()
+        .chain([SERVO_MISTOLD])
         .collect()
 }
 
@@ -312,6 +363,20 @@ fn main() {
         if std::env::var("QUALITY_WORST").is_ok() {
             for ((c, s), o) in jobs.iter().zip(&outcomes) {
                 if o.ratio().is_none_or(|r| r > 1.01) || o.overshoot > 0.0 {
+                    println!("{} | {} | {:?}", c.name, s.label(), o);
+                }
+            }
+        }
+        return;
+    }
+    if std::env::var("QUALITY_SERVO").is_ok() {
+        // the servo-axis groups alone
+        let jobs = servo_jobs();
+        let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
+        println!("{}", markdown(&rows(&jobs, &outcomes, &servo_groups())));
+        if let Ok(name) = std::env::var("QUALITY_WORST") {
+            for ((c, s), o) in jobs.iter().zip(&outcomes) {
+                if c.name.contains(&name) && o.bound_ratio().is_none_or(|r| r > 1.03) {
                     println!("{} | {} | {:?}", c.name, s.label(), o);
                 }
             }
@@ -370,9 +435,11 @@ fn main() {
             }
         }
     }
+    jobs.extend(servo_jobs());
     println!("{} manoeuvres", jobs.len());
     let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
-    let rows = rows(&jobs, &outcomes, &GROUPS);
+    let groups: Vec<&str> = GROUPS.into_iter().chain(servo_groups()).collect();
+    let rows = rows(&jobs, &outcomes, &groups);
     let md = markdown(&rows);
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/bench");
     std::fs::create_dir_all(&dir).expect("target/bench");

@@ -300,13 +300,15 @@ impl Controller {
             ));
         }
         if closed.posterior().is_some() {
-            // the adaptive estimate's likelihood is of the velocity readings
-            if !params.velocity_input {
+            // without a velocity sensor the level is learnt from the
+            // positions, by the chain's law (a lag, Coulomb friction)
+            if !params.velocity_input && !Chain::learns_from_positions(&params, closed) {
                 return Err(ParamError::new(
                     "velocity_input",
                     "false",
-                    "true with adaptation = posterior: the adaptive estimate's likelihood is of \
-                     the velocity readings",
+                    "true with adaptation = posterior, unless actuator_time_constant > 0 and \
+                     friction_model = coulomb (the level is then learnt from the position \
+                     readings)",
                 ));
             }
             // noisy readings alone it fits itself, without the chain
@@ -534,16 +536,19 @@ impl Model for Controller {
         // the estimate's outputs change only while adapting: without
         // adaptation they are written once
         if !self.estimate_shown {
-            let (mean, std) = match self.closed.posterior() {
-                Some(s) => (s.mean, s.std),
-                None => self.prior_moments,
+            let step = self.chain_step.as_deref();
+            // the levels the position readings leave, as a uniform density
+            let (mean, std) = match (step.and_then(Step::levels), self.closed.posterior()) {
+                (Some(l), _) => (0.5 * (l.lo + l.hi), (l.hi - l.lo) / 12f64.sqrt()),
+                (None, Some(s)) => (s.mean, s.std),
+                (None, None) => self.prior_moments,
             };
             v.set_reals([
-                (var::NU_HAT, self.closed.nu_hat()),
+                (var::NU_HAT, step.map_or(self.closed.nu_hat(), |s| s.level)),
                 (var::NU_MEAN, mean),
                 (var::NU_STD, std),
             ]);
-            self.estimate_shown = self.closed.posterior().is_none();
+            self.estimate_shown = self.closed.posterior().is_none() && self.chain.is_none();
         }
         v.set_integer(var::REGION, d.region.code());
         v.set_boolean(var::REACHED, d.reached);
