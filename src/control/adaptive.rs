@@ -80,6 +80,14 @@ impl Adaptive {
         }
     }
 
+    /// Forgets the evidence: the estimate before any reading again (the
+    /// evidence was read through a model that turned out wrong).
+    pub fn forget(&mut self) {
+        self.evidence = Evidence::default();
+        self.summary = self.estimator.summary(&self.evidence, 0.0);
+        self.braking = 0.0;
+    }
+
     /// The estimate, the posterior moments and the credible bounds.
     pub fn summary(&self) -> &Summary {
         &self.summary

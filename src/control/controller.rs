@@ -262,6 +262,17 @@ impl ClosedLoop {
         self.behind_chain = true;
     }
 
+    /// Forgets what the adaptive estimate learned, if adapting (the
+    /// evidence was read through a drive chain's model that turned out
+    /// wrong).
+    pub(crate) fn forget_evidence(&mut self) {
+        if let Some(a) = self.adaptive.as_deref_mut() {
+            a.forget();
+            let nu_hat = a.summary().nu_hat;
+            Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat);
+        }
+    }
+
     /// The adaptive estimate's posterior summary, if adapting.
     pub fn posterior(&self) -> Option<&Summary> {
         self.adaptive.as_deref().map(Adaptive::summary)

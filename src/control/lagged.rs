@@ -135,8 +135,14 @@ impl Lagged {
                 force,
             };
         }
+        // Newton from the long-braking asymptote (the force down at −1 by
+        // the release, the release's loss of speed in closed form): for a
+        // braking much longer than the lag it is all but the root
+        let sigma_inf = tl * (2.0 / (1.0 + hold)).ln();
+        let guess = (v0 + a * ((f0 + 1.0) * tl + (1.0 - self.nu) * sigma_inf + (hold - 1.0) * tl))
+            / (a * (1.0 + self.nu));
         let (mut lo, mut hi) = (tau_min, f64::INFINITY);
-        let mut tau = tau_min;
+        let mut tau = guess.max(tau_min);
         for _ in 0..NEWTON_MAX {
             let (v2, f1) = self.release_end(&start, tau, hold);
             if v2 > 0.0 {
@@ -146,7 +152,13 @@ impl Lagged {
             }
             let slope = 2.0 * a * (f1 - self.nu) / (1.0 - f1);
             let newton = tau - v2 / slope;
-            let next = if newton > lo && newton < hi {
+            // to 1e-12 of the time: the stop point to far below any
+            // tolerance (the end velocity's rounding allows no better)
+            if (newton - tau).abs() <= 1e-12 * (tl + tau) {
+                tau = newton.max(tau_min);
+                break;
+            }
+            tau = if newton > lo && newton < hi {
                 newton
             } else if hi.is_finite() {
                 0.5 * (lo + hi)
@@ -154,11 +166,6 @@ impl Lagged {
                 // no bracket yet: the velocity falls at least at a·(hold + ν)
                 lo + v2 / (a * (hold + self.nu).max(1e-3))
             };
-            let done = (next - tau).abs() <= 1e-14 * (tl + tau);
-            tau = next;
-            if done {
-                break;
-            }
         }
         self.stop_after(&start, tau, hold)
     }
@@ -207,14 +214,16 @@ impl Lagged {
             }
             let slope = self.a_max * (f - self.nu);
             let newton = t - v / slope;
-            let next = if newton > lo && newton <= hi && slope < 0.0 {
+            if slope < 0.0 && (newton - t).abs() <= 1e-12 * t {
+                t = newton;
+                break;
+            }
+            t = if newton > lo && newton <= hi && slope < 0.0 {
                 newton
             } else {
                 0.5 * (lo + hi)
             };
-            let done = (next - t).abs() <= 1e-15 * (1.0 + t) || hi - lo <= 1e-15 * (1.0 + hi);
-            t = next;
-            if done {
+            if hi - lo <= 1e-12 * hi {
                 break;
             }
         }

@@ -144,19 +144,7 @@ impl StopLaw {
                 phase: (Phase::Free, 0.0),
             };
         }
-        let up = self.miss(s, 1.0);
-        let (mut u, mut mode) = if up <= 0.0 {
-            (1.0, Mode::Law)
-        } else {
-            let down = self.miss(s, -1.0);
-            if down >= 0.0 {
-                (-1.0, Mode::Law)
-            } else {
-                let mut g = |u: f64| self.miss(s, u);
-                let u = brent_with(&mut g, -1.0, 1.0, down, up, 1e-12, 100).unwrap_or(0.0);
-                (u, Mode::Switch)
-            }
-        };
+        let (mut u, mut mode) = self.root(s);
         let dir = s.v.signum();
         let toward = s.v != 0.0 && (self.target - s.x) * dir > 0.0;
         let mut phase = match self.phase {
@@ -205,6 +193,95 @@ impl StopLaw {
             reached: false,
             phase: (phase, dir),
         }
+    }
+
+    /// The root in `[−1, 1]` of "stop point after the step = target", or
+    /// the full command whose stop point stays short of it (`+1`) or past
+    /// it (`−1`). The search starts at the last command: a full one most
+    /// steps keep; from a fractional one (the body sliding on a level
+    /// below the true one) the root moves little, and is bracketed by
+    /// steps widening from it.
+    fn root(&self, s: &AxisState) -> (f64, Mode) {
+        let mut g = |u: f64| self.miss(s, u);
+        // to 1e-10: far below any drive's resolution
+        let solve = |g: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, ga: f64, gb: f64| {
+            let (lo, hi, glo, ghi) = if a < b {
+                (a, b, ga, gb)
+            } else {
+                (b, a, gb, ga)
+            };
+            let mut g = g;
+            let u = brent_with(&mut g, lo, hi, glo, ghi, 1e-10, 100).unwrap_or(0.5 * (lo + hi));
+            (u, Mode::Switch)
+        };
+        let start = if self.last.abs() < 1.0 && self.last != 0.0 {
+            self.last
+        } else if self.last < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        if start.abs() == 1.0 && self.surely_short(&self.axis.advance(*s, start, self.h), start) {
+            return (start, Mode::Law);
+        }
+        let g0 = g(start);
+        if g0 == 0.0 {
+            return (start, Mode::Switch);
+        }
+        // the root lies where the miss has the other sign: below when past
+        let toward = if g0 > 0.0 { -1.0 } else { 1.0 };
+        if start.abs() == 1.0 {
+            if start * toward > 0.0 {
+                // the full command keeps the stop on this side
+                return (start, Mode::Law);
+            }
+            let gb = g(-start);
+            if gb * g0 > 0.0 {
+                return (-start, Mode::Law);
+            }
+            return solve(&mut g, start, -start, g0, gb);
+        }
+        let (mut a, mut ga) = (start, g0);
+        let mut width = 0.02;
+        loop {
+            let b = (start + toward * width).clamp(-1.0, 1.0);
+            if b == a {
+                // the full command keeps the stop on this side
+                return (b, Mode::Law);
+            }
+            let gb = g(b);
+            if gb * ga <= 0.0 {
+                return solve(&mut g, a, b, ga, gb);
+            }
+            (a, ga) = (b, gb);
+            width *= 4.0;
+        }
+    }
+
+    /// `true` when the stop point of `s`, driven in direction `d` (±1),
+    /// is surely short of the target, by a bound that needs no root: the
+    /// braking force reaches `−H` within `T_a·(F + H)/(1 − H)` (as
+    /// `ln x <= x − 1`), the speed grows at most at `a·(F − ν)` until then,
+    /// and falls at least at `a·(ν + H)` after. Far from the switch this
+    /// spares the held stop's Newton iterations.
+    fn surely_short(&self, s: &AxisState, d: f64) -> bool {
+        let (a, nu, lag) = (self.axis.a_max, self.axis.nu, self.axis.lag);
+        let hold = (self.band() - STOP_MARGIN).max(0.5 * self.band());
+        let (x, v, f) = (d * s.x, d * s.v, d * s.force);
+        let reach = if v > 0.0 || f > self.band() {
+            let v = v.max(0.0);
+            let tau = lag * (f + hold).max(0.0) / (1.0 - hold);
+            let push = a * (f - nu).max(0.0);
+            let v_max = v + push * tau;
+            let decel = a * (nu + hold);
+            if decel <= 0.0 {
+                return false;
+            }
+            v * tau + 0.5 * push * tau * tau + v_max * v_max / (2.0 * decel)
+        } else {
+            0.0
+        };
+        x + reach < d * self.target
     }
 
     /// `true` when the fastest held stop from `s` brakes for at most

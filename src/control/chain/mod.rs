@@ -38,6 +38,7 @@
 
 pub mod axis;
 pub mod filter;
+pub mod lagfit;
 pub mod law;
 pub mod membership;
 
@@ -47,6 +48,7 @@ use serde::{Deserialize, Serialize};
 
 use self::axis::{Axis, AxisState};
 use self::filter::{Estimate, Noise, Readings};
+use self::lagfit::{LagFit, StepReadings};
 use self::law::{Phase, StopLaw};
 use self::membership::{Anchor, Membership, READING_BOUND, narrow};
 use super::controller::{Actuator, ClosedLoop, Decision, InputError, Inputs, Mode};
@@ -180,6 +182,12 @@ pub struct ChainMemory {
     /// The levels the position readings leave (the adaptive estimate with
     /// noisy or quantised positions), if in use.
     membership: Option<Membership>,
+    /// The lag of the chain's model (s): the told one, or the one the
+    /// readings showed.
+    lag: f64,
+    /// The fit of the lag to the readings (exact readings, the chain's
+    /// law), while it runs.
+    lag_fit: Option<Box<LagFit>>,
     /// The readings at the last communication point, `(time, position,
     /// velocity)`.
     readings: Option<(f64, f64, f64)>,
@@ -203,7 +211,7 @@ pub struct Chain {
 }
 
 /// One evaluation: the decision and what [`Chain::commit`] keeps of it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Step {
     /// The decision (its `u` is the command issued now).
     pub decision: Decision,
@@ -229,6 +237,8 @@ pub struct Step {
     phase: (Phase, f64),
     /// The levels the position readings leave, after this step.
     membership: Option<Membership>,
+    /// The lag of the chain's model after this step, and its fit.
+    lag: (f64, Option<Box<LagFit>>),
     /// The level the chain's law steers by: the closed loop's `ν̂` raised
     /// to the level a body at rest proved, or the lowest level the
     /// position readings leave (less a margin).
@@ -278,6 +288,12 @@ impl Chain {
                 target: None,
                 phase: (Phase::Free, 0.0),
                 membership,
+                lag: params.actuator_time_constant,
+                lag_fit: (!params.needs_filter()
+                    && params.actuator_time_constant > 0.0
+                    && law.shape.is_coulomb()
+                    && closed.actuator() == Actuator::Proportional)
+                    .then(|| Box::new(LagFit::new(0.0))),
                 readings: None,
                 proved_level: 0.0,
             },
@@ -323,13 +339,13 @@ impl Chain {
     /// The chain's model at the closed loop's estimate `ν̂` plus the
     /// filter's correction `δν`, and at least the level `proved` by a body
     /// seen at rest.
-    fn axis(&self, closed: &ClosedLoop, correction: f64, proved: f64) -> Axis {
+    fn axis(&self, closed: &ClosedLoop, correction: f64, proved: f64, lag: f64) -> Axis {
         let law = closed.law().params();
         Axis {
             a_max: law.a_max,
             shape: law.shape,
             nu: (closed.nu_hat() + correction).max(proved),
-            lag: self.params.actuator_time_constant,
+            lag,
         }
     }
 
@@ -364,10 +380,10 @@ impl Chain {
         s
     }
 
-    /// `(∫F dt, max |F|)` from `t0` to `t1` of the force that reaches the
-    /// body, from the force `f0` at `t0` (the force is monotone within a
-    /// piece).
-    fn impulse(&self, axis: &Axis, mut f0: f64, t0: f64, t1: f64) -> (f64, f64) {
+    /// `(∫F dt, F(t1), max |F|)` from `t0` to `t1` of the force that
+    /// reaches the body, from the force `f0` at `t0` (the force is
+    /// monotone within a piece).
+    fn impulse(&self, axis: &Axis, mut f0: f64, t0: f64, t1: f64) -> (f64, f64, f64) {
         let (mut total, mut peak) = (0.0, f0.abs());
         for (u, dt) in self.pieces(t0, t1) {
             let (piece, f1) = axis.impulse(f0, u, dt);
@@ -375,7 +391,7 @@ impl Chain {
             peak = peak.max(f1.abs());
             f0 = f1;
         }
-        (total, peak)
+        (total, f0, peak)
     }
 
     /// The estimate at `time` from the readings `inputs`, the model at the
@@ -388,7 +404,7 @@ impl Chain {
         let Some(last) = self.memory.estimate.filter(|e| e.time <= time) else {
             return Estimate::first(time, readings, &self.noise, self.level_variance);
         };
-        let axis = self.axis(closed, last.level_correction, proved);
+        let axis = self.axis(closed, last.level_correction, proved, self.memory.lag);
         let state = self.run(&axis, last.state, last.time, time);
         let prior = Estimate {
             time,
@@ -436,7 +452,7 @@ impl Chain {
             }
             return Some((m, None));
         };
-        let base = self.axis(closed, 0.0, 0.0);
+        let base = self.axis(closed, 0.0, 0.0, self.memory.lag);
         let start = AxisState {
             x: anchor.position,
             v: 0.0,
@@ -500,15 +516,6 @@ impl Chain {
             self.check_step(h)?;
         }
         let last = self.memory.estimate.filter(|e| e.time <= time);
-        let (impulse, peak) = match last {
-            Some(last) => self.impulse(
-                &self.axis(closed, 0.0, 0.0),
-                last.state.force,
-                last.time,
-                time,
-            ),
-            None => (0.0, 0.0),
-        };
         // exact readings at rest at both ends of the step (to REST_SPEED,
         // and a position that moved no more): the friction held the largest
         // force of the step, but for what a change of the velocity by up to
@@ -521,22 +528,67 @@ impl Chain {
                     && inputs.velocity.abs() <= REST_SPEED
                     && (inputs.position - x).abs() <= REST_SPEED * (time - t)
             });
-        // (the adaptive estimate learns the level itself; and no proof
-        // goes beyond the support, which a mis-told chain could give)
-        let proved_level = match last {
-            Some(l) if at_rest && closed.posterior().is_none() => {
-                let law = closed.law().params();
-                let slack = 2.0 * REST_SPEED / (law.a_max * (time - l.time));
-                self.memory
-                    .proved_level
-                    .max(((peak - slack) / self.hold_ratio).min(law.support.nu_max))
+        let law = closed.law().params();
+        // the lag the readings show (exact readings, while the fit runs)
+        let told = self.params.actuator_time_constant;
+        let lag_fit = match (self.memory.lag_fit.as_deref(), last, self.memory.readings) {
+            (Some(fit), Some(_), Some((t0, _, v0))) if !fit.done() && t0 < time => {
+                let rest = |v: f64| if v.abs() <= REST_SPEED { 0.0 } else { v };
+                let r = StepReadings {
+                    v0: rest(v0),
+                    v1: rest(inputs.velocity),
+                    at_rest,
+                    h: time - t0,
+                };
+                let base = self.axis(closed, 0.0, 0.0, told);
+                Some(fit.update(law.a_max, r, |j, f0| {
+                    let axis = Axis {
+                        lag: told * lagfit::ratio(j),
+                        ..base
+                    };
+                    self.impulse(&axis, f0, t0, time)
+                }))
             }
+            (fit, ..) => fit.copied(),
+        };
+        // (a lag within 2 % of the model's is kept: a switch forgets the
+        // adaptive estimate's evidence)
+        let found = lag_fit
+            .and_then(|f| f.found())
+            .filter(|(r, _)| (told * r - self.memory.lag).abs() > 0.02 * self.memory.lag);
+        let lag = found.map_or(self.memory.lag, |(r, _)| told * r);
+        // the force at the last readings under that lag
+        let switched = lag != self.memory.lag;
+        let f_last = match (self.memory.lag_fit.as_deref(), found) {
+            (Some(fit), Some((_, index))) if switched => LagFit::at(&fit.forces, index),
+            _ => last.map_or(0.0, |l| l.state.force),
+        };
+        let (impulse, _, peak) = match last {
+            Some(l) => self.impulse(&self.axis(closed, 0.0, 0.0, lag), f_last, l.time, time),
+            None => (0.0, 0.0, 0.0),
+        };
+        // The level a body at rest proves (not with the adaptive estimate,
+        // which learns the level itself; and never beyond the support,
+        // which a mis-told chain could give): while the lag is fitted, the
+        // largest force withstood under the lag found.
+        let slack = |h: f64| 2.0 * REST_SPEED / (law.a_max * h);
+        let proof =
+            |peak: f64, h: f64| ((peak - slack(h)) / self.hold_ratio).min(law.support.nu_max);
+        let proved_level = match (lag_fit, last) {
+            _ if closed.posterior().is_some() => 0.0,
+            (Some(fit), Some(l)) if !fit.done() => {
+                let index = lagfit::index(lag / told);
+                proof(LagFit::at(&fit.rest_peak, index), time - l.time).max(0.0)
+            }
+            (_, Some(l)) if at_rest => self.memory.proved_level.max(proof(peak, time - l.time)),
             _ => self.memory.proved_level,
         };
-        let estimate = self.estimate(closed, time, &inputs, proved_level);
+        let mut estimate = self.estimate(closed, time, &inputs, proved_level);
+        if let (true, Some(fit), Some((_, index))) = (switched, lag_fit, found) {
+            estimate.state.force = LagFit::at(&fit.forces, index);
+        }
         let d = self.params.dead_time;
         let w = inputs.target_velocity;
-        let lag = self.params.actuator_time_constant;
         let stop_law = h.filter(|_| {
             lag > 0.0
                 && w == 0.0
@@ -556,21 +608,21 @@ impl Chain {
             (Some((m, s)), _) => {
                 let axis = Axis {
                     nu: m.braking_level(),
-                    ..self.axis(closed, 0.0, 0.0)
+                    ..self.axis(closed, 0.0, 0.0, lag)
                 };
                 (axis, axis, s)
             }
             (None, Some(p)) if stop_law.is_some() => (
                 Axis {
                     nu: p.mean.max(proved_level),
-                    ..self.axis(closed, 0.0, proved_level)
+                    ..self.axis(closed, 0.0, proved_level, lag)
                 },
-                self.axis(closed, 0.0, proved_level),
+                self.axis(closed, 0.0, proved_level, lag),
                 estimate.state,
             ),
             _ => (
-                self.axis(closed, estimate.level_correction, proved_level),
-                self.axis(closed, 0.0, proved_level),
+                self.axis(closed, estimate.level_correction, proved_level, lag),
+                self.axis(closed, 0.0, proved_level, lag),
                 estimate.state,
             ),
         };
@@ -662,6 +714,8 @@ impl Chain {
             proved_level,
             phase,
             membership: membership.map(|(m, _)| m),
+            // a fit that has stopped is of no more use
+            lag: (lag, lag_fit.filter(|f| !f.done()).map(Box::new)),
             level: law_axis.nu,
         })
     }
@@ -682,7 +736,7 @@ impl Chain {
     ) -> bool {
         let dir = s.v.signum();
         let braking = u * dir < 0.0 && (target - s.x) * dir > 0.0;
-        let lag = self.params.actuator_time_constant;
+        let lag = axis.lag;
         if !braking || s.v.abs() >= 4.0 * axis.a_max * (lag + h) || axis.nu <= 0.0 {
             return false;
         }
@@ -755,6 +809,10 @@ impl Chain {
     /// Makes `step` (evaluated at `time`) the memory of this communication
     /// point, and the closed loop's.
     pub fn commit(&mut self, closed: &mut ClosedLoop, time: f64, step: &Step) {
+        if step.lag.0 != self.memory.lag {
+            // the evidence so far was read through the mis-told lag
+            closed.forget_evidence();
+        }
         let before = closed.nu_hat();
         // the adaptive estimate's likelihood is of the velocity readings
         let readings = self.params.velocity_input.then_some(&step.readings);
@@ -779,6 +837,7 @@ impl Chain {
         m.proved_level = step.proved_level;
         m.phase = step.phase;
         m.membership = step.membership;
+        (m.lag, m.lag_fit) = step.lag.clone();
         m.readings = Some((time, step.readings.position, step.readings.velocity));
         if m.issued.back().is_some_and(|&(t, _)| t >= time) {
             // the same instant again (a repeated step): the newest decision

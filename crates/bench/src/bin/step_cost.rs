@@ -48,6 +48,7 @@ impl Fmu {
         info: &'static ModelInfo,
         reals: &[(RealVar, f64)],
         enums: &[(u32, i32)],
+        bools: &[(u32, c_int)],
     ) -> Self {
         unsafe {
             let lib = libloading::Library::new(lib).expect("load the FMU library");
@@ -101,6 +102,12 @@ impl Fmu {
             }
             for (vr, item) in enums {
                 assert_eq!(set_int(c, vr, 1, item), 0, "set {vr}");
+            }
+            let set_bool: libloading::Symbol<
+                unsafe extern "C" fn(Comp, *const c_uint, usize, *const c_int) -> c_int,
+            > = lib.get(b"fmi2SetBoolean").expect("symbol");
+            for (vr, b) in bools {
+                assert_eq!(set_bool(c, vr, 1, b), 0, "set {vr}");
             }
             assert_eq!(exit(c), 0, "fmi2ExitInitializationMode");
             let set_real = *lib.get(b"fmi2SetReal").expect("symbol");
@@ -181,6 +188,78 @@ fn drive<const CHAIN: bool>(
     force
 }
 
+/// Drives the controller `fmu` through the servo axis of the benchmark
+/// (inertia 3.8e-4 kg·m², torque 1.2 N·m, Coulomb level 0.3, stiction 1,
+/// the command through a 10 ms dead time and a 20 ms lag, exact over a
+/// step): moves of 15.7 rad back and forth, the next one started as soon
+/// as the body rests within 1 mrad of the target, so that every step is
+/// part of a move. `readings`: `0` exact, `1` a 17-bit encoder alone, `2`
+/// the encoder and a speed sensor (noise 0.01 rad/s, a fixed sequence).
+fn drive_servo(fmu: Option<&Fmu>, ins: &[u32; 3], outs: &[u32; 1], steps: usize, readings: u8) {
+    let (h, a, nu, lag): (f64, f64, f64, f64) = (1e-3, 1.2 / 3.8e-4, 0.3, 0.02);
+    let encoder = 2.0 * std::f64::consts::PI / 131_072.0;
+    let decay = (-h / lag).exp();
+    let (mut x, mut v, mut applied) = (0.0f64, 0.0f64, 0.0f64);
+    let mut line = [0.0f64; 10];
+    let mut target = 15.7;
+    // a fixed sequence of the sensor's noise (a linear congruential
+    // generator, uniform with the standard deviation 0.01 rad/s)
+    let mut seed = 12345u64;
+    let mut noise = || {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.01 * 12f64.sqrt()
+    };
+    for k in 0..steps {
+        let t = k as f64 * h;
+        if v == 0.0 && (x - target).abs() <= 1e-3 {
+            target = if target == 0.0 { 15.7 } else { 0.0 };
+        }
+        let measured = match readings {
+            0 => (x, v),
+            1 => ((x / encoder).round() * encoder, 0.0),
+            _ => ((x / encoder).round() * encoder, v + noise()),
+        };
+        let u = match fmu {
+            Some(f) => {
+                let mut out = [0.0];
+                unsafe {
+                    (f.set_real)(
+                        f.c,
+                        ins.as_ptr(),
+                        3,
+                        [measured.0, measured.1, target].as_ptr(),
+                    );
+                    (f.get_real)(f.c, outs.as_ptr(), 1, out.as_mut_ptr());
+                    (f.do_step)(f.c, t, h, 1);
+                }
+                out[0] / 1.2
+            }
+            None => black_box(if x < target { 1.0 } else { -1.0 }),
+        };
+        // the dead time (ten steps) and the lag, the force averaged over the step
+        let command = std::mem::replace(&mut line[k % 10], u);
+        let start = applied;
+        applied = command + (applied - command) * decay;
+        let force = 0.5 * (start + applied);
+        if v != 0.0 || force.abs() > nu {
+            let dir = if v != 0.0 { v.signum() } else { force.signum() };
+            let acc = a * (force - nu * dir);
+            let v1 = v + acc * h;
+            if v1 * dir < 0.0 {
+                let tau = -v / acc;
+                x += v * tau + 0.5 * acc * tau * tau;
+                v = 0.0;
+            } else {
+                x += v * h + 0.5 * acc * h * h;
+                v = v1;
+            }
+        }
+    }
+    black_box(x);
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let case = args
@@ -236,7 +315,7 @@ fn main() {
                     (cv::VELOCITY_NOISE, 1e-3),
                 ]);
             }
-            let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, controller, &reals, &enums) });
+            let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, controller, &reals, &enums, &[]) });
             let ins = [cv::POSITION.vr(), cv::VELOCITY.vr()];
             let outs = [cv::FORCE.vr()];
             // a double integrator with Coulomb friction 0.3 (and stiction),
@@ -249,6 +328,58 @@ fn main() {
             };
             black_box(force);
         }
+        "controller_servo_adaptive"
+        | "controller_servo_adaptive_encoder"
+        | "controller_servo_adaptive_encoder_speed"
+        | "controller_servo_minimax" => {
+            let lib = format!("{dir}/libfmu_controller.so");
+            let readings = if case.ends_with("encoder") {
+                1
+            } else if case.ends_with("speed") {
+                2
+            } else {
+                0
+            };
+            let mut enums = vec![
+                (
+                    cv::STRUCTURE.vr(),
+                    Structure::ClosedLoopBoundaryLayer.value(),
+                ),
+                (cv::RULE.vr(), Rule::MinimaxNoOvershoot.value()),
+            ];
+            if case.contains("adaptive") {
+                enums.push((cv::ADAPTATION.vr(), Adaptation::Posterior.value()));
+            }
+            let encoder_noise = 2.0 * std::f64::consts::PI / 131_072.0 / 12f64.sqrt();
+            let mut reals = vec![
+                (cv::SAMPLE_PERIOD, h),
+                (cv::SHARED.mass, 3.8e-4),
+                (cv::SHARED.force_max, 1.2),
+                (cv::POSITION_TOLERANCE, 1e-3),
+                (cv::VELOCITY_TOLERANCE, 1e-2),
+                (cv::DEAD_TIME, 0.01),
+                (cv::ACTUATOR_TIME_CONSTANT, 0.02),
+            ];
+            if readings > 0 {
+                reals.push((cv::POSITION_NOISE, encoder_noise));
+            }
+            if readings == 2 {
+                reals.push((cv::VELOCITY_NOISE, 0.01));
+            }
+            let mut bools = vec![];
+            if readings == 1 {
+                bools.push((cv::VELOCITY_INPUT.vr(), 0));
+            }
+            let fmu =
+                (!dry).then(|| unsafe { Fmu::load(&lib, controller, &reals, &enums, &bools) });
+            let ins = [
+                cv::POSITION.vr(),
+                cv::VELOCITY.vr(),
+                cv::TARGET_POSITION.vr(),
+            ];
+            let outs = [cv::FORCE.vr()];
+            drive_servo(fmu.as_ref(), &ins, &outs, steps, readings);
+        }
         "plant_coulomb_constant" | "plant_stribeck_ou" => {
             let lib = format!("{dir}/libfmu_plant.so");
             let stribeck = case.contains("stribeck");
@@ -260,7 +391,7 @@ fn main() {
                 enums.push((shared.process.vr(), Process::Ou.value()));
                 reals.push((shared.tau, 0.1));
             }
-            let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, plant, &reals, &enums) });
+            let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, plant, &reals, &enums, &[]) });
             let ins = [pv::FORCE.vr()];
             let outs = [pv::POSITION.vr(), pv::VELOCITY.vr()];
             let mut sum = 0.0;
