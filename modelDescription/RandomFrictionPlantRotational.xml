@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="RandomFrictionPlantRotational" guid="{6f891bb1-9dfc-88fd-8ceb-2128e45323b9}" description="A rotary axis with random friction: x1&apos; = x2, x2&apos; in a_max (u - V(t) F(x2)) with x1 the angle and a_max = torque_max/inertia, with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="RandomFrictionPlantRotational" guid="{4e0d68d5-0651-8c3f-ab5d-08df22df53cb}" description="A rotary axis with random friction: x1&apos; = x2, x2&apos; in a_max (u - V(t) F(x2)) with x1 the angle and a_max = torque_max/inertia, with stiction, friction-level process V and friction shape F, integrated exactly across stick-slip transitions." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="RandomFrictionPlantRotational" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -183,7 +183,7 @@
       <Real unit="s" min="0.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 32 -->
-    <ScalarVariable name="tolerance" valueReference="31" description="Relative tolerance of the integrator and its event location, 1e-14 &lt;= tolerance &lt;= 0.1; 0 = the tolerance of fmi2SetupExperiment when the master defines one, else 1e-9." causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tolerance" valueReference="31" description="Relative tolerance of the integrator and its event location, 1e-14 &lt;= tolerance &lt;= 0.1; 0 = the tolerance the master gives the experiment (fmi2SetupExperiment, fmi3EnterInitializationMode) when it defines one, else 1e-9." causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="0.1" start="1e-9"/>
     </ScalarVariable>
     <!-- index 33 -->

@@ -1,13 +1,12 @@
 //! `gen` and `build`: model descriptions, documentation, shared libraries, `.fmu` archives.
 
 use std::collections::BTreeSet;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use fmi_layer::{ModelInfo, docs, fmi3, model_description};
+use fmi_schema::{ModelInfo, docs, xml};
 
-use crate::util::{Result, cargo, output, root, run, target_dir, write_if_changed};
+use crate::util::{Result, cargo, output, root, run, target_dir, write_if_changed, write_zip};
 
 /// An FMI version the FMUs are built for: where its files go and what its
 /// shared libraries must export.
@@ -23,8 +22,8 @@ struct Standard {
     platform: &'static str,
     /// The C functions every library must export.
     functions: &'static [&'static str],
-    /// The model description of a table.
-    description: fn(&ModelInfo) -> String,
+    /// The standard, for its model description and documentation.
+    schema: fmi_schema::Standard,
 }
 
 const FMI2: Standard = Standard {
@@ -32,8 +31,8 @@ const FMI2: Standard = Standard {
     dir: "",
     package_suffix: "",
     platform: "linux64",
-    functions: &fmi_layer::ffi::EXPORTED_FUNCTIONS,
-    description: model_description,
+    functions: fmi_runtime::fmi2::FUNCTIONS,
+    schema: fmi_schema::Standard::Fmi2,
 };
 
 const FMI3: Standard = Standard {
@@ -41,8 +40,8 @@ const FMI3: Standard = Standard {
     dir: "fmi3",
     package_suffix: "-fmi3",
     platform: "x86_64-linux",
-    functions: &fmi3::ffi::EXPORTED_FUNCTIONS,
-    description: fmi3::xml::model_description,
+    functions: fmi_runtime::fmi3::FUNCTIONS,
+    schema: fmi_schema::Standard::Fmi3,
 };
 
 const STANDARDS: [Standard; 2] = [FMI2, FMI3];
@@ -120,13 +119,13 @@ fn generated() -> Result<Vec<(PathBuf, String)>> {
         let path = root()
             .join("modelDescription")
             .join(format!("{}.xml", info.model_identifier));
-        files.push((path, model_description(info)));
+        files.push((path, xml::fmi2::model_description(info)));
         if fmi3 {
             let path = root()
                 .join("modelDescription")
                 .join(FMI3.dir)
                 .join(format!("{}.xml", info.model_identifier));
-            files.push((path, fmi3::xml::model_description(info)));
+            files.push((path, xml::fmi3::model_description(info)));
         }
         reference.push_str(&docs::markdown(info));
     }
@@ -287,7 +286,7 @@ fn package_fmu(standard: Standard, info: &ModelInfo, library: &Path, archive: &P
     let entries: [(String, Vec<u8>); 3] = [
         (
             "modelDescription.xml".to_string(),
-            (standard.description)(info).into_bytes(),
+            xml::model_description(info, standard.schema).into_bytes(),
         ),
         (
             format!(
@@ -298,40 +297,10 @@ fn package_fmu(standard: Standard, info: &ModelInfo, library: &Path, archive: &P
         ),
         (
             "documentation/index.html".to_string(),
-            documentation(standard, info).into_bytes(),
+            docs::html(info, standard.schema).into_bytes(),
         ),
     ];
-    let file = std::fs::File::create(archive)
-        .map_err(|e| format!("cannot create {}: {e}", archive.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .unix_permissions(0o644);
-    for (name, bytes) in entries {
-        let fail = |e: &dyn std::fmt::Display| {
-            format!("cannot write {name} into {}: {e}", archive.display())
-        };
-        zip.start_file(name.as_str(), options)
-            .map_err(|e| fail(&e))?;
-        zip.write_all(&bytes).map_err(|e| fail(&e))?;
-    }
-    zip.finish()
-        .map_err(|e| format!("cannot finish {}: {e}", archive.display()))?;
-    Ok(())
-}
-
-/// The `documentation/index.html` of an FMU: the parameter reference, whose
-/// header names the standard and the GUID; the FMI 3.0 archives name FMI
-/// 3.0 and the instantiation token (the same string).
-fn documentation(standard: Standard, info: &ModelInfo) -> String {
-    let html = docs::html(info);
-    if standard.version == FMI2.version {
-        return html;
-    }
-    html.replace(
-        "FMI 2.0 Co-Simulation, GUID",
-        "FMI 3.0 Co-Simulation, instantiationToken",
-    )
+    write_zip(archive, &entries)
 }
 
 /// `path` relative to the workspace root, for messages.

@@ -11,14 +11,13 @@
 //! the variable tables; the scenario is written in the translational names
 //! and put in a twin's names by the rotational mapping.
 
-use std::io::{self, Write};
+use std::io;
 use std::path::{Path, PathBuf};
 
-use fmi_layer::{Causality, ModelInfo, VarType};
-use quick_xml::Writer;
-use quick_xml::events::{BytesDecl, Event};
+use fmi_schema::xml::{W, document, real, write_unit};
+use fmi_schema::{Causality, ModelInfo, VarType, Variable};
 
-use crate::util::{Result, target_dir};
+use crate::util::{Result, target_dir, write_zip};
 
 const SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";
 const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
@@ -101,7 +100,7 @@ impl Loop {
     }
 
     /// The variable of `component` that the translational `name` means.
-    fn variable(&self, component: &str, name: &str) -> &'static fmi_layer::Variable {
+    fn variable(&self, component: &str, name: &str) -> &'static Variable {
         let info = self.info(component);
         let name = (self.rename)(name);
         let vr = info
@@ -111,16 +110,12 @@ impl Loop {
     }
 
     /// The Real connectors of `component`: the variables it is connected by.
-    fn connectors(&self, component: &str) -> Vec<&'static fmi_layer::Variable> {
+    fn connectors(&self, component: &str) -> Vec<&'static Variable> {
         let mut out = Vec::new();
         for (from, out_var, to, in_var) in CONNECTIONS {
             for (c, v) in [(from, out_var), (to, in_var)] {
                 let var = self.variable(c, v);
-                if c == component
-                    && !out
-                        .iter()
-                        .any(|w: &&fmi_layer::Variable| w.name == var.name)
-                {
+                if c == component && !out.iter().any(|w: &&Variable| w.name == var.name) {
                     out.push(var);
                 }
             }
@@ -133,22 +128,6 @@ fn fmu_file(info: &ModelInfo) -> String {
     format!("resources/{}.fmu", info.model_identifier)
 }
 
-fn real(x: f64) -> String {
-    format!("{x:?}")
-}
-
-type W = Writer<Vec<u8>>;
-
-fn document(write: impl FnOnce(&mut W) -> io::Result<()>) -> String {
-    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
-        .and_then(|_| write(&mut w))
-        .expect("writing to a Vec cannot fail");
-    let mut text = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
-    text.push('\n');
-    text
-}
-
 /// `SystemStructure.ssd` (SSP 1.0 section 5).
 fn ssd(l: &Loop) -> String {
     document(|w| {
@@ -158,7 +137,7 @@ fn ssd(l: &Loop) -> String {
             .with_attribute(("xmlns:oms", OMS))
             .with_attribute(("version", "1.0"))
             .with_attribute(("name", l.name))
-            .with_attribute(("generationTool", fmi_layer::xml::GENERATION_TOOL))
+            .with_attribute(("generationTool", fmi_schema::xml::GENERATION_TOOL))
             .write_inner_content(|w| {
                 write_system(w, l)?;
                 write_units(w, l)?;
@@ -259,18 +238,7 @@ fn write_units(w: &mut W, l: &Loop) -> io::Result<()> {
     }
     w.create_element("ssd:Units").write_inner_content(|w| {
         for u in l.controller.units.iter().filter(|u| used.contains(&u.name)) {
-            w.create_element("ssc:Unit")
-                .with_attribute(("name", u.name))
-                .write_inner_content(|w| {
-                    let mut base = w.create_element("ssc:BaseUnit");
-                    for (name, exp) in [("kg", u.kg), ("m", u.m), ("s", u.s), ("rad", u.rad)] {
-                        if exp != 0 {
-                            base = base.with_attribute((name, exp.to_string().as_str()));
-                        }
-                    }
-                    base.write_empty()?;
-                    Ok(())
-                })?;
+            write_unit(w, "ssc:Unit", "ssc:BaseUnit", u)?;
         }
         Ok(())
     })?;
@@ -337,12 +305,7 @@ fn ssv(l: &Loop) -> String {
     })
 }
 
-fn write_value(
-    w: &mut W,
-    info: &ModelInfo,
-    v: &fmi_layer::Variable,
-    value: &Setting,
-) -> io::Result<()> {
+fn write_value(w: &mut W, info: &ModelInfo, v: &Variable, value: &Setting) -> io::Result<()> {
     match (value, v.ty) {
         (Setting::Real(x), VarType::Real { .. }) => {
             let mut e = w
@@ -386,22 +349,6 @@ pub fn build(fmu_dir: &Path) -> Result<Vec<PathBuf>> {
         out.push(archive);
     }
     Ok(out)
-}
-
-fn write_zip(archive: &Path, entries: &[(String, Vec<u8>)]) -> Result<()> {
-    let fail = |e: &dyn std::fmt::Display| format!("cannot write {}: {e}", archive.display());
-    let file = std::fs::File::create(archive).map_err(|e| fail(&e))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .unix_permissions(0o644);
-    for (name, bytes) in entries {
-        zip.start_file(name.as_str(), options)
-            .map_err(|e| fail(&e))?;
-        zip.write_all(bytes).map_err(|e| fail(&e))?;
-    }
-    zip.finish().map_err(|e| fail(&e))?;
-    Ok(())
 }
 
 #[cfg(test)]

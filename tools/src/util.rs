@@ -78,3 +78,25 @@ pub fn write_if_changed(path: &Path, content: &str) -> Result<bool> {
     std::fs::write(path, content).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     Ok(true)
 }
+
+/// Writes a zip archive of `entries` (name inside the archive, bytes),
+/// deflated, readable by everyone: the `.fmu` and `.ssp` archives.
+pub fn write_zip(archive: &Path, entries: &[(String, Vec<u8>)]) -> Result<()> {
+    use std::io::Write;
+    let fail = |what: &str, e: &dyn std::fmt::Display| {
+        format!("cannot write {what}{}: {e}", archive.display())
+    };
+    let file = std::fs::File::create(archive).map_err(|e| fail("", &e))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    for (name, bytes) in entries {
+        let into = format!("{name} into ");
+        zip.start_file(name.as_str(), options)
+            .map_err(|e| fail(&into, &e))?;
+        zip.write_all(bytes).map_err(|e| fail(&into, &e))?;
+    }
+    zip.finish().map_err(|e| fail("", &e))?;
+    Ok(())
+}

@@ -10,29 +10,55 @@ pub enum Error {
     /// An `.fmu` file is not where the master looks for it.
     Missing(PathBuf),
     /// The `fmi` crate could not unpack or load an FMU.
-    Load { path: PathBuf, message: String },
+    Load {
+        /// The `.fmu` file.
+        path: PathBuf,
+        /// The `fmi` crate's reason.
+        message: String,
+    },
     /// `modelDescription.xml` could not be read.
-    Description { fmu: String, message: String },
+    Description {
+        /// The FMU.
+        fmu: String,
+        /// The reader's reason.
+        message: String,
+    },
     /// No variable of that name.
-    UnknownVariable { fmu: String, name: String },
+    UnknownVariable {
+        /// The FMU.
+        fmu: String,
+        /// The name asked for.
+        name: String,
+    },
     /// A value of the wrong type for the variable.
     WrongType {
+        /// The FMU.
         fmu: String,
+        /// The variable.
         name: String,
+        /// Its type.
         expected: String,
+        /// The type of the value given.
         got: String,
     },
     /// An enumeration item that the variable's type does not declare.
     UnknownItem {
+        /// The FMU.
         fmu: String,
+        /// The variable.
         name: String,
+        /// The item given.
         item: String,
+        /// The items of its type.
         items: Vec<String>,
     },
     /// An FMI call returned `fmi2Discard`, `fmi2Error` or `fmi2Fatal`.
     Call {
+        /// The instance.
         instance: String,
+        /// The FMI function.
         function: &'static str,
+        /// The status it returned.
         status: String,
     },
     /// A scenario that cannot be run.

@@ -21,7 +21,7 @@
 
 /// The model-description reader (the FMI layer's: one reader for the
 /// master and the tests).
-pub use fmi_layer::description;
+pub use fmi_schema::description;
 mod error;
 pub mod master;
 pub mod scenario;

@@ -11,7 +11,7 @@
 
 use std::collections::BTreeMap;
 
-use fmi_layer::Enumeration;
+use fmi_schema::Enumeration;
 use rtoc::control::controller::Actuator;
 use rtoc::control::decision::Rule;
 use rtoc::control::law::Structure;

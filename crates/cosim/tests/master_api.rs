@@ -5,7 +5,7 @@
 mod common;
 
 use cosim::{Error, Fmus, Scenario, Value};
-use fmi_layer::Enumeration;
+use fmi_schema::Enumeration;
 use rtoc_fmus::types::Rule;
 
 #[test]

@@ -5,4 +5,4 @@
 //! instantiated for the controller model; `cargo xtask build` packages it
 //! as `fmi3/TimeOptimalController.fmu`.
 
-fmi_layer::export_fmi3!(rtoc_fmus::controller::Controller);
+fmi_runtime::export_fmi3!(rtoc_fmus::controller::Controller);

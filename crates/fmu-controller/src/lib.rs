@@ -3,4 +3,4 @@
 //! All of it is the FMI 2.0 layer (`fmi-layer`) instantiated for the controller
 //! model; `cargo xtask build` packages it as `TimeOptimalController.fmu`.
 
-fmi_layer::export_fmi2!(rtoc_fmus::controller::Controller);
+fmi_runtime::export_fmi2!(rtoc_fmus::controller::Controller);

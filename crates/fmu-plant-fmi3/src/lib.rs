@@ -5,4 +5,4 @@
 //! instantiated for the plant model; `cargo xtask build` packages it as
 //! `fmi3/RandomFrictionPlant.fmu`.
 
-fmi_layer::export_fmi3!(rtoc_fmus::plant::Plant);
+fmi_runtime::export_fmi3!(rtoc_fmus::plant::Plant);

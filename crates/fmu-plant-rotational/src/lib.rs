@@ -5,4 +5,4 @@
 //! its rotational table (`rtoc_fmus::rotational`); `cargo xtask build`
 //! packages it as `RandomFrictionPlantRotational.fmu`.
 
-fmi_layer::export_fmi2!(rtoc_fmus::rotational::PlantRotational);
+fmi_runtime::export_fmi2!(rtoc_fmus::rotational::PlantRotational);

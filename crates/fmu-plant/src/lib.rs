@@ -3,4 +3,4 @@
 //! All of it is the FMI 2.0 layer (`fmi-layer`) instantiated for the plant model;
 //! `cargo xtask build` packages it as `RandomFrictionPlant.fmu`.
 
-fmi_layer::export_fmi2!(rtoc_fmus::plant::Plant);
+fmi_runtime::export_fmi2!(rtoc_fmus::plant::Plant);

@@ -15,7 +15,7 @@ pub mod plant;
 pub mod rotational;
 pub mod types;
 
-use fmi_layer::{ModelInfo, Unit};
+use fmi_schema::{ModelInfo, Unit};
 
 /// Both FMUs.
 pub fn all() -> [&'static ModelInfo; 2] {
@@ -76,7 +76,7 @@ pub const UNITS: &[Unit] = &[
 ];
 
 /// The simulated span and communication step both FMUs suggest.
-pub const DEFAULT_EXPERIMENT: fmi_layer::DefaultExperiment = fmi_layer::DefaultExperiment {
+pub const DEFAULT_EXPERIMENT: fmi_schema::DefaultExperiment = fmi_schema::DefaultExperiment {
     start_time: 0.0,
     stop_time: 5.0,
     step_size: 1e-3,
@@ -95,7 +95,7 @@ pub const DEFAULT_EXPERIMENT: fmi_layer::DefaultExperiment = fmi_layer::DefaultE
 /// bound. `crates/fmus/tests/declared_ranges.rs` checks every bound.
 pub mod shared {
     use crate::types::{Density, FrictionModel, Process};
-    use fmi_layer::{Enumeration, Variable};
+    use fmi_schema::{Enumeration, Variable};
 
     /// `mass`.
     pub const MASS: Variable = Variable::parameter_real(
@@ -268,8 +268,10 @@ mod tests {
     use std::collections::BTreeMap;
 
     use super::*;
-    use fmi_layer::description::Variables;
-    use fmi_layer::{Instance, Logger, Model, Status, VarType, model_description};
+    use fmi_runtime::{Instance, Logger, Model, Status};
+    use fmi_schema::description::Variables;
+    use fmi_schema::xml::fmi2::model_description;
+    use fmi_schema::{Standard, VarType};
 
     #[test]
     fn the_tables_are_valid() {
@@ -301,7 +303,7 @@ mod tests {
         type Description = fn(&ModelInfo) -> String;
         let fronts: [(&str, Description); 2] = [
             ("", model_description),
-            ("fmi3/", fmi_layer::fmi3::xml::model_description),
+            ("fmi3/", fmi_schema::xml::fmi3::model_description),
         ];
         for info in all() {
             for (dir, description) in fronts {
@@ -592,7 +594,7 @@ mod tests {
         for v in c
             .variables
             .iter()
-            .filter(|v| v.causality == fmi_layer::Causality::Parameter)
+            .filter(|v| v.causality == fmi_schema::Causality::Parameter)
         {
             let Some(w) = p.variables.iter().find(|w| w.name == v.name) else {
                 continue;
@@ -646,7 +648,10 @@ mod tests {
     #[test]
     fn the_parameter_reference_lists_every_variable() {
         for info in all() {
-            let (md, html) = (fmi_layer::docs::markdown(info), fmi_layer::docs::html(info));
+            let (md, html) = (
+                fmi_schema::docs::markdown(info),
+                fmi_schema::docs::html(info, Standard::Fmi2),
+            );
             for v in info.variables {
                 assert!(md.contains(&format!("`{}`", v.name)), "{}", v.name);
                 assert!(

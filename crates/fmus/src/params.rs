@@ -4,7 +4,8 @@
 //! [`ParamError`], naming the FMU variable.
 
 use crate::types::{Density, FrictionModel, Process};
-use fmi_layer::{EnumVar, Enumeration, IntegerVar, RealVar, StringVar, Values, Variable};
+use fmi_runtime::{EnumVar, IntegerVar, RealVar, StringVar, Values};
+use fmi_schema::{Enumeration, Variable};
 use rtoc::density::{DensityKind, Support};
 use rtoc::error::{ParamError, ParamResult};
 use rtoc::friction::FrictionShape;

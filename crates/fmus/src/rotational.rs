@@ -20,9 +20,8 @@
 use std::borrow::Cow;
 use std::sync::LazyLock;
 
-use fmi_layer::{
-    Dependencies, Experiment, Logger, Model, ModelError, ModelInfo, Unit, Values, Variable,
-};
+use fmi_runtime::{Experiment, Logger, Model, ModelError, Values};
+use fmi_schema::{Dependencies, ModelInfo, Unit, Variable};
 
 use crate::controller::{self, Controller};
 use crate::plant::{self, Plant};
@@ -570,7 +569,7 @@ pub type PlantRotational = Rotational<Plant>;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi_layer::{Instance, Status};
+    use fmi_runtime::{Instance, Status};
 
     fn pairs() -> [(&'static ModelInfo, &'static ModelInfo); 2] {
         let [c, p] = crate::all();
@@ -753,7 +752,7 @@ mod tests {
             let messages = std::sync::Arc::new(std::sync::Mutex::new(Vec::new()));
             let sink = messages.clone();
             let log = Logger::new(
-                fmi_layer::LogTarget::Rust(Box::new(move |_, _, m| {
+                fmi_runtime::LogTarget::Rust(Box::new(move |_, _, m| {
                     sink.lock().unwrap().push(m.to_string())
                 })),
                 "twin",

@@ -10,7 +10,7 @@
 //! [`CoreActuator`]) carry their parameters and know nothing of FMI; the
 //! `From` conversions here say which item each one is.
 
-use fmi_layer::enumeration;
+use fmi_schema::enumeration;
 use rtoc::control::controller::Actuator as CoreActuator;
 use rtoc::control::decision::Rule as CoreRule;
 use rtoc::control::law::Structure as LawStructure;

@@ -9,9 +9,8 @@
 //! at it and accept one just inside. Bounds that depend on other
 //! parameters are not declared and are checked by the core's own tests.
 
-use fmi_layer::{
-    Causality, Experiment, IntegerVar, Logger, Model, ModelInfo, RealVar, Values, VarType,
-};
+use fmi_runtime::{Experiment, IntegerVar, Logger, Model, RealVar, Values};
+use fmi_schema::{Causality, ModelInfo, VarType};
 use rtoc_fmus::controller::Controller;
 use rtoc_fmus::controller::variables::var as cv;
 use rtoc_fmus::plant::Plant;

@@ -3,7 +3,8 @@
 //! structure and plant process, with Coulomb and Stribeck friction, and a
 //! deserialized state continues bit for bit as the saved instance.
 
-use fmi_layer::{FmuState, Instance, Logger, Model, Status, VarType};
+use fmi_runtime::{FmuState, Instance, Logger, Model, Status};
+use fmi_schema::VarType;
 use rtoc_fmus::controller::Controller;
 use rtoc_fmus::plant::Plant;
 

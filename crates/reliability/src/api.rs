@@ -1,5 +1,6 @@
 //! The shipped shared libraries, loaded with `dlopen`, and their 34 FMI 2.0
-//! functions as a table of C function pointers.
+//! functions as typed C function pointers (those the runtime's table of
+//! FMI 2.0 functions generates, so that no signature is written twice).
 //!
 //! The tests call exactly what an importer calls: the release `cdylib`s
 //! `libfmu_controller.so` and `libfmu_plant.so` (the binaries inside the
@@ -15,16 +16,13 @@
 //!   `cargo test --workspace` never tests stale binaries (cargo's own
 //!   up-to-date check makes the call cheap when nothing changed).
 
-use std::ffi::{c_int, c_void};
+use std::ffi::c_void;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-use fmi_layer::ModelInfo;
-use fmi_layer::types::{
-    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
-    fmi2Real, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference,
-};
+use fmi_runtime::fmi2::import::Functions;
+use fmi_schema::ModelInfo;
 
 /// The two FMUs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -71,202 +69,68 @@ impl Kind {
     }
 }
 
-/// `fmi2Instantiate`.
-pub type InstantiateFn = unsafe extern "C" fn(
-    fmi2String,
-    fmi2Type,
-    fmi2String,
-    fmi2String,
-    *const fmi2CallbackFunctions,
-    fmi2Boolean,
-    fmi2Boolean,
-) -> fmi2Component;
-
-/// The FMI 2.0 Co-Simulation functions of one library.
-#[allow(missing_docs, clippy::type_complexity)]
+/// The FMI 2.0 Co-Simulation functions of one loaded library: the typed
+/// pointers the runtime's table of FMI 2.0 functions generates
+/// ([`Functions`], statuses as `c_int`s), reached through the `Api`
+/// (`(api.do_step)(...)`).
 pub struct Api {
+    /// The library's path.
     pub path: PathBuf,
-    pub get_types_platform: unsafe extern "C" fn() -> *const std::ffi::c_char,
-    pub get_version: unsafe extern "C" fn() -> *const std::ffi::c_char,
-    pub set_debug_logging:
-        unsafe extern "C" fn(fmi2Component, fmi2Boolean, usize, *const fmi2String) -> c_int,
-    pub instantiate: InstantiateFn,
-    pub free_instance: unsafe extern "C" fn(fmi2Component),
-    pub setup_experiment: unsafe extern "C" fn(
-        fmi2Component,
-        fmi2Boolean,
-        fmi2Real,
-        fmi2Real,
-        fmi2Boolean,
-        fmi2Real,
-    ) -> c_int,
-    pub enter_initialization_mode: unsafe extern "C" fn(fmi2Component) -> c_int,
-    pub exit_initialization_mode: unsafe extern "C" fn(fmi2Component) -> c_int,
-    pub terminate: unsafe extern "C" fn(fmi2Component) -> c_int,
-    pub reset: unsafe extern "C" fn(fmi2Component) -> c_int,
-    pub get_real: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *mut fmi2Real,
-    ) -> c_int,
-    pub get_integer: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *mut fmi2Integer,
-    ) -> c_int,
-    pub get_boolean: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *mut fmi2Boolean,
-    ) -> c_int,
-    pub get_string: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *mut fmi2String,
-    ) -> c_int,
-    pub set_real: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Real,
-    ) -> c_int,
-    pub set_integer: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Integer,
-    ) -> c_int,
-    pub set_boolean: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Boolean,
-    ) -> c_int,
-    pub set_string: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2String,
-    ) -> c_int,
-    pub get_fmu_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> c_int,
-    pub set_fmu_state: unsafe extern "C" fn(fmi2Component, fmi2FMUstate) -> c_int,
-    pub free_fmu_state: unsafe extern "C" fn(fmi2Component, *mut fmi2FMUstate) -> c_int,
-    pub serialized_fmu_state_size:
-        unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut usize) -> c_int,
-    pub serialize_fmu_state:
-        unsafe extern "C" fn(fmi2Component, fmi2FMUstate, *mut fmi2Byte, usize) -> c_int,
-    pub deserialize_fmu_state:
-        unsafe extern "C" fn(fmi2Component, *const fmi2Byte, usize, *mut fmi2FMUstate) -> c_int,
-    pub get_directional_derivative: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Real,
-        *mut fmi2Real,
-    ) -> c_int,
-    pub set_real_input_derivatives: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Integer,
-        *const fmi2Real,
-    ) -> c_int,
-    pub get_real_output_derivatives: unsafe extern "C" fn(
-        fmi2Component,
-        *const fmi2ValueReference,
-        usize,
-        *const fmi2Integer,
-        *mut fmi2Real,
-    ) -> c_int,
-    pub do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> c_int,
-    pub cancel_step: unsafe extern "C" fn(fmi2Component) -> c_int,
-    pub get_status: unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut c_int) -> c_int,
-    pub get_real_status:
-        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Real) -> c_int,
-    pub get_integer_status:
-        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Integer) -> c_int,
-    pub get_boolean_status:
-        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> c_int,
-    pub get_string_status:
-        unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2String) -> c_int,
+    functions: Functions,
     /// Kept loaded for the life of the process.
     _library: libloading::Library,
 }
 
-// SAFETY: the table holds plain function pointers into a library that is never
-// unloaded; the FMU's functions are reentrant for distinct instances (docs/design.md section 6).
-unsafe impl Sync for Api {}
-unsafe impl Send for Api {}
+impl std::ops::Deref for Api {
+    type Target = Functions;
+
+    fn deref(&self) -> &Functions {
+        &self.functions
+    }
+}
 
 impl Api {
-    /// Loads `path` and resolves all 34 functions; panics with the reason.
+    /// Loads `path` and resolves every function of the FMI 2.0 table;
+    /// panics with the reason.
     pub fn load(path: &Path) -> Self {
-        assert!(
-            path.exists(),
-            "{} not found: build the FMUs with `cargo xtask build` (or set RTOC_FMU_LIB_DIR)",
-            path.display()
-        );
-        // SAFETY: loading our own cdylib; its initialisers are Rust's (none).
-        let library = unsafe { libloading::Library::new(path) }
-            .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
-        macro_rules! sym {
-            ($name:literal) => {{
-                // SAFETY: the symbol has the C signature of the FMI 2.0 header,
-                // which the field's type spells out.
-                let s = unsafe { library.get::<*const c_void>(concat!($name, "\0").as_bytes()) }
-                    .unwrap_or_else(|e| {
-                        panic!("{} does not export {}: {e}", path.display(), $name)
-                    });
-                let p: *const c_void = *s;
-                // SAFETY: as above; a function pointer has the size of a data pointer here.
-                unsafe { std::mem::transmute_copy(&p) }
-            }};
-        }
+        let (functions, library) = load(path, |lookup| {
+            // SAFETY: the library is an FMI 2.0 FMU of this project: each
+            // symbol of the table is that C function, with the signature of
+            // the FMI 2.0 header that the table spells out.
+            unsafe { Functions::resolve(lookup) }
+        });
         Self {
             path: path.to_path_buf(),
-            get_types_platform: sym!("fmi2GetTypesPlatform"),
-            get_version: sym!("fmi2GetVersion"),
-            set_debug_logging: sym!("fmi2SetDebugLogging"),
-            instantiate: sym!("fmi2Instantiate"),
-            free_instance: sym!("fmi2FreeInstance"),
-            setup_experiment: sym!("fmi2SetupExperiment"),
-            enter_initialization_mode: sym!("fmi2EnterInitializationMode"),
-            exit_initialization_mode: sym!("fmi2ExitInitializationMode"),
-            terminate: sym!("fmi2Terminate"),
-            reset: sym!("fmi2Reset"),
-            get_real: sym!("fmi2GetReal"),
-            get_integer: sym!("fmi2GetInteger"),
-            get_boolean: sym!("fmi2GetBoolean"),
-            get_string: sym!("fmi2GetString"),
-            set_real: sym!("fmi2SetReal"),
-            set_integer: sym!("fmi2SetInteger"),
-            set_boolean: sym!("fmi2SetBoolean"),
-            set_string: sym!("fmi2SetString"),
-            get_fmu_state: sym!("fmi2GetFMUstate"),
-            set_fmu_state: sym!("fmi2SetFMUstate"),
-            free_fmu_state: sym!("fmi2FreeFMUstate"),
-            serialized_fmu_state_size: sym!("fmi2SerializedFMUstateSize"),
-            serialize_fmu_state: sym!("fmi2SerializeFMUstate"),
-            deserialize_fmu_state: sym!("fmi2DeSerializeFMUstate"),
-            get_directional_derivative: sym!("fmi2GetDirectionalDerivative"),
-            set_real_input_derivatives: sym!("fmi2SetRealInputDerivatives"),
-            get_real_output_derivatives: sym!("fmi2GetRealOutputDerivatives"),
-            do_step: sym!("fmi2DoStep"),
-            cancel_step: sym!("fmi2CancelStep"),
-            get_status: sym!("fmi2GetStatus"),
-            get_real_status: sym!("fmi2GetRealStatus"),
-            get_integer_status: sym!("fmi2GetIntegerStatus"),
-            get_boolean_status: sym!("fmi2GetBooleanStatus"),
-            get_string_status: sym!("fmi2GetStringStatus"),
+            functions,
             _library: library,
         }
     }
+}
+
+/// Loads the shared library at `path` (kept loaded by the caller) and
+/// resolves its functions with `resolve`; panics with the reason.
+pub fn load<T>(
+    path: &Path,
+    resolve: impl FnOnce(&mut dyn FnMut(&str) -> *const c_void) -> Result<T, &'static str>,
+) -> (T, libloading::Library) {
+    assert!(
+        path.exists(),
+        "{} not found: build the FMUs with `cargo xtask build` (or set RTOC_FMU_LIB_DIR)",
+        path.display()
+    );
+    // SAFETY: loading our own cdylib, whose initialisers are Rust's (none).
+    let library = unsafe { libloading::Library::new(path) }
+        .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
+    let mut lookup = |name: &str| {
+        // SAFETY: the address is only read as a pointer here; the caller's
+        // `resolve` says what it points to.
+        unsafe { library.get::<*const c_void>(name.as_bytes()) }
+            .map(|s| *s)
+            .unwrap_or(std::ptr::null())
+    };
+    let resolved = resolve(&mut lookup)
+        .unwrap_or_else(|name| panic!("{} does not export {name}", path.display()));
+    (resolved, library)
 }
 
 /// The workspace root.

@@ -20,7 +20,7 @@
 
 use std::collections::BTreeMap;
 
-use fmi_layer::{Causality, VarType, Variable};
+use fmi_schema::{Causality, VarType, Variable};
 use serde_json::Value as Json;
 
 use crate::Status;

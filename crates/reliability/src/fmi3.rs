@@ -8,13 +8,14 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::ptr;
 use std::sync::{Mutex, OnceLock};
 
-use fmi_layer::fmi3::types::{
-    fmi3Boolean, fmi3Float64, fmi3Instance, fmi3InstanceEnvironment, fmi3Int32, fmi3Int64,
-    fmi3String, fmi3ValueReference,
+use fmi_runtime::Status;
+use fmi_runtime::fmi3::import::Functions;
+use fmi_runtime::fmi3::types::{
+    fmi3Instance, fmi3InstanceEnvironment, fmi3String, fmi3ValueReference,
 };
-use fmi_layer::{Status, VarType};
+use fmi_schema::VarType;
 
-use crate::api::{Kind, library_dir};
+use crate::api::{Kind, library_dir, load};
 use crate::fmu::{Log, Message, Val, status};
 use crate::importer::{Importer, string_bits};
 
@@ -22,62 +23,21 @@ type Get<T> =
     unsafe extern "C" fn(fmi3Instance, *const fmi3ValueReference, usize, *mut T, usize) -> c_int;
 type Set<T> =
     unsafe extern "C" fn(fmi3Instance, *const fmi3ValueReference, usize, *const T, usize) -> c_int;
-type LogMessage = unsafe extern "C" fn(fmi3InstanceEnvironment, c_int, fmi3String, fmi3String);
 
-/// The FMI 3.0 functions the battery calls, of one library.
-#[allow(missing_docs, clippy::type_complexity)]
+/// The FMI 3.0 functions of one library: the typed pointers the runtime's
+/// table of FMI 3.0 functions generates ([`Functions`]).
 pub struct Api3 {
-    pub instantiate_co_simulation: unsafe extern "C" fn(
-        fmi3String,
-        fmi3String,
-        fmi3String,
-        fmi3Boolean,
-        fmi3Boolean,
-        fmi3Boolean,
-        fmi3Boolean,
-        *const fmi3ValueReference,
-        usize,
-        fmi3InstanceEnvironment,
-        Option<LogMessage>,
-        *const c_void,
-    ) -> fmi3Instance,
-    pub free_instance: unsafe extern "C" fn(fmi3Instance),
-    pub enter_initialization_mode: unsafe extern "C" fn(
-        fmi3Instance,
-        fmi3Boolean,
-        fmi3Float64,
-        fmi3Float64,
-        fmi3Boolean,
-        fmi3Float64,
-    ) -> c_int,
-    pub exit_initialization_mode: unsafe extern "C" fn(fmi3Instance) -> c_int,
-    pub reset: unsafe extern "C" fn(fmi3Instance) -> c_int,
-    pub do_step: unsafe extern "C" fn(
-        fmi3Instance,
-        fmi3Float64,
-        fmi3Float64,
-        fmi3Boolean,
-        *mut fmi3Boolean,
-        *mut fmi3Boolean,
-        *mut fmi3Boolean,
-        *mut fmi3Float64,
-    ) -> c_int,
-    pub get_float64: Get<fmi3Float64>,
-    pub get_int32: Get<fmi3Int32>,
-    pub get_int64: Get<fmi3Int64>,
-    pub get_boolean: Get<fmi3Boolean>,
-    pub get_string: Get<fmi3String>,
-    pub set_float64: Set<fmi3Float64>,
-    pub set_int32: Set<fmi3Int32>,
-    pub set_int64: Set<fmi3Int64>,
-    pub set_boolean: Set<fmi3Boolean>,
-    pub set_string: Set<fmi3String>,
+    functions: Functions,
     _library: libloading::Library,
 }
 
-// SAFETY: as for `Api`: plain function pointers into a library never unloaded.
-unsafe impl Sync for Api3 {}
-unsafe impl Send for Api3 {}
+impl std::ops::Deref for Api3 {
+    type Target = Functions;
+
+    fn deref(&self) -> &Functions {
+        &self.functions
+    }
+}
 
 impl Api3 {
     fn load(kind: Kind) -> Self {
@@ -85,45 +45,14 @@ impl Api3 {
             Kind::Controller => "libfmu_controller_fmi3.so",
             Kind::Plant => "libfmu_plant_fmi3.so",
         };
-        let path = library_dir().join(file);
-        assert!(
-            path.exists(),
-            "{} not found: build the FMUs with `cargo xtask build` (or set RTOC_FMU_LIB_DIR)",
-            path.display()
-        );
-        // SAFETY: loading our own cdylib; its initialisers are Rust's (none).
-        let library = unsafe { libloading::Library::new(&path) }
-            .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()));
-        macro_rules! sym {
-            ($name:literal) => {{
-                // SAFETY: the symbol has the C signature of the FMI 3.0 header,
-                // which the field's type spells out.
-                let s = unsafe { library.get::<*const c_void>(concat!($name, "\0").as_bytes()) }
-                    .unwrap_or_else(|e| {
-                        panic!("{} does not export {}: {e}", path.display(), $name)
-                    });
-                let p: *const c_void = *s;
-                // SAFETY: as above; a function pointer has the size of a data pointer here.
-                unsafe { std::mem::transmute_copy(&p) }
-            }};
-        }
+        let (functions, library) = load(&library_dir().join(file), |lookup| {
+            // SAFETY: the library is an FMI 3.0 FMU of this project: each
+            // symbol of the table is that C function, with the signature of
+            // the FMI 3.0 header that the table spells out.
+            unsafe { Functions::resolve(lookup) }
+        });
         Self {
-            instantiate_co_simulation: sym!("fmi3InstantiateCoSimulation"),
-            free_instance: sym!("fmi3FreeInstance"),
-            enter_initialization_mode: sym!("fmi3EnterInitializationMode"),
-            exit_initialization_mode: sym!("fmi3ExitInitializationMode"),
-            reset: sym!("fmi3Reset"),
-            do_step: sym!("fmi3DoStep"),
-            get_float64: sym!("fmi3GetFloat64"),
-            get_int32: sym!("fmi3GetInt32"),
-            get_int64: sym!("fmi3GetInt64"),
-            get_boolean: sym!("fmi3GetBoolean"),
-            get_string: sym!("fmi3GetString"),
-            set_float64: sym!("fmi3SetFloat64"),
-            set_int32: sym!("fmi3SetInt32"),
-            set_int64: sym!("fmi3SetInt64"),
-            set_boolean: sym!("fmi3SetBoolean"),
-            set_string: sym!("fmi3SetString"),
+            functions,
             _library: library,
         }
     }
@@ -196,7 +125,7 @@ impl Fmu3 {
                 0,
                 &*log as *const Log as *mut c_void,
                 Some(record),
-                ptr::null(),
+                None,
             )
         };
         assert!(

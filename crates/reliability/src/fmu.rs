@@ -9,11 +9,12 @@ use std::ffi::{CStr, CString, c_char, c_int, c_void};
 use std::ptr;
 use std::sync::Mutex;
 
-use fmi_layer::types::{
+use fmi_runtime::Status;
+use fmi_runtime::fmi2::types::{
     fmi2CallbackFunctions, fmi2CoSimulation, fmi2Component, fmi2ComponentEnvironment, fmi2FMUstate,
     fmi2False, fmi2String, fmi2True, fmi2Type,
 };
-use fmi_layer::{Status, VarType, Variable};
+use fmi_schema::{VarType, Variable};
 
 use crate::api::{Api, Kind};
 
@@ -536,7 +537,7 @@ impl Val {
 impl Fmu {
     /// The machine state the FMU itself holds, read without changing it:
     /// `fmi2GetFMUstate` + `fmi2SerializeFMUstate`, then the first payload
-    /// byte (see `fmi_layer::state`: a 28-byte header plus the GUID, then
+    /// byte (see `fmi_runtime::state`: a 28-byte header plus the GUID, then
     /// the postcard payload whose first field is the machine state, a
     /// variant index: 0 instantiated, 1 initialisation mode, 2 step
     /// complete, 3 terminated, 4 error, 5 fatal). `None` if the FMU refuses.

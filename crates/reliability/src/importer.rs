@@ -2,7 +2,8 @@
 //! that the same cases run against the FMI 2.0 builds ([`Fmu`]) and the
 //! FMI 3.0 builds ([`crate::fmi3::Fmu3`]).
 
-use fmi_layer::{Status, Variable};
+use fmi_runtime::Status;
+use fmi_schema::Variable;
 
 use crate::api::Kind;
 use crate::fmu::{Fmu, Message, Val};
@@ -106,7 +107,7 @@ impl Importer for Fmu {
     }
 
     fn bits(&self, vr: u32) -> (Status, u64) {
-        use fmi_layer::VarType;
+        use fmi_schema::VarType;
         match self.kind.info().variable(vr).expect("in table").ty {
             VarType::Real { .. } => {
                 let (s, x) = self.get_real_vr(vr);

@@ -33,7 +33,7 @@ pub mod oracle;
 pub mod rng;
 
 pub use api::{Api, Kind};
-pub use fmi_layer::Status;
+pub use fmi_runtime::Status;
 pub use fmu::{Fmu, Instantiation, Message, Val, status};
 pub use importer::Importer;
 

@@ -7,7 +7,7 @@
 //! FMUs declare `canRunAsynchronuously="false"` and never return
 //! `fmi2Discard` from `fmi2DoStep`, so those states are unreachable.
 
-use fmi_layer::{Causality, Initial, Variability, Variable};
+use fmi_schema::{Causality, Initial, Variability, Variable};
 
 /// The states of the slave.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -40,13 +40,13 @@ fn the_table_generates_cases_for_every_settable_number_and_enumeration() {
         for v in kind.info().variables.iter().filter(|v| cases::settable(v)) {
             let n = cases.iter().filter(|c| c.variable == v.name).count();
             let expected = match v.ty {
-                fmi_layer::VarType::Real { .. } => {
+                fmi_schema::VarType::Real { .. } => {
                     3 + 2 * usize::from(v.min.is_some()) + 2 * usize::from(v.max.is_some())
                 }
-                fmi_layer::VarType::Integer { .. } => {
+                fmi_schema::VarType::Integer { .. } => {
                     2 * usize::from(v.min.is_some()) + 2 * usize::from(v.max.is_some())
                 }
-                fmi_layer::VarType::Enumeration { .. } => 5,
+                fmi_schema::VarType::Enumeration { .. } => 5,
                 _ => 0,
             };
             assert_eq!(n, expected, "{}: `{}`", kind.name(), v.name);

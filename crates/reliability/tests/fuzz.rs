@@ -22,8 +22,8 @@ use std::collections::BTreeMap;
 use std::ffi::{CString, c_int};
 use std::ptr;
 
-use fmi_layer::types::{fmi2FMUstate, fmi2String};
-use fmi_layer::{Causality, VarType, Variable};
+use fmi_runtime::fmi2::types::{fmi2FMUstate, fmi2String};
+use fmi_schema::{Causality, VarType, Variable};
 use reliability::oracle::{Func, State, settable};
 use reliability::rng::Rng;
 use reliability::{Fmu, Instantiation, Kind, Status, env_count, status};

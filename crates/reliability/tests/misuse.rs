@@ -7,11 +7,11 @@
 use std::ffi::{CString, c_int};
 use std::ptr;
 
-use fmi_layer::VarType;
-use fmi_layer::types::{
+use fmi_runtime::fmi2::types::{
     fmi2DoStepStatus, fmi2FMUstate, fmi2LastSuccessfulTime, fmi2PendingStatus, fmi2String,
     fmi2Terminated,
 };
+use fmi_schema::VarType;
 use reliability::oracle::{Func, State};
 use reliability::{Fmu, Instantiation, Kind, Status, Val, status};
 
@@ -56,7 +56,7 @@ fn probed(f: &Fmu) -> State {
 }
 
 /// The first variable of `kind` matching `pred`, as (vr, name).
-fn first(kind: Kind, pred: impl Fn(&fmi_layer::Variable) -> bool) -> (u32, &'static str) {
+fn first(kind: Kind, pred: impl Fn(&fmi_schema::Variable) -> bool) -> (u32, &'static str) {
     let info = kind.info();
     let i = info
         .variables
@@ -67,10 +67,10 @@ fn first(kind: Kind, pred: impl Fn(&fmi_layer::Variable) -> bool) -> (u32, &'sta
 }
 
 /// What a valid call of `func` touches: the variable it sets (if any).
-fn target(kind: Kind, func: Func) -> Option<&'static fmi_layer::Variable> {
-    use fmi_layer::Causality::*;
+fn target(kind: Kind, func: Func) -> Option<&'static fmi_schema::Variable> {
+    use fmi_schema::Causality::*;
     let info = kind.info();
-    let pick = |pred: &dyn Fn(&fmi_layer::Variable) -> bool| {
+    let pick = |pred: &dyn Fn(&fmi_schema::Variable) -> bool| {
         info.variables.iter().find(|v| pred(v)).expect("a variable")
     };
     match func {
@@ -89,7 +89,7 @@ fn call(f: &Fmu, func: Func) -> Status {
     let c = f.c;
     let kind = f.kind;
     let real_out = first(kind, |v| {
-        v.causality == fmi_layer::Causality::Output && matches!(v.ty, VarType::Real { .. })
+        v.causality == fmi_schema::Causality::Output && matches!(v.ty, VarType::Real { .. })
     })
     .0;
     let int_var = first(kind, |v| matches!(v.ty, VarType::Integer { .. })).0;
@@ -964,7 +964,7 @@ fn corrupt_or_truncated_serialized_states_are_refused_with_the_reason() {
 #[test]
 fn after_terminate_only_reading_reset_and_free_remain() {
     for kind in Kind::ALL {
-        let input = first(kind, |v| v.causality == fmi_layer::Causality::Input).0;
+        let input = first(kind, |v| v.causality == fmi_schema::Causality::Input).0;
         let calls: [(&str, VrCall); 6] = [
             ("fmi2DoStep", |f, _| f.step(0.0, 1e-3)),
             ("fmi2SetReal", |f, vr| f.set_real_vr(vr, 0.5)),

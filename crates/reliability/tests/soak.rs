@@ -7,7 +7,7 @@
 
 use std::thread;
 
-use fmi_layer::types::fmi2LastSuccessfulTime;
+use fmi_runtime::fmi2::types::fmi2LastSuccessfulTime;
 use reliability::{Fmu, Kind, Status, Val, env_count, status};
 
 fn last_successful_time(f: &Fmu) -> f64 {

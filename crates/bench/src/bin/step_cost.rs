@@ -17,7 +17,8 @@
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 use std::hint::black_box;
 
-use fmi_layer::{Enumeration, ModelInfo, RealVar};
+use fmi_runtime::RealVar;
+use fmi_schema::{Enumeration, ModelInfo};
 use rtoc_fmus::controller::variables::var as cv;
 use rtoc_fmus::plant::variables::var as pv;
 use rtoc_fmus::types::{Adaptation, FrictionModel, Process, Rule, Structure};

@@ -20,7 +20,8 @@ use serde::{Deserialize, Serialize};
 use super::variables::var;
 use crate::params;
 use crate::types;
-use fmi_layer::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
+use fmi_runtime::{Experiment, Logger, Model, ModelError, Values};
+use fmi_schema::ModelInfo;
 use rtoc::control::chain::{Chain, ChainMemory, ChainParams, Step};
 use rtoc::control::controller::{
     Actuator, ClosedLoop, ControllerParams, Decision, InputError, Inputs, Memory as LoopMemory,

@@ -9,7 +9,7 @@
 
 use crate::types::{Actuator, Adaptation, Density, FrictionModel, Process, Rule, Structure};
 use crate::{DEFAULT_EXPERIMENT, UNITS, shared};
-use fmi_layer::{Enumeration, ModelInfo, Variable};
+use fmi_schema::{Enumeration, ModelInfo, Variable};
 
 /// The variables, value reference = position.
 pub const VARIABLES: &[Variable] = &[
@@ -279,44 +279,81 @@ pub mod var {
     use super::VARIABLES as T;
     use crate::params::Shared;
     use crate::types::{Actuator, Adaptation, Rule, Structure};
-    use fmi_layer::{BooleanVar, EnumVar, IntegerVar, RealVar};
+    use fmi_runtime::{BooleanVar, EnumVar, IntegerVar, RealVar};
 
+    /// `position`.
     pub const POSITION: RealVar = RealVar::named(T, "position");
+    /// `velocity`.
     pub const VELOCITY: RealVar = RealVar::named(T, "velocity");
+    /// `target_position`.
     pub const TARGET_POSITION: RealVar = RealVar::named(T, "target_position");
+    /// `target_velocity`.
     pub const TARGET_VELOCITY: RealVar = RealVar::named(T, "target_velocity");
+    /// `u`.
     pub const U: RealVar = RealVar::named(T, "u");
+    /// `force`.
     pub const FORCE: RealVar = RealVar::named(T, "force");
+    /// `region`.
     pub const REGION: IntegerVar = IntegerVar::named(T, "region");
+    /// `reached`.
     pub const REACHED: BooleanVar = BooleanVar::named(T, "reached");
+    /// `nu_hat`.
     pub const NU_HAT: RealVar = RealVar::named(T, "nu_hat");
+    /// `switch_count`.
     pub const SWITCH_COUNT: IntegerVar = IntegerVar::named(T, "switch_count");
+    /// `structure`.
     pub const STRUCTURE: EnumVar<Structure> = EnumVar::named(T, "structure");
+    /// `actuator`.
     pub const ACTUATOR: EnumVar<Actuator> = EnumVar::named(T, "actuator");
+    /// `sample_period`.
     pub const SAMPLE_PERIOD: RealVar = RealVar::named(T, "sample_period");
+    /// `rule`.
     pub const RULE: EnumVar<Rule> = EnumVar::named(T, "rule");
+    /// `loss_p`.
     pub const LOSS_P: RealVar = RealVar::named(T, "loss_p");
+    /// `loss_q`.
     pub const LOSS_Q: RealVar = RealVar::named(T, "loss_q");
+    /// `nu_hat_fixed`.
     pub const NU_HAT_FIXED: RealVar = RealVar::named(T, "nu_hat_fixed");
+    /// `nu_tilde_offset`.
     pub const NU_TILDE_OFFSET: RealVar = RealVar::named(T, "nu_tilde_offset");
+    /// `velocity_limit`.
     pub const VELOCITY_LIMIT: RealVar = RealVar::named(T, "velocity_limit");
+    /// `velocity_limit_tilde`.
     pub const VELOCITY_LIMIT_TILDE: RealVar = RealVar::named(T, "velocity_limit_tilde");
+    /// `position_tolerance`.
     pub const POSITION_TOLERANCE: RealVar = RealVar::named(T, "position_tolerance");
+    /// `velocity_tolerance`.
     pub const VELOCITY_TOLERANCE: RealVar = RealVar::named(T, "velocity_tolerance");
+    /// `start_position`.
     pub const START_POSITION: RealVar = RealVar::named(T, "start_position");
+    /// `start_velocity`.
     pub const START_VELOCITY: RealVar = RealVar::named(T, "start_velocity");
+    /// `mc_samples`.
     pub const MC_SAMPLES: IntegerVar = IntegerVar::named(T, "mc_samples");
+    /// `adaptation`.
     pub const ADAPTATION: EnumVar<Adaptation> = EnumVar::named(T, "adaptation");
+    /// `credibility`.
     pub const CREDIBILITY: RealVar = RealVar::named(T, "credibility");
+    /// `adaptation_noise`.
     pub const ADAPTATION_NOISE: RealVar = RealVar::named(T, "adaptation_noise");
+    /// `nu_mean`.
     pub const NU_MEAN: RealVar = RealVar::named(T, "nu_mean");
+    /// `nu_std`.
     pub const NU_STD: RealVar = RealVar::named(T, "nu_std");
+    /// `dead_time`.
     pub const DEAD_TIME: RealVar = RealVar::named(T, "dead_time");
+    /// `actuator_time_constant`.
     pub const ACTUATOR_TIME_CONSTANT: RealVar = RealVar::named(T, "actuator_time_constant");
+    /// `position_noise`.
     pub const POSITION_NOISE: RealVar = RealVar::named(T, "position_noise");
+    /// `velocity_noise`.
     pub const VELOCITY_NOISE: RealVar = RealVar::named(T, "velocity_noise");
+    /// `velocity_input`.
     pub const VELOCITY_INPUT: BooleanVar = BooleanVar::named(T, "velocity_input");
+    /// `position_estimate`.
     pub const POSITION_ESTIMATE: RealVar = RealVar::named(T, "position_estimate");
+    /// `velocity_estimate`.
     pub const VELOCITY_ESTIMATE: RealVar = RealVar::named(T, "velocity_estimate");
     /// The parameters shared with the plant.
     pub const SHARED: Shared = Shared::of(T);

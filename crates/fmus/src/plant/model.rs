@@ -12,7 +12,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::variables::var;
-use fmi_layer::{Experiment, Logger, Model, ModelError, ModelInfo, Values};
+use fmi_runtime::{Experiment, Logger, Model, ModelError, Values};
+use fmi_schema::ModelInfo;
 use rtoc::plant::{Memory as CoreMemory, Plant as Core, PlantParams};
 
 /// The integrator tolerance when neither `tolerance` nor the master sets one.

@@ -4,7 +4,7 @@
 
 use crate::types::{Density, FrictionModel, Process};
 use crate::{DEFAULT_EXPERIMENT, UNITS, shared};
-use fmi_layer::{Enumeration, ModelInfo, Variable};
+use fmi_schema::{Enumeration, ModelInfo, Variable};
 
 /// The variables, value reference = position.
 pub const VARIABLES: &[Variable] = &[
@@ -76,7 +76,7 @@ pub const VARIABLES: &[Variable] = &[
         "tolerance",
         1e-9,
         "",
-        "Relative tolerance of the integrator and its event location, 1e-14 <= tolerance <= 0.1; 0 = the tolerance of fmi2SetupExperiment when the master defines one, else 1e-9.",
+        "Relative tolerance of the integrator and its event location, 1e-14 <= tolerance <= 0.1; 0 = the tolerance the master gives the experiment (fmi2SetupExperiment, fmi3EnterInitializationMode) when it defines one, else 1e-9.",
     )
     .min(0.0)
     .max(rtoc::plant::TOLERANCE_MAX),
@@ -141,24 +141,41 @@ pub static INFO: ModelInfo = ModelInfo::new(
 pub mod var {
     use super::VARIABLES as T;
     use crate::params::Shared;
-    use fmi_layer::{BooleanVar, RealVar};
+    use fmi_runtime::{BooleanVar, RealVar};
 
+    /// `force`.
     pub const FORCE: RealVar = RealVar::named(T, "force");
+    /// `position`.
     pub const POSITION: RealVar = RealVar::named(T, "position");
+    /// `velocity`.
     pub const VELOCITY: RealVar = RealVar::named(T, "velocity");
+    /// `acceleration`.
     pub const ACCELERATION: RealVar = RealVar::named(T, "acceleration");
+    /// `friction_force`.
     pub const FRICTION_FORCE: RealVar = RealVar::named(T, "friction_force");
+    /// `nu`.
     pub const NU: RealVar = RealVar::named(T, "nu");
+    /// `stuck`.
     pub const STUCK: BooleanVar = BooleanVar::named(T, "stuck");
+    /// `position_start`.
     pub const POSITION_START: RealVar = RealVar::named(T, "position_start");
+    /// `velocity_start`.
     pub const VELOCITY_START: RealVar = RealVar::named(T, "velocity_start");
+    /// `actuator_time_constant`.
     pub const ACTUATOR_TIME_CONSTANT: RealVar = RealVar::named(T, "actuator_time_constant");
+    /// `tolerance`.
     pub const TOLERANCE: RealVar = RealVar::named(T, "tolerance");
+    /// `dead_time`.
     pub const DEAD_TIME: RealVar = RealVar::named(T, "dead_time");
+    /// `encoder_resolution`.
     pub const ENCODER_RESOLUTION: RealVar = RealVar::named(T, "encoder_resolution");
+    /// `position_noise`.
     pub const POSITION_NOISE: RealVar = RealVar::named(T, "position_noise");
+    /// `velocity_noise`.
     pub const VELOCITY_NOISE: RealVar = RealVar::named(T, "velocity_noise");
+    /// `measured_position`.
     pub const MEASURED_POSITION: RealVar = RealVar::named(T, "measured_position");
+    /// `measured_velocity`.
     pub const MEASURED_VELOCITY: RealVar = RealVar::named(T, "measured_velocity");
     /// The parameters shared with the controller.
     pub const SHARED: Shared = Shared::of(T);

@@ -3,7 +3,7 @@
 //! description and, for enumerations, the items of the declared type), in
 //! document order.
 //!
-//! The one reader of the project, beside the one writer ([`crate::xml`]):
+//! The one reader of the project, beside the writers ([`crate::xml`]):
 //! the co-simulation master reads the FMUs it loads with it, and the tests
 //! read the generated descriptions back with it to compare them with the
 //! tables. (The `fmi` crate's FMI 2.0 schema keeps neither enumeration items

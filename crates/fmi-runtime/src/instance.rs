@@ -1,22 +1,28 @@
-//! One FMU instance: its state machine, values, model and time.
+//! One FMU instance: its state machine, values, model and time, and what
+//! it needs of the C front it serves ([`Front`]).
 //!
-//! This is the safe half of the layer: every FMI 2.0 function is a method
-//! here taking Rust types, starting with the state-machine check of the
-//! standard (FMI 2.0 section 4.2.4, "state machine of calling sequence from
-//! master to slave"). The `extern "C"` functions in [`super::ffi`] check
-//! the handle, the state machine and the pointers, contain panics and call
-//! these. Rust masters and tests can use an [`Instance`] directly.
+//! This is the safe half of the runtime: every operation of the instance
+//! ([`Op`]) is a method here taking Rust types, starting with the
+//! state-machine check of the standard (FMI 2.0 section 4.2.4, "state
+//! machine of calling sequence from master to slave"; FMI 3.0 section 3.2
+//! has the same states for Co-Simulation without event mode). The mask of
+//! each check, the names in the messages and which get or set reaches which
+//! variable type are the front's, from its table of C functions
+//! ([`crate::fmi2`], [`crate::fmi3`]); the instance knows no standard. The
+//! `extern "C"` functions check the handle, the state machine and the
+//! pointers, contain panics and call these ([`crate::front`]). Rust masters
+//! and tests can use an [`Instance`] directly.
 
 use std::ffi::CString;
 
+use fmi_schema::{Category, Causality, Initial, Standard, VarType, Variability, Variable};
 use serde::{Deserialize, Serialize};
 
 use super::model::{Experiment, Logger, Model, ModelError};
-use super::table::{Causality, Initial, VarType, Variability, Variable};
 use super::types::Status;
 use super::values::{Value, Values};
 
-/// The states of the FMI 2.0 Co-Simulation state machine (section 4.2.4).
+/// The states of the Co-Simulation state machine (FMI 2.0 section 4.2.4).
 ///
 /// `stepInProgress`, `stepFailed` and `stepCanceled` do not occur: steps are
 /// synchronous (`canRunAsynchronuously="false"`) and never return `fmi2Discard`.
@@ -26,7 +32,7 @@ pub enum MachineState {
     Instantiated,
     /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
     InitializationMode,
-    /// Ready for `fmi2DoStep`.
+    /// Ready for `fmi2DoStep` (FMI 3.0: `StepMode`).
     StepComplete,
     /// After `fmi2Terminate`.
     Terminated,
@@ -39,219 +45,155 @@ pub enum MachineState {
 }
 
 impl MachineState {
-    const fn bit(self) -> u8 {
+    /// Every state.
+    pub const ALL: [MachineState; 6] = [
+        MachineState::Instantiated,
+        MachineState::InitializationMode,
+        MachineState::StepComplete,
+        MachineState::Terminated,
+        MachineState::Error,
+        MachineState::Fatal,
+    ];
+
+    /// The state's bit in a [`mask`].
+    pub const fn bit(self) -> u8 {
         1 << self as u8
     }
-
-    /// The name of the state in the messages of `front` (FMI 3.0 calls
-    /// `StepComplete` `StepMode`).
-    pub fn name_in(self, front: Front) -> &'static str {
-        match (front, self) {
-            (Front::Fmi3, _) => super::fmi3::state_name(self),
-            (Front::Fmi2, MachineState::Instantiated) => "Instantiated",
-            (Front::Fmi2, MachineState::InitializationMode) => "InitializationMode",
-            (Front::Fmi2, MachineState::StepComplete) => "StepComplete",
-            (Front::Fmi2, MachineState::Terminated) => "Terminated",
-            (Front::Fmi2, MachineState::Error) => "Error",
-            (Front::Fmi2, MachineState::Fatal) => "Fatal",
-        }
-    }
 }
 
-const INSTANTIATED: u8 = MachineState::Instantiated.bit();
-const INIT: u8 = MachineState::InitializationMode.bit();
-const STEP: u8 = MachineState::StepComplete.bit();
-const TERMINATED: u8 = MachineState::Terminated.bit();
-const ERROR: u8 = MachineState::Error.bit();
-const ALL_BUT_FATAL: u8 = INSTANTIATED | INIT | STEP | TERMINATED | ERROR;
+/// The masks of the function tables: the states a function is allowed in.
+pub mod mask {
+    use super::MachineState;
 
-/// The FMI functions that take an instance, with the states they are allowed
-/// in (the masks of FMI 2.0 section 4.2.4).
+    /// `Instantiated`.
+    pub const INSTANTIATED: u8 = MachineState::Instantiated.bit();
+    /// `InitializationMode`.
+    pub const INIT: u8 = MachineState::InitializationMode.bit();
+    /// `StepComplete` (`StepMode`).
+    pub const STEP: u8 = MachineState::StepComplete.bit();
+    /// `Terminated`.
+    pub const TERMINATED: u8 = MachineState::Terminated.bit();
+    /// `Error`.
+    pub const ERROR: u8 = MachineState::Error.bit();
+    /// Every state but `Fatal`.
+    pub const ALL_BUT_FATAL: u8 = INSTANTIATED | INIT | STEP | TERMINATED | ERROR;
+    /// None: a function that takes no instance (never checked).
+    pub const NONE: u8 = 0;
+}
+
+/// What an instance does, whatever a standard calls it: the operations of
+/// its methods. Each front's table says which of its C functions serves
+/// each operation ([`Front::call`]), and so the mask and the name an
+/// operation's check and messages use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[allow(missing_docs)]
-pub enum Call {
+pub enum Op {
+    /// [`Instance::set_debug_logging`].
     SetDebugLogging,
-    FreeInstance,
+    /// [`Instance::setup_experiment`].
     SetupExperiment,
+    /// [`Instance::enter_initialization_mode`].
     EnterInitializationMode,
+    /// [`Instance::exit_initialization_mode`].
     ExitInitializationMode,
+    /// [`Instance::terminate`].
     Terminate,
+    /// [`Instance::reset`].
     Reset,
+    /// [`Instance::get_real`].
     GetReal,
+    /// [`Instance::get_integer`].
     GetInteger,
+    /// [`Instance::get_enumeration`].
+    GetEnumeration,
+    /// [`Instance::get_boolean`].
     GetBoolean,
+    /// [`Instance::get_string`].
     GetString,
+    /// [`Instance::set_real`].
     SetReal,
+    /// [`Instance::set_integer`].
     SetInteger,
+    /// [`Instance::set_enumeration`].
+    SetEnumeration,
+    /// [`Instance::set_boolean`].
     SetBoolean,
+    /// [`Instance::set_string`].
     SetString,
-    GetFMUstate,
-    SetFMUstate,
-    FreeFMUstate,
-    SerializedFMUstateSize,
-    SerializeFMUstate,
-    DeSerializeFMUstate,
-    GetDirectionalDerivative,
-    SetRealInputDerivatives,
-    GetRealOutputDerivatives,
+    /// [`Instance::do_step`].
     DoStep,
-    CancelStep,
-    GetStatus,
-    GetRealStatus,
-    GetIntegerStatus,
-    GetBooleanStatus,
-    GetStringStatus,
-    /// `fmi3GetInt64` (FMI 3.0 only: the Enumerations).
-    GetInt64,
-    /// `fmi3SetInt64` (FMI 3.0 only: the Enumerations).
-    SetInt64,
-    /// A function of the FMI 3.0 header for a feature these FMUs do not
-    /// have (other types, clocks, event mode, Model Exchange, ...), by its
-    /// index in [`fmi3::ffi::EXPORTED_FUNCTIONS`](super::fmi3::ffi::EXPORTED_FUNCTIONS)
-    /// (an index, not the name, so that a `Call` stays two bytes: every
-    /// entry point passes one).
-    Unsupported(u8),
+    /// [`Instance::get_fmu_state`].
+    GetFmuState,
+    /// [`Instance::set_fmu_state`].
+    SetFmuState,
+    /// [`Instance::deserialize_fmu_state`].
+    DeserializeFmuState,
 }
 
-// Every FMI call passes a `Call` along; keep it small.
-const _: () = assert!(std::mem::size_of::<Call>() <= 2);
-
-impl Call {
-    /// The C name, e.g. `"fmi2DoStep"`.
-    pub fn name(self) -> &'static str {
-        use Call::*;
-        match self {
-            SetDebugLogging => "fmi2SetDebugLogging",
-            FreeInstance => "fmi2FreeInstance",
-            SetupExperiment => "fmi2SetupExperiment",
-            EnterInitializationMode => "fmi2EnterInitializationMode",
-            ExitInitializationMode => "fmi2ExitInitializationMode",
-            Terminate => "fmi2Terminate",
-            Reset => "fmi2Reset",
-            GetReal => "fmi2GetReal",
-            GetInteger => "fmi2GetInteger",
-            GetBoolean => "fmi2GetBoolean",
-            GetString => "fmi2GetString",
-            SetReal => "fmi2SetReal",
-            SetInteger => "fmi2SetInteger",
-            SetBoolean => "fmi2SetBoolean",
-            SetString => "fmi2SetString",
-            GetFMUstate => "fmi2GetFMUstate",
-            SetFMUstate => "fmi2SetFMUstate",
-            FreeFMUstate => "fmi2FreeFMUstate",
-            SerializedFMUstateSize => "fmi2SerializedFMUstateSize",
-            SerializeFMUstate => "fmi2SerializeFMUstate",
-            DeSerializeFMUstate => "fmi2DeSerializeFMUstate",
-            GetDirectionalDerivative => "fmi2GetDirectionalDerivative",
-            SetRealInputDerivatives => "fmi2SetRealInputDerivatives",
-            GetRealOutputDerivatives => "fmi2GetRealOutputDerivatives",
-            DoStep => "fmi2DoStep",
-            CancelStep => "fmi2CancelStep",
-            GetStatus => "fmi2GetStatus",
-            GetRealStatus => "fmi2GetRealStatus",
-            GetIntegerStatus => "fmi2GetIntegerStatus",
-            GetBooleanStatus => "fmi2GetBooleanStatus",
-            GetStringStatus => "fmi2GetStringStatus",
-            GetInt64 => "fmi3GetInt64",
-            SetInt64 => "fmi3SetInt64",
-            Unsupported(i) => super::fmi3::ffi::EXPORTED_FUNCTIONS[usize::from(i)],
-        }
-    }
-
-    /// The C name in the standard of `front` (`fmi3GetFloat64` for [`Call::GetReal`]).
-    pub fn name_in(self, front: Front) -> &'static str {
-        match front {
-            Front::Fmi2 => self.name(),
-            Front::Fmi3 => super::fmi3::call_name(self),
-        }
-    }
-
-    /// The [`Access`] kinds whose variables this call reads or writes under
-    /// `front` (inlined: at every call site `self` is a constant).
-    #[inline(always)]
-    fn accepts(self, front: Front) -> u8 {
-        use Call::*;
-        let integers = match front {
-            // FMI 2.0 section 2.2.7: enumerations are accessed as Integers.
-            Front::Fmi2 => Access::Integer.bit() | Access::Enumeration.bit(),
-            // FMI 3.0: Int32 variables by fmi3Get/SetInt32,
-            // enumerations by fmi3Get/SetInt64.
-            Front::Fmi3 => Access::Integer.bit(),
-        };
-        match self {
-            GetReal | SetReal => Access::Real.bit(),
-            GetInteger | SetInteger => integers,
-            GetInt64 | SetInt64 => Access::Enumeration.bit(),
-            GetBoolean | SetBoolean => Access::Boolean.bit(),
-            GetString | SetString => Access::String.bit(),
-            _ => 0,
-        }
-    }
-
-    /// The states this call is allowed in.
-    fn mask(self) -> u8 {
-        use Call::*;
-        match self {
-            SetDebugLogging | FreeInstance | Reset => ALL_BUT_FATAL,
-            GetFMUstate | SetFMUstate | FreeFMUstate => ALL_BUT_FATAL,
-            SerializedFMUstateSize | SerializeFMUstate | DeSerializeFMUstate => ALL_BUT_FATAL,
-            SetupExperiment | EnterInitializationMode => INSTANTIATED,
-            ExitInitializationMode => INIT,
-            Terminate | DoStep => STEP,
-            GetReal | GetInteger | GetBoolean | GetString | GetInt64 => {
-                INIT | STEP | TERMINATED | ERROR
-            }
-            SetReal | SetInteger | SetBoolean | SetString | SetInt64 => INSTANTIATED | INIT | STEP,
-            // Refused with a reason in every state but fatal.
-            Unsupported(_) => ALL_BUT_FATAL,
-            GetDirectionalDerivative => INIT | STEP | TERMINATED | ERROR,
-            SetRealInputDerivatives => INSTANTIATED | INIT | STEP,
-            GetRealOutputDerivatives => STEP | TERMINATED | ERROR,
-            // stepInProgress never occurs; answer in stepComplete with the reason.
-            CancelStep => STEP,
-            GetStatus | GetRealStatus | GetIntegerStatus | GetBooleanStatus | GetStringStatus => {
-                STEP | TERMINATED
-            }
-        }
-    }
-}
-
-/// The front whose C API an [`Instance`] serves: the names in its messages
-/// and which get/set function reaches which variable type. Everything else
-/// (the state machine, the checks, the values, the FMU state format) is shared;
-/// the differences are listed in [`crate::fmi3`].
+/// The variable types, as the get/set functions reach them ([`Call::reaches`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Front {
-    /// FMI 2.0 Co-Simulation.
-    Fmi2,
-    /// FMI 3.0 Co-Simulation.
-    Fmi3,
-}
-
-/// The variable types, as the get/set families reach them ([`Call::accepts`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Access {
+pub enum Access {
+    /// Real (`Float64`).
     Real,
+    /// Integer (`Int32`).
     Integer,
+    /// Enumeration.
     Enumeration,
+    /// Boolean.
     Boolean,
+    /// String.
     String,
 }
 
 impl Access {
-    const fn bit(self) -> u8 {
+    /// The type's bit in [`Call::reaches`].
+    pub const fn bit(self) -> u8 {
         1 << self as u8
+    }
+
+    /// The access of a variable of type `ty`.
+    pub fn of(ty: &VarType) -> Access {
+        match ty {
+            VarType::Real { .. } => Access::Real,
+            VarType::Integer { .. } => Access::Integer,
+            VarType::Enumeration { .. } => Access::Enumeration,
+            VarType::Boolean { .. } => Access::Boolean,
+            VarType::String { .. } => Access::String,
+        }
     }
 }
 
-fn access_of(ty: &VarType) -> Access {
-    match ty {
-        VarType::Real { .. } => Access::Real,
-        VarType::Integer { .. } => Access::Integer,
-        VarType::Enumeration { .. } => Access::Enumeration,
-        VarType::Boolean { .. } => Access::Boolean,
-        VarType::String { .. } => Access::String,
-    }
+/// A C function of a front, as its table declares it (implemented by the
+/// table's generated `Call` enum): its name, the states it is allowed in,
+/// the variable types it reads or writes.
+pub trait Call: Copy + Eq + std::fmt::Debug + 'static {
+    /// The C name, e.g. `"fmi2DoStep"`.
+    fn name(self) -> &'static str;
+    /// The [`MachineState::bit`]s of the states it is allowed in.
+    fn mask(self) -> u8;
+    /// The [`Access::bit`]s of the types its variables may have (0 for a
+    /// function that reads or writes no variable).
+    fn reaches(self) -> u8;
+}
+
+/// A standard's C API in front of the instance: what the instance's checks
+/// and messages need of it. Implemented by [`crate::fmi2::Fmi2`] and
+/// [`crate::fmi3::Fmi3`], each from its table of C functions; everything
+/// else (the state machine, the checks, the values, the FMU state format)
+/// is the instance's, shared.
+pub trait Front: Copy + Send + Sync + 'static {
+    /// The standard's C functions.
+    type Call: Call;
+    /// The standard (its names for the token and the types).
+    const STANDARD: Standard;
+    /// The function that creates an instance (in the messages of a wrong token).
+    const INSTANTIATE: Self::Call;
+    /// The function that serves `op`.
+    fn call(op: Op) -> Self::Call;
+    /// The name of `state` in the messages.
+    fn state_name(state: MachineState) -> &'static str;
+    /// The message of `call` reaching variable `v` (value reference `vr`)
+    /// of a type it does not reach.
+    fn wrong_type(call: Self::Call, v: &Variable, vr: u32) -> String;
 }
 
 /// Whether `fmi2Set<Type>` may change `v` in `state` (FMI 2.0 section 4.2.4:
@@ -272,7 +214,7 @@ fn settable(v: &Variable, state: MachineState) -> bool {
 }
 
 /// What the checks of `fmi2Get/Set<Type>` need of one variable, derived
-/// once per model from its table row ([`super::table::ModelInfo::layer_view`]).
+/// once per instance from its table row.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct VarMeta {
     /// The declared minimum, `-f64::MAX` when there is none (clipped to the
@@ -280,7 +222,7 @@ pub(crate) struct VarMeta {
     min: f64,
     /// The declared maximum, `f64::MAX` when there is none.
     max: f64,
-    /// [`Access::bit`] of the variable's type, tested against [`Call::accepts`]
+    /// [`Access::bit`] of the variable's type, tested against [`Call::reaches`]
     /// by one `and` on every get and set.
     access: u8,
     /// The [`MachineState::bit`]s of the states in which [`settable`] holds.
@@ -293,19 +235,11 @@ pub(crate) struct VarMeta {
 
 impl VarMeta {
     pub(crate) fn of(v: &Variable) -> Self {
-        use MachineState::*;
-        let settable = [
-            Instantiated,
-            InitializationMode,
-            StepComplete,
-            Terminated,
-            Error,
-            Fatal,
-        ]
-        .into_iter()
-        .filter(|&s| settable(v, s))
-        .fold(0, |bits, s| bits | s.bit());
-        let access = access_of(&v.ty).bit();
+        let settable = MachineState::ALL
+            .into_iter()
+            .filter(|&s| settable(v, s))
+            .fold(0, |bits, s| bits | s.bit());
+        let access = Access::of(&v.ty).bit();
         Self {
             min: v.min.unwrap_or(f64::NEG_INFINITY).max(-f64::MAX),
             max: v.max.unwrap_or(f64::INFINITY).min(f64::MAX),
@@ -457,54 +391,42 @@ impl<M: Model> FmuState<M> {
     }
 }
 
-/// One FMU instance.
-pub struct Instance<M: Model> {
-    front: Front,
+/// One FMU instance, serving the C API of front `F`.
+pub struct Instance<M: Model, F: Front> {
     log: Logger,
     core: Core<M>,
-    /// `M::info().layer_view()`, looked up once.
-    meta: &'static [VarMeta],
+    /// What the checks need of each variable, by value reference, derived
+    /// from the table when the instance is created.
+    meta: Box<[VarMeta]>,
     /// Strings handed out by `fmi2GetString`, valid until its next call.
     pub(crate) strings: Vec<CString>,
+    front: std::marker::PhantomData<F>,
 }
 
-impl<M: Model> Instance<M> {
-    /// `fmi2Instantiate` (FMI 2.0 section 2.1.6) for Co-Simulation: checks
-    /// the GUID against the model description. On failure the reason is
-    /// logged and returned.
+impl<M: Model, F: Front> Instance<M, F> {
+    /// `fmi2Instantiate` (FMI 2.0 section 2.1.6) or
+    /// `fmi3InstantiateCoSimulation` for Co-Simulation: checks the GUID
+    /// (the instantiation token, the same string) against the model
+    /// description. On failure the reason is logged and returned.
     pub fn new(guid: &str, log: Logger) -> Result<Self, String> {
-        Self::with_front(Front::Fmi2, guid, log)
-    }
-
-    /// An instance serving the C API of `front`: `fmi2Instantiate` with the
-    /// GUID or `fmi3InstantiateCoSimulation` with the instantiation token
-    /// (the same string, [`ModelInfo::guid`](super::table::ModelInfo::guid)).
-    pub fn with_front(front: Front, guid: &str, log: Logger) -> Result<Self, String> {
         let expected = M::info().guid();
         if guid != expected {
-            let (call, what) = match front {
-                Front::Fmi2 => ("fmi2Instantiate", "GUID"),
-                Front::Fmi3 => ("fmi3InstantiateCoSimulation", "instantiationToken"),
-            };
+            let what = F::STANDARD.token_name();
             let msg = format!(
-                "{call}: {what} {guid} does not match the {what} {expected} of {} in this binary: the model description and the shared library come from different builds",
+                "{}: {what} {guid} does not match the {what} {expected} of {} in this binary: the model description and the shared library come from different builds",
+                F::INSTANTIATE.name(),
                 M::info().model_identifier
             );
             log.error(&msg);
             return Err(msg);
         }
         Ok(Self {
-            front,
             log,
             core: Core::start(),
-            meta: M::info().layer_view(),
+            meta: M::info().variables.iter().map(VarMeta::of).collect(),
             strings: Vec::new(),
+            front: std::marker::PhantomData,
         })
-    }
-
-    /// The front whose C API this instance serves.
-    pub fn front(&self) -> Front {
-        self.front
     }
 
     /// The current state of the state machine.
@@ -534,7 +456,7 @@ impl<M: Model> Instance<M> {
 
     /// Checks the state machine for `call`.
     #[inline]
-    fn enter(&mut self, call: Call) -> Result<(), Status> {
+    fn enter(&mut self, call: F::Call) -> Result<(), Status> {
         if call.mask() & self.core.state.bit() != 0 {
             return Ok(());
         }
@@ -543,16 +465,15 @@ impl<M: Model> Instance<M> {
 
     #[cold]
     #[inline(never)]
-    fn not_allowed(&mut self, call: Call) -> Status {
-        let state = self.core.state.name_in(self.front);
+    fn not_allowed(&mut self, call: F::Call) -> Status {
+        let state = F::state_name(self.core.state);
         self.fail(call, &format!("not allowed in state {state}"))
     }
 
     /// Logs `"<call>: <message>"` as an error and moves to the Error state
     /// (FMI 2.0 section 2.1.3: after `fmi2Error` the instance cannot go on).
-    fn fail(&mut self, call: Call, message: &str) -> Status {
-        self.log
-            .error(&format!("{}: {message}", call.name_in(self.front)));
+    fn fail(&mut self, call: F::Call, message: &str) -> Status {
+        self.log.error(&format!("{}: {message}", call.name()));
         if self.core.state != MachineState::Fatal {
             self.core.state = MachineState::Error;
         }
@@ -562,7 +483,7 @@ impl<M: Model> Instance<M> {
     /// Logs the model's messages verbatim and fails `call`.
     #[cold]
     #[inline(never)]
-    fn model_failed(&mut self, call: Call, error: ModelError) -> Status {
+    fn model_failed(&mut self, call: F::Call, error: ModelError) -> Status {
         for m in error.messages() {
             self.log.error(m);
         }
@@ -571,16 +492,16 @@ impl<M: Model> Instance<M> {
     }
 
     /// Marks the instance fatally broken (a contained panic).
-    pub(crate) fn fatal(&mut self, call: Call, message: &str) -> Status {
-        self.log
-            .fatal(&format!("{}: {message}", call.name_in(self.front)));
+    pub(crate) fn fatal(&mut self, call: F::Call, message: &str) -> Status {
+        self.log.fatal(&format!("{}: {message}", call.name()));
         self.core.state = MachineState::Fatal;
         Status::Fatal
     }
 
     /// Logs a "not supported" error for an optional feature the model
-    /// description declares absent.
-    pub fn unsupported(&mut self, call: Call, what: &str) -> Status {
+    /// description declares absent (`call`, a function of the front that
+    /// serves no operation).
+    pub fn unsupported(&mut self, call: F::Call, what: &str) -> Status {
         if let Err(s) = self.enter(call) {
             return s;
         }
@@ -593,7 +514,7 @@ impl<M: Model> Instance<M> {
     /// Builds the model if needed and recomputes stale outputs. Only in
     /// initialisation mode and step complete; elsewhere the stored values stand.
     #[inline]
-    fn refresh(&mut self, call: Call) -> Result<(), Status> {
+    fn refresh(&mut self, call: F::Call) -> Result<(), Status> {
         if !matches!(
             self.core.state,
             MachineState::InitializationMode | MachineState::StepComplete
@@ -617,7 +538,7 @@ impl<M: Model> Instance<M> {
     /// the outputs. Kept out of line: it runs once per initialisation, and
     /// inlined it would make every get and step reserve its stack frame.
     #[inline(never)]
-    fn build(&mut self, call: Call) -> Result<(), Status> {
+    fn build(&mut self, call: F::Call) -> Result<(), Status> {
         let core = &mut self.core;
         match M::initialize(&core.values, &core.experiment, &self.log) {
             Ok(m) => core.model = Some(m),
@@ -629,20 +550,17 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetDebugLogging`. Unknown categories give `fmi2Warning`.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
-        if let Err(s) = self.enter(Call::SetDebugLogging) {
+        if let Err(s) = self.enter(F::call(Op::SetDebugLogging)) {
             return s;
         }
         let unknown = self.log.set_categories(on, categories);
         if unknown.is_empty() {
             return Status::OK;
         }
-        let declared: Vec<&str> = super::model::LOG_CATEGORIES
-            .iter()
-            .map(|c| c.name)
-            .collect();
+        let declared: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
         self.log.warning(&format!(
             "{}: unknown log categor{} {} ignored; declared: {}",
-            Call::SetDebugLogging.name_in(self.front),
+            F::call(Op::SetDebugLogging).name(),
             if unknown.len() == 1 { "y" } else { "ies" },
             unknown.join(", "),
             declared.join(", ")
@@ -657,7 +575,7 @@ impl<M: Model> Instance<M> {
         start_time: f64,
         stop_time: Option<f64>,
     ) -> Status {
-        let call = Call::SetupExperiment;
+        let call = F::call(Op::SetupExperiment);
         if let Err(s) = self.enter(call) {
             return s;
         }
@@ -688,7 +606,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Status {
-        if let Err(s) = self.enter(Call::EnterInitializationMode) {
+        if let Err(s) = self.enter(F::call(Op::EnterInitializationMode)) {
             return s;
         }
         self.core.state = MachineState::InitializationMode;
@@ -699,7 +617,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2ExitInitializationMode`: validates the parameters (builds the
     /// model) and computes the outputs.
     pub fn exit_initialization_mode(&mut self) -> Status {
-        let call = Call::ExitInitializationMode;
+        let call = F::call(Op::ExitInitializationMode);
         if let Err(s) = self.enter(call) {
             return s;
         }
@@ -712,7 +630,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Status {
-        if let Err(s) = self.enter(Call::Terminate) {
+        if let Err(s) = self.enter(F::call(Op::Terminate)) {
             return s;
         }
         self.core.state = MachineState::Terminated;
@@ -722,7 +640,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2Reset`: back to Instantiated with all start values (FMI 2.0
     /// section 2.1.6); the logging settings stay.
     pub fn reset(&mut self) -> Status {
-        if let Err(s) = self.enter(Call::Reset) {
+        if let Err(s) = self.enter(F::call(Op::Reset)) {
             return s;
         }
         self.core = Core::start();
@@ -733,10 +651,10 @@ impl<M: Model> Instance<M> {
     /// Common checks of the `fmi2Get<Type>` functions; refreshes the outputs
     /// when a calculated variable is read.
     ///
-    /// `accepts` is `call.accepts(self.front)`, computed by the caller,
+    /// `accepts` is `call.reaches()`, computed by the caller,
     /// where `call` is a constant (this function may stay out of line).
     #[inline]
-    fn prepare_get(&mut self, call: Call, accepts: u8, vrs: &[u32]) -> Result<(), Status> {
+    fn prepare_get(&mut self, call: F::Call, accepts: u8, vrs: &[u32]) -> Result<(), Status> {
         self.enter(call)?;
         let mut calculated = false;
         for &vr in vrs {
@@ -754,7 +672,7 @@ impl<M: Model> Instance<M> {
     /// The error of [`prepare_get`](Self::prepare_get) for `vr`.
     #[cold]
     #[inline(never)]
-    fn not_gettable(&mut self, call: Call, vr: u32) -> Status {
+    fn not_gettable(&mut self, call: F::Call, vr: u32) -> Status {
         match self.lookup(call, vr) {
             Err(status) => status,
             Ok(_) => unreachable!("vr {vr} passed the checks of {}", call.name()),
@@ -762,22 +680,12 @@ impl<M: Model> Instance<M> {
     }
 
     #[cold]
-    fn lookup(&mut self, call: Call, vr: u32) -> Result<&'static Variable, Status> {
+    fn lookup(&mut self, call: F::Call, vr: u32) -> Result<&'static Variable, Status> {
         let Some(v) = M::info().variable(vr) else {
             return Err(self.fail(call, &format!("unknown value reference {vr}")));
         };
-        if access_of(&v.ty).bit() & call.accepts(self.front) == 0 {
-            let msg = match self.front {
-                Front::Fmi2 => format!(
-                    "variable `{}` (value reference {vr}) is {}, not {}",
-                    v.name,
-                    v.ty.name(),
-                    call.name()
-                        .trim_start_matches("fmi2Get")
-                        .trim_start_matches("fmi2Set")
-                ),
-                Front::Fmi3 => super::fmi3::wrong_type(call, v, vr),
-            };
+        if Access::of(&v.ty).bit() & call.reaches() == 0 {
+            let msg = F::wrong_type(call, v, vr);
             return Err(self.fail(call, &msg));
         }
         Ok(v)
@@ -786,7 +694,7 @@ impl<M: Model> Instance<M> {
     /// Common checks of the `fmi2Set<Type>` functions: known, right type,
     /// settable now; `accepts` as for [`prepare_get`](Self::prepare_get).
     #[inline]
-    fn prepare_set(&mut self, call: Call, accepts: u8, vrs: &[u32]) -> Result<(), Status> {
+    fn prepare_set(&mut self, call: F::Call, accepts: u8, vrs: &[u32]) -> Result<(), Status> {
         self.enter(call)?;
         let state = self.core.state.bit();
         for &vr in vrs {
@@ -801,7 +709,7 @@ impl<M: Model> Instance<M> {
     /// The error of [`prepare_set`](Self::prepare_set) for `vr`.
     #[cold]
     #[inline(never)]
-    fn not_settable(&mut self, call: Call, vr: u32) -> Status {
+    fn not_settable(&mut self, call: F::Call, vr: u32) -> Status {
         match self.lookup(call, vr) {
             Err(status) => status,
             Ok(v) => {
@@ -811,7 +719,7 @@ impl<M: Model> Instance<M> {
                     v.name,
                     v.causality.as_str(),
                     v.variability.as_str(),
-                    self.core.state.name_in(self.front)
+                    F::state_name(self.core.state)
                 );
                 self.fail(call, &msg)
             }
@@ -842,7 +750,7 @@ impl<M: Model> Instance<M> {
     #[inline]
     fn check_range(
         &mut self,
-        call: Call,
+        call: F::Call,
         vr: u32,
         x: f64,
         shown: &dyn std::fmt::Display,
@@ -854,7 +762,7 @@ impl<M: Model> Instance<M> {
     }
 
     #[cold]
-    fn out_of_range(&mut self, call: Call, vr: u32, shown: &dyn std::fmt::Display) -> Status {
+    fn out_of_range(&mut self, call: F::Call, vr: u32, shown: &dyn std::fmt::Display) -> Status {
         let v = &M::info().variables[vr as usize];
         self.fail(
             call,
@@ -867,7 +775,7 @@ impl<M: Model> Instance<M> {
     }
 
     #[cold]
-    fn not_finite(&mut self, call: Call, vr: u32, x: f64) -> Status {
+    fn not_finite(&mut self, call: F::Call, vr: u32, x: f64) -> Status {
         let v = &M::info().variables[vr as usize];
         // Name the declared range too, so that the message says what
         // is allowed, not only what is not (docs/design.md section 6).
@@ -883,7 +791,8 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetReal`.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(Call::GetReal, Call::GetReal.accepts(self.front), vrs) {
+        if let Err(s) = self.prepare_get(F::call(Op::GetReal), F::call(Op::GetReal).reaches(), vrs)
+        {
             return s;
         }
         self.core.values.get_reals(vrs, out);
@@ -892,18 +801,18 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetInteger` (Integers and Enumerations); `fmi3GetInt32` (Integers).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        self.get_integers(Call::GetInteger, vrs, out)
+        self.get_integers(F::call(Op::GetInteger), vrs, out)
     }
 
     /// `fmi3GetInt64` (Enumerations, whose items are numbered as `i32`s).
     pub fn get_enumeration(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        self.get_integers(Call::GetInt64, vrs, out)
+        self.get_integers(F::call(Op::GetEnumeration), vrs, out)
     }
 
     #[inline]
-    fn get_integers(&mut self, call: Call, vrs: &[u32], out: &mut [i32]) -> Status {
+    fn get_integers(&mut self, call: F::Call, vrs: &[u32], out: &mut [i32]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(call, call.accepts(self.front), vrs) {
+        if let Err(s) = self.prepare_get(call, call.reaches(), vrs) {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
@@ -917,9 +826,11 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) =
-            self.prepare_get(Call::GetBoolean, Call::GetBoolean.accepts(self.front), vrs)
-        {
+        if let Err(s) = self.prepare_get(
+            F::call(Op::GetBoolean),
+            F::call(Op::GetBoolean).reaches(),
+            vrs,
+        ) {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
@@ -933,8 +844,11 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetString`.
     pub fn get_string(&mut self, vrs: &[u32], out: &mut [String]) -> Status {
         assert_eq!(vrs.len(), out.len());
-        if let Err(s) = self.prepare_get(Call::GetString, Call::GetString.accepts(self.front), vrs)
-        {
+        if let Err(s) = self.prepare_get(
+            F::call(Op::GetString),
+            F::call(Op::GetString).reaches(),
+            vrs,
+        ) {
             return s;
         }
         for (&vr, o) in vrs.iter().zip(out) {
@@ -951,11 +865,11 @@ impl<M: Model> Instance<M> {
     /// being in range implies being finite.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        let call = Call::SetReal;
+        let call = F::call(Op::SetReal);
         if let Err(s) = self.enter(call) {
             return s;
         }
-        let (accepts, state) = (call.accepts(self.front), self.core.state.bit());
+        let (accepts, state) = (call.reaches(), self.core.state.bit());
         let mut parameter = false;
         for (&vr, &x) in vrs.iter().zip(values) {
             match self.meta.get(vr as usize) {
@@ -976,8 +890,8 @@ impl<M: Model> Instance<M> {
     #[cold]
     #[inline(never)]
     fn refused_reals(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        let call = Call::SetReal;
-        if let Err(s) = self.prepare_set(call, call.accepts(self.front), vrs) {
+        let call = F::call(Op::SetReal);
+        if let Err(s) = self.prepare_set(call, call.reaches(), vrs) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -994,18 +908,18 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetInteger` (Integers and Enumerations: the value must be an
     /// item); `fmi3SetInt32` (Integers).
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
-        self.set_integers(Call::SetInteger, vrs, values)
+        self.set_integers(F::call(Op::SetInteger), vrs, values)
     }
 
     /// `fmi3SetInt64` (Enumerations: the value must be an item).
     pub fn set_enumeration(&mut self, vrs: &[u32], values: &[i32]) -> Status {
-        self.set_integers(Call::SetInt64, vrs, values)
+        self.set_integers(F::call(Op::SetEnumeration), vrs, values)
     }
 
     #[inline]
-    fn set_integers(&mut self, call: Call, vrs: &[u32], values: &[i32]) -> Status {
+    fn set_integers(&mut self, call: F::Call, vrs: &[u32], values: &[i32]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        if let Err(s) = self.prepare_set(call, call.accepts(self.front), vrs) {
+        if let Err(s) = self.prepare_set(call, call.reaches(), vrs) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -1034,9 +948,11 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        if let Err(s) =
-            self.prepare_set(Call::SetBoolean, Call::SetBoolean.accepts(self.front), vrs)
-        {
+        if let Err(s) = self.prepare_set(
+            F::call(Op::SetBoolean),
+            F::call(Op::SetBoolean).reaches(),
+            vrs,
+        ) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -1049,8 +965,11 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetString` (the strings are copied).
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Status {
         assert_eq!(vrs.len(), values.len());
-        if let Err(s) = self.prepare_set(Call::SetString, Call::SetString.accepts(self.front), vrs)
-        {
+        if let Err(s) = self.prepare_set(
+            F::call(Op::SetString),
+            F::call(Op::SetString).reaches(),
+            vrs,
+        ) {
             return s;
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -1064,7 +983,7 @@ impl<M: Model> Instance<M> {
     /// `current_communication_point` by `step`. The new time is
     /// `current_communication_point + step`, never an accumulated sum.
     pub fn do_step(&mut self, current_communication_point: f64, step: f64) -> Status {
-        let call = Call::DoStep;
+        let call = F::call(Op::DoStep);
         if let Err(s) = self.enter(call) {
             return s;
         }
@@ -1114,21 +1033,21 @@ impl<M: Model> Instance<M> {
     #[inline(never)]
     fn bad_step_size(&mut self, h: f64) -> Status {
         let msg = format!("communicationStepSize = {h}: must be finite and > 0");
-        self.fail(Call::DoStep, &msg)
+        self.fail(F::call(Op::DoStep), &msg)
     }
 
     #[cold]
     #[inline(never)]
     fn bad_communication_point(&mut self, t: f64) -> Status {
         let msg = format!("currentCommunicationPoint = {t}: must be finite");
-        self.fail(Call::DoStep, &msg)
+        self.fail(F::call(Op::DoStep), &msg)
     }
 
     #[cold]
     #[inline(never)]
     fn past_stop_time(&mut self, t: f64, h: f64, stop: f64) -> Status {
         let msg = format!("a step from {t} by {h} goes past stopTime = {stop}");
-        self.fail(Call::DoStep, &msg)
+        self.fail(F::call(Op::DoStep), &msg)
     }
 
     #[cold]
@@ -1136,13 +1055,13 @@ impl<M: Model> Instance<M> {
     fn time_differs(&self, t: f64, now: f64) {
         self.log.warning(&format!(
             "{}: currentCommunicationPoint = {t} differs from the instance's time {now}; stepping from {t}",
-            Call::DoStep.name_in(self.front)
+            F::call(Op::DoStep).name()
         ));
     }
 
     /// `fmi2GetFMUstate`: a copy of the whole instance.
     pub fn get_fmu_state(&mut self) -> Result<FmuState<M>, Status> {
-        self.enter(Call::GetFMUstate)?;
+        self.enter(F::call(Op::GetFmuState))?;
         Ok(FmuState {
             core: self.core.clone(),
         })
@@ -1150,7 +1069,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetFMUstate` into an existing state object.
     pub fn get_fmu_state_into(&mut self, state: &mut FmuState<M>) -> Status {
-        if let Err(s) = self.enter(Call::GetFMUstate) {
+        if let Err(s) = self.enter(F::call(Op::GetFmuState)) {
             return s;
         }
         state.core.clone_from(&self.core);
@@ -1159,7 +1078,7 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetFMUstate`: restores everything, including the machine state and time.
     pub fn set_fmu_state(&mut self, state: &FmuState<M>) -> Status {
-        if let Err(s) = self.enter(Call::SetFMUstate) {
+        if let Err(s) = self.enter(F::call(Op::SetFmuState)) {
             return s;
         }
         self.core.clone_from(&state.core);
@@ -1170,7 +1089,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2OK` when it is allowed now, else the error, logged. The C layer
     /// makes it first in every call; the methods here make it too, for Rust
     /// masters.
-    pub fn allow(&mut self, call: Call) -> Status {
+    pub fn allow(&mut self, call: F::Call) -> Status {
         match self.enter(call) {
             Ok(()) => Status::OK,
             Err(s) => s,
@@ -1179,19 +1098,13 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2DeSerializeFMUstate`.
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState<M>, Status> {
-        let call = Call::DeSerializeFMUstate;
+        let call = F::call(Op::DeserializeFmuState);
         self.enter(call)?;
         FmuState::from_bytes(bytes, &self.log).map_err(|e| self.fail(call, &e))
     }
 
     /// Fails `call` with `message` (for argument errors found by the C layer).
-    pub fn reject(&mut self, call: Call, message: &str) -> Status {
+    pub fn reject(&mut self, call: F::Call, message: &str) -> Status {
         self.fail(call, message)
-    }
-
-    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime` is the time; other kinds `fmi2Discard`.
-    pub fn last_successful_time(&mut self) -> Result<f64, Status> {
-        self.enter(Call::GetRealStatus)?;
-        Ok(self.core.time)
     }
 }

@@ -30,15 +30,7 @@ pub const MAGIC: &[u8; 8] = b"RTOCFMU2";
 /// memory instead of the whole model).
 pub const FORMAT_VERSION: u16 = 3;
 
-/// FNV-1a, 64 bit.
-pub(crate) fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
+use fmi_schema::guid::fnv1a64;
 
 /// Header + payload.
 pub(crate) fn encode(guid: &str, payload: &[u8]) -> Vec<u8> {

@@ -6,58 +6,16 @@ use std::sync::Mutex;
 
 use serde::{Deserialize, Serialize};
 
+use fmi_schema::{DefaultExperiment, ModelInfo, Unit};
+
 use super::ffi::*;
 use super::types::*;
-use super::*;
+use super::{Call, Fmi2};
+use crate::*;
 
 // ---------------------------------------------------------------- the test model
 
-crate::enumeration! {
-    /// The test model's `mode`.
-    enum Mode = "mode", "How y is formed" {
-        Add = "add", "y = gain x + offset",
-        Multiply = "multiply", "y = gain x offset",
-    }
-}
-
-pub(crate) const MODE: EnumerationType = Mode::TYPE;
-
-pub(crate) const VARIABLES: &[Variable] = &[
-    Variable::parameter_real("gain", 2.0, "", "Gain, > 0.").min(0.0),
-    Variable::parameter_real("offset", 0.5, "m", "Offset, tunable.").tunable(),
-    Variable::parameter_enumeration(
-        "mode",
-        Mode::TYPE.name,
-        Mode::Add.item_name(),
-        "How y is formed.",
-    ),
-    Variable::parameter_string("label", "hello", "A label echoed to `echo`."),
-    Variable::parameter_boolean("explode", false, "Panic in the next step."),
-    Variable::input_real("x", 1.0, "m", "The input."),
-    Variable::output_real("y", "m", "gain x + offset: direct feedthrough."),
-    Variable::output_real("area", "m", "Integral of y over time.").depends_on(&[]),
-    Variable::output_integer("steps", "Steps taken.").depends_on(&[]),
-    Variable::output_boolean("positive", "y > 0."),
-];
-
-pub(crate) static INFO: ModelInfo = ModelInfo::new(
-    "TestModel",
-    "A model to test the FMI layer",
-    VARIABLES,
-    &[MODE],
-    &[Unit {
-        name: "m",
-        kg: 0,
-        m: 1,
-        s: 0,
-        rad: 0,
-    }],
-    DefaultExperiment {
-        start_time: 0.0,
-        stop_time: 10.0,
-        step_size: 0.1,
-    },
-);
+pub(crate) use fmi_schema::example::{INFO, MODE, Mode, VARIABLES};
 
 /// The test model's variables, as the model reads and writes them.
 mod var {
@@ -162,8 +120,52 @@ impl Model for TestModel {
     }
 }
 
-mod exported {
+pub(crate) mod exported {
     crate::export_fmi2!(super::TestModel);
+}
+
+// The functions the table implements as `shared` or `refused`, for any
+// model, as the exported functions call them.
+
+unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    unsafe { crate::front::free_instance::<M, Fmi2>(Call::FreeInstance, c) }
+}
+
+unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> Status {
+    unsafe { crate::front::exit_initialization_mode::<M, Fmi2>(Call::ExitInitializationMode, c) }
+}
+
+unsafe fn terminate<M: Model>(c: fmi2Component) -> Status {
+    unsafe { crate::front::terminate::<M, Fmi2>(Call::Terminate, c) }
+}
+
+unsafe fn reset<M: Model>(c: fmi2Component) -> Status {
+    unsafe { crate::front::reset::<M, Fmi2>(Call::Reset, c) }
+}
+
+unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> Status {
+    unsafe { crate::front::get_fmu_state::<M, Fmi2>(Call::GetFmuState, c, s) }
+}
+
+unsafe fn set_fmu_state<M: Model>(c: fmi2Component, s: fmi2FMUstate) -> Status {
+    unsafe { crate::front::set_fmu_state::<M, Fmi2>(Call::SetFmuState, c, s) }
+}
+
+unsafe fn free_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> Status {
+    unsafe { crate::front::free_fmu_state::<M, Fmi2>(Call::FreeFmuState, c, s) }
+}
+
+unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    s: fmi2FMUstate,
+    size: *mut usize,
+) -> Status {
+    let call = Call::SerializedFmuStateSize;
+    unsafe { crate::front::serialized_fmu_state_size::<M, Fmi2>(call, c, s, size) }
+}
+
+unsafe fn machine_state<M: Model>(c: fmi2Component) -> Option<MachineState> {
+    unsafe { crate::front::machine_state::<M, Fmi2>(c) }
 }
 
 /// A second model of the layer (the test model under another name), to check
@@ -415,18 +417,13 @@ impl Drop for Fmu {
 // ---------------------------------------------------------------- the tests
 
 #[test]
-fn the_table_is_valid() {
-    assert_eq!(INFO.check(), Vec::<String>::new());
-}
-
-#[test]
 fn platform_and_version() {
     let s = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_string();
-    assert_eq!(s(get_types_platform()), "default");
-    assert_eq!(s(get_version()), "2.0");
+    assert_eq!(s(get_types_platform::<M>()), "default");
+    assert_eq!(s(get_version::<M>()), "2.0");
     // The same through the exported C names.
-    assert_eq!(s(exported::fmi2GetTypesPlatform()), "default");
-    assert_eq!(s(exported::fmi2GetVersion()), "2.0");
+    assert_eq!(s(unsafe { exported::fmi2GetTypesPlatform() }), "default");
+    assert_eq!(s(unsafe { exported::fmi2GetVersion() }), "2.0");
 }
 
 #[test]
@@ -1094,24 +1091,24 @@ fn unsupported_features_are_errors_with_a_reason() {
     let f = Fmu::running();
     let mut dv = 0.0;
     assert_eq!(
-        unsafe { get_directional_derivative::<M>(f.c, &Y, 1, &X, 1, &1.0, &mut dv) },
+        unsafe { exported::fmi2GetDirectionalDerivative(f.c, &Y, 1, &X, 1, &1.0, &mut dv) },
         Status::Error
     );
     assert!(f.last_error().contains("providesDirectionalDerivative"));
     let f = Fmu::running();
     assert_eq!(
-        unsafe { set_real_input_derivatives::<M>(f.c, &X, 1, &1, &1.0) },
+        unsafe { exported::fmi2SetRealInputDerivatives(f.c, &X, 1, &1, &1.0) },
         Status::Error
     );
     assert!(f.last_error().contains("canInterpolateInputs"));
     let f = Fmu::running();
     assert_eq!(
-        unsafe { get_real_output_derivatives::<M>(f.c, &Y, 1, &1, &mut dv) },
+        unsafe { exported::fmi2GetRealOutputDerivatives(f.c, &Y, 1, &1, &mut dv) },
         Status::Error
     );
     assert!(f.last_error().contains("maxOutputDerivativeOrder"));
     let f = Fmu::running();
-    assert_eq!(unsafe { cancel_step::<M>(f.c) }, Status::Error);
+    assert_eq!(unsafe { exported::fmi2CancelStep(f.c) }, Status::Error);
     assert!(f.last_error().contains("canRunAsynchronuously"));
 }
 
@@ -1156,48 +1153,6 @@ fn many_instances_on_many_threads_agree_bit_for_bit() {
     for t in threads {
         assert_eq!(t.join().unwrap(), alone);
     }
-}
-
-#[test]
-fn the_model_description_is_well_formed() {
-    let xml = model_description(&INFO);
-    let read = description::Variables::parse(&xml).expect("a readable model description");
-    let names: Vec<&str> = read.iter().map(|v| v.name.as_str()).collect();
-    assert_eq!(names, VARIABLES.iter().map(|v| v.name).collect::<Vec<_>>());
-    assert!(
-        xml.contains("<Unknown index=\"7\" dependencies=\"6\" dependenciesKind=\"dependent\"/>"),
-        "{xml}"
-    );
-    assert!(xml.contains("<Unknown index=\"8\" dependencies=\"\" dependenciesKind=\"\"/>"));
-    assert!(xml.contains(&format!("guid=\"{}\"", INFO.guid())));
-}
-
-#[test]
-fn the_guid_is_a_stable_uuid_of_the_interface() {
-    let g = INFO.guid();
-    assert_eq!(g.len(), 38);
-    assert!(g.starts_with('{') && g.ends_with('}'));
-    assert_eq!(&g[15..16], "8", "version 8");
-    assert_eq!(super::xml::derive_guid(&INFO), g);
-    static OTHER: ModelInfo = ModelInfo::new(
-        "TestModel",
-        "A model to test the FMI layer",
-        VARIABLES.split_at(9).0,
-        &[MODE],
-        &[Unit {
-            name: "m",
-            kg: 0,
-            m: 1,
-            s: 0,
-            rad: 0,
-        }],
-        DefaultExperiment {
-            start_time: 0.0,
-            stop_time: 10.0,
-            step_size: 0.1,
-        },
-    );
-    assert_ne!(OTHER.guid(), g);
 }
 
 #[test]

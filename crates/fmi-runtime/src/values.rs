@@ -10,8 +10,7 @@ use std::marker::PhantomData;
 
 use serde::{Deserialize, Serialize};
 
-use super::enumeration::Enumeration;
-use super::table::{ModelInfo, VarType, Variable};
+use fmi_schema::{Enumeration, ModelInfo, VarType, Variable};
 
 /// One variable's value.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -466,7 +465,8 @@ impl std::error::Error for UnknownItem {}
 /// A misspelt name does not build:
 ///
 /// ```compile_fail
-/// use fmi_layer::{RealVar, Variable};
+/// use fmi_runtime::RealVar;
+/// use fmi_schema::Variable;
 /// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
 /// const MASS: RealVar = RealVar::named(VARS, "mas");
 /// let _ = MASS;
@@ -475,7 +475,8 @@ impl std::error::Error for UnknownItem {}
 /// nor does a handle of another type:
 ///
 /// ```compile_fail
-/// use fmi_layer::{IntegerVar, Variable};
+/// use fmi_runtime::IntegerVar;
+/// use fmi_schema::Variable;
 /// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
 /// const MASS: IntegerVar = IntegerVar::named(VARS, "mass");
 /// let _ = MASS;
@@ -484,7 +485,8 @@ impl std::error::Error for UnknownItem {}
 /// while the right one does:
 ///
 /// ```
-/// use fmi_layer::{RealVar, Variable};
+/// use fmi_runtime::RealVar;
+/// use fmi_schema::Variable;
 /// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
 /// const MASS: RealVar = RealVar::named(VARS, "mass");
 /// assert_eq!(MASS.vr(), 0);
@@ -620,9 +622,9 @@ impl<E: Enumeration> EnumVar<E> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::table::{DefaultExperiment, ModelInfo};
+    use fmi_schema::DefaultExperiment;
 
-    crate::enumeration! {
+    fmi_schema::enumeration! {
         /// A test type.
         enum Colour = "colour", "A colour" {
             Red = "red", "Red",

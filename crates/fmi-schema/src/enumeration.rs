@@ -5,7 +5,7 @@
 //! description and each item's name and description. The table's
 //! [`EnumerationType`] (and so the model description's `SimpleType`) is
 //! generated from it ([`Enumeration::TYPE`]), the model reads the variable
-//! as the enum ([`Values::enumeration`](crate::Values::enumeration)), and
+//! as the enum (the runtime's `Values::enumeration`), and
 //! masters and tests name items through it instead of repeating strings.
 //! Item values are 1, 2, ... in declaration order (FMI 2.0 section 2.2.3):
 //! append new items at the end to keep the values of the others.
@@ -51,14 +51,14 @@ pub trait Enumeration: Copy + Eq + std::fmt::Debug + 'static {
 /// [`Enumeration`] for it:
 ///
 /// ```
-/// fmi_layer::enumeration! {
+/// fmi_schema::enumeration! {
 ///     /// How y is formed.
 ///     pub enum Mode = "mode", "How y is formed" {
 ///         Add = "add", "y = gain x + offset",
 ///         Multiply = "multiply", "y = gain x offset",
 ///     }
 /// }
-/// use fmi_layer::Enumeration;
+/// use fmi_schema::Enumeration;
 /// assert_eq!(Mode::TYPE.name, "mode");
 /// assert_eq!((Mode::Multiply.value(), Mode::Multiply.name()), (2, "multiply"));
 /// assert_eq!(Mode::from_value(1), Some(Mode::Add));

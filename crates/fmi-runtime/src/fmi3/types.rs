@@ -87,3 +87,68 @@ pub type fmi3ClockUpdateCallback = Option<unsafe extern "C" fn(fmi3InstanceEnvir
 pub type fmi3LockPreemptionCallback = Option<unsafe extern "C" fn()>;
 /// `fmi3UnlockPreemptionCallback` (never called).
 pub type fmi3UnlockPreemptionCallback = Option<unsafe extern "C" fn()>;
+
+/// The short names of the C types in the FMI 3.0 table ([`crate::fmi3_functions!`]).
+pub mod short {
+    use super::*;
+
+    /// [`fmi3Instance`].
+    pub type Instance = fmi3Instance;
+    /// [`fmi3InstanceEnvironment`].
+    pub type Environment = fmi3InstanceEnvironment;
+    /// [`fmi3FMUState`].
+    pub type FmuState = fmi3FMUState;
+    /// [`fmi3Status`].
+    pub type Status = fmi3Status;
+    /// [`fmi3Float32`].
+    pub type Float32 = fmi3Float32;
+    /// [`fmi3Float64`].
+    pub type Float64 = fmi3Float64;
+    /// [`fmi3Int8`].
+    pub type Int8 = fmi3Int8;
+    /// [`fmi3UInt8`].
+    pub type UInt8 = fmi3UInt8;
+    /// [`fmi3Int16`].
+    pub type Int16 = fmi3Int16;
+    /// [`fmi3UInt16`].
+    pub type UInt16 = fmi3UInt16;
+    /// [`fmi3Int32`].
+    pub type Int32 = fmi3Int32;
+    /// [`fmi3UInt32`].
+    pub type UInt32 = fmi3UInt32;
+    /// [`fmi3Int64`].
+    pub type Int64 = fmi3Int64;
+    /// [`fmi3UInt64`].
+    pub type UInt64 = fmi3UInt64;
+    /// [`fmi3Boolean`].
+    pub type Boolean = fmi3Boolean;
+    /// [`fmi3String`].
+    pub type String = fmi3String;
+    /// [`fmi3Byte`].
+    pub type Byte = fmi3Byte;
+    /// [`fmi3Binary`].
+    pub type Binary = fmi3Binary;
+    /// [`fmi3Clock`].
+    pub type Clock = fmi3Clock;
+    /// [`fmi3ValueReference`].
+    pub type Vr = fmi3ValueReference;
+    /// [`fmi3DependencyKind`].
+    pub type DependencyKind = fmi3DependencyKind;
+    /// [`fmi3IntervalQualifier`].
+    pub type IntervalQualifier = fmi3IntervalQualifier;
+    /// [`fmi3LogMessageCallback`].
+    pub type LogMessage = fmi3LogMessageCallback;
+    /// [`fmi3LogMessageCallback`] as an importer declares the one it hands
+    /// in: the status received as a `c_int`.
+    pub type ImportedLogMessage = Option<
+        unsafe extern "C" fn(fmi3InstanceEnvironment, std::ffi::c_int, fmi3String, fmi3String),
+    >;
+    /// [`fmi3IntermediateUpdateCallback`].
+    pub type IntermediateUpdate = fmi3IntermediateUpdateCallback;
+    /// [`fmi3ClockUpdateCallback`].
+    pub type ClockUpdate = fmi3ClockUpdateCallback;
+    /// [`fmi3LockPreemptionCallback`].
+    pub type LockPreemption = fmi3LockPreemptionCallback;
+    /// [`fmi3UnlockPreemptionCallback`].
+    pub type UnlockPreemption = fmi3UnlockPreemptionCallback;
+}

@@ -8,15 +8,19 @@ use std::sync::Mutex;
 
 use super::ffi::*;
 use super::types::*;
-use crate::ffi as fmi2;
-use crate::tests::{AREA, EXPLODE, GAIN, INFO, LABEL, MODE_VR, POSITIVE, STEPS, TestModel, X, Y};
-use crate::types::{fmi2CoSimulation, fmi2False, fmi2True};
+use super::{FUNCTIONS, Fmi3};
+use crate::fmi2::ffi as fmi2;
+use crate::fmi2::tests::exported as fmi2x;
+use crate::fmi2::tests::{
+    AREA, EXPLODE, GAIN, INFO, LABEL, MODE_VR, POSITIVE, STEPS, TestModel, X, Y,
+};
+use crate::fmi2::types::{fmi2CoSimulation, fmi2False, fmi2True};
 use crate::{MachineState, Status};
 
 type M = TestModel;
 
 mod exported {
-    crate::export_fmi3!(crate::tests::TestModel);
+    crate::export_fmi3!(crate::fmi2::tests::TestModel);
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -82,7 +86,7 @@ impl Fmu3 {
     fn running(start: f64) -> Self {
         let f = Self::new(true);
         f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3False, 0.0, start, fmi3False, 0.0) });
-        f.ok(unsafe { fmi2::exit_initialization_mode::<M>(f.c) });
+        f.ok(unsafe { exported::fmi3ExitInitializationMode(f.c) });
         f
     }
 
@@ -125,22 +129,22 @@ impl Fmu3 {
     }
 
     fn state(&self) -> MachineState {
-        unsafe { fmi2::machine_state::<M>(self.c) }.expect("a live instance")
+        unsafe { crate::front::machine_state::<M, Fmi3>(self.c) }.expect("a live instance")
     }
 }
 
 impl Drop for Fmu3 {
     fn drop(&mut self) {
-        unsafe { fmi2::free_instance::<M>(self.c) };
+        unsafe { exported::fmi3FreeInstance(self.c) };
     }
 }
 
 #[test]
 fn the_header_is_exported_once_each() {
-    let mut names = EXPORTED_FUNCTIONS.to_vec();
+    let mut names = FUNCTIONS.to_vec();
     names.sort_unstable();
     names.dedup();
-    assert_eq!(names.len(), EXPORTED_FUNCTIONS.len());
+    assert_eq!(names.len(), FUNCTIONS.len());
     assert!(names.iter().all(|n| n.starts_with("fmi3")));
     assert_eq!(
         unsafe { CStr::from_ptr(exported::fmi3GetVersion()) },
@@ -221,11 +225,11 @@ fn the_standard_sequence_runs_in_step_mode_with_the_experiment_of_enter_initiali
         "{}",
         f.last_error()
     );
-    unsafe { fmi2::reset::<M>(f.c) };
+    unsafe { exported::fmi3Reset(f.c) };
     f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3True, 1e-6, 2.0, fmi3True, 2.5) });
-    f.ok(unsafe { fmi2::exit_initialization_mode::<M>(f.c) });
+    f.ok(unsafe { exported::fmi3ExitInitializationMode(f.c) });
     assert_eq!(f.state(), MachineState::StepComplete);
-    let time = super::time_vr(&INFO);
+    let time = INFO.time_vr();
     assert_eq!(f.get(&[time]), [2.0]);
     let (s, flags, last) = f.step(2.0, 0.25);
     assert_eq!((s, flags, last), (Status::OK, [0, 0, 0], 2.25));
@@ -274,7 +278,7 @@ fn run_fmi2(inputs: &[f64], h: f64) -> Vec<(f64, f64, i32)> {
         );
         assert_eq!(fmi2::enter_initialization_mode::<M>(c), Status::OK);
         assert_eq!(fmi2::set_integer::<M>(c, &MODE_VR, 1, &2), Status::OK);
-        assert_eq!(fmi2::exit_initialization_mode::<M>(c), Status::OK);
+        assert_eq!(fmi2x::fmi2ExitInitializationMode(c), Status::OK);
         for (k, x) in inputs.iter().enumerate() {
             assert_eq!(fmi2::set_real::<M>(c, &X, 1, x), Status::OK);
             let (mut ya, mut n) = ([0.0; 2], 0);
@@ -286,7 +290,7 @@ fn run_fmi2(inputs: &[f64], h: f64) -> Vec<(f64, f64, i32)> {
             out.push((ya[0], ya[1], n));
             assert_eq!(fmi2::do_step::<M>(c, k as f64 * h, h, fmi2True), Status::OK);
         }
-        fmi2::free_instance::<M>(c);
+        fmi2x::fmi2FreeInstance(c);
     }
     out
 }
@@ -298,7 +302,7 @@ fn the_3_0_front_gives_the_2_0_trajectory_bit_for_bit() {
     let f = Fmu3::new(false);
     f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3False, 0.0, 0.0, fmi3False, 0.0) });
     f.ok(unsafe { set_int64::<M>(f.c, &MODE_VR, 1, &2, 1) });
-    f.ok(unsafe { fmi2::exit_initialization_mode::<M>(f.c) });
+    f.ok(unsafe { exported::fmi3ExitInitializationMode(f.c) });
     let mut three = Vec::new();
     for (k, &x) in inputs.iter().enumerate() {
         f.ok(f.set(X, x));
@@ -329,7 +333,7 @@ fn enumerations_are_int64_and_int32_reaches_integers_only() {
         "{}",
         f.last_error()
     );
-    unsafe { fmi2::reset::<M>(f.c) };
+    unsafe { exported::fmi3Reset(f.c) };
     f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3False, 0.0, 0.0, fmi3False, 0.0) });
     for bad in [0i64, 3, i64::from(i32::MAX) + 1, i64::MIN] {
         assert_eq!(
@@ -341,7 +345,7 @@ fn enumerations_are_int64_and_int32_reaches_integers_only() {
             "{}",
             f.last_error()
         );
-        unsafe { fmi2::reset::<M>(f.c) };
+        unsafe { exported::fmi3Reset(f.c) };
         f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3False, 0.0, 0.0, fmi3False, 0.0) });
     }
     f.ok(unsafe { set_int64::<M>(f.c, &MODE_VR, 1, &2, 1) });
@@ -383,7 +387,7 @@ fn types_lengths_and_the_independent_variable_are_checked_by_name() {
             .contains("fmi3GetFloat64: valueReferences is NULL but its length is 2")
     );
     let f = Fmu3::running(0.0);
-    let time = super::time_vr(&INFO);
+    let time = INFO.time_vr();
     assert_eq!(f.set(time, 1.0), Status::Error);
     assert!(f.last_error().contains(&format!(
         "`time` (value reference {time}) is the independent variable: it cannot be set"
@@ -422,7 +426,7 @@ fn booleans_are_bytes_and_strings_are_copied() {
     // Any non-zero byte is true (a C bool from a careless importer).
     let two = 2u8;
     f.ok(unsafe { set_boolean::<M>(f.c, &EXPLODE, 1, &two, 1) });
-    f.ok(unsafe { fmi2::exit_initialization_mode::<M>(f.c) });
+    f.ok(unsafe { exported::fmi3ExitInitializationMode(f.c) });
     assert_eq!(f.step(0.0, 0.1).0, Status::Fatal);
     assert!(
         f.last_error().contains("fmi3DoStep: panic in the FMU") && f.last_error().contains("boom")
@@ -442,7 +446,7 @@ fn serialized_states_move_between_the_fronts() {
     let mut size = 0;
     f.ok(unsafe { exported::fmi3SerializedFMUStateSize(f.c, state, &mut size) });
     let mut bytes = vec![0u8; size];
-    f.ok(unsafe { serialize_fmu_state::<M>(f.c, state, bytes.as_mut_ptr(), size) });
+    f.ok(unsafe { exported::fmi3SerializeFMUState(f.c, state, bytes.as_mut_ptr(), size) });
     // A 2.0 instance takes the state and continues as the 3.0 one does.
     let guid = CString::new(INFO.guid()).unwrap();
     let two = unsafe {
@@ -462,15 +466,15 @@ fn serialized_states_move_between_the_fronts() {
             fmi2::deserialize_fmu_state::<M>(two, bytes.as_ptr().cast(), size, &mut restored),
             Status::OK
         );
-        assert_eq!(fmi2::set_fmu_state::<M>(two, restored), Status::OK);
+        assert_eq!(fmi2x::fmi2SetFMUstate(two, restored), Status::OK);
         assert_eq!(fmi2::do_step::<M>(two, 1.0, 0.1, fmi2True), Status::OK);
     }
     assert_eq!(f.step(1.0, 0.1).0, Status::OK);
     let mut area = 0.0;
     unsafe {
         assert_eq!(fmi2::get_real::<M>(two, &AREA, 1, &mut area), Status::OK);
-        fmi2::free_fmu_state::<M>(two, &mut restored);
-        fmi2::free_instance::<M>(two);
+        fmi2x::fmi2FreeFMUstate(two, &mut restored);
+        fmi2x::fmi2FreeInstance(two);
     }
     assert_eq!(f.get(&[AREA])[0].to_bits(), area.to_bits());
     f.ok(unsafe { exported::fmi3FreeFMUState(f.c, &mut state) });

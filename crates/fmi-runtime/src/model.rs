@@ -1,13 +1,15 @@
 //! The model trait, the experiment setup, model errors and the log sink.
 
-use std::ffi::CString;
+use std::ffi::{CString, c_char, c_void};
 use std::fmt;
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use super::table::{LogCategory, ModelInfo};
-use super::types::{Status, fmi2ComponentEnvironment, fmi2String};
+pub use fmi_schema::Category;
+use fmi_schema::ModelInfo;
+
+use super::types::Status;
 use super::values::Values;
 
 /// A co-simulation model behind the FMI layer.
@@ -150,46 +152,7 @@ impl fmt::Display for ModelError {
     }
 }
 
-/// The log categories every FMU declares (`LogCategories`), in bit order.
-pub const LOG_CATEGORIES: &[LogCategory] = &[
-    LogCategory {
-        name: "logEvents",
-        description: "Events of the model: switches, arrivals, initialisation summaries.",
-    },
-    LogCategory {
-        name: "logStatusWarning",
-        description: "Calls that returned fmi2Warning, with the reason.",
-    },
-    LogCategory {
-        name: "logStatusError",
-        description: "Calls that returned fmi2Error, with the reason (always logged while any logging is on).",
-    },
-    LogCategory {
-        name: "logStatusFatal",
-        description: "Calls that returned fmi2Fatal (a contained panic), with the reason.",
-    },
-    LogCategory {
-        name: "logAll",
-        description: "Everything above.",
-    },
-];
-
-/// A message category (a [`LOG_CATEGORIES`] entry).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Category {
-    /// `logEvents`.
-    Events = 0,
-    /// `logStatusWarning`.
-    StatusWarning = 1,
-    /// `logStatusError`.
-    StatusError = 2,
-    /// `logStatusFatal`.
-    StatusFatal = 3,
-    /// `logAll`.
-    All = 4,
-}
-
-const ALL_CATEGORIES: u32 = (1 << LOG_CATEGORIES.len()) - 1;
+const ALL_CATEGORIES: u32 = (1 << Category::ALL.len()) - 1;
 
 /// The categories of the messages that explain a status other than
 /// `fmi2OK`: on from `fmi2Instantiate` whatever `loggingOn` says (which
@@ -199,25 +162,9 @@ const STATUS_CATEGORIES: u32 = (1 << Category::StatusWarning as u32)
     | (1 << Category::StatusError as u32)
     | (1 << Category::StatusFatal as u32);
 
-impl Category {
-    fn bit(self) -> u32 {
-        1 << self as u32
-    }
-
-    fn c_name(self) -> &'static std::ffi::CStr {
-        match self {
-            Category::Events => c"logEvents",
-            Category::StatusWarning => c"logStatusWarning",
-            Category::StatusError => c"logStatusError",
-            Category::StatusFatal => c"logStatusFatal",
-            Category::All => c"logAll",
-        }
-    }
-
-    /// The declared name.
-    pub fn name(self) -> &'static str {
-        LOG_CATEGORIES[self as usize].name
-    }
+/// The bit of `category` in [`Logger`]'s mask.
+fn bit(category: Category) -> u32 {
+    1 << category as u32
 }
 
 /// A Rust log callback: `(status, category, message)`.
@@ -229,25 +176,27 @@ pub enum LogTarget {
     None,
     /// The importer's `fmi2CallbackLogger` and its environment pointer.
     C {
-        /// The callback (non-null).
+        /// The callback (non-null): `(componentEnvironment, instanceName,
+        /// status, category, format, ...)`.
         logger: unsafe extern "C" fn(
-            fmi2ComponentEnvironment,
-            fmi2String,
+            *mut c_void,
+            *const c_char,
             Status,
-            fmi2String,
-            fmi2String,
+            *const c_char,
+            *const c_char,
             ...
         ),
         /// `componentEnvironment`, passed back unchanged.
-        environment: fmi2ComponentEnvironment,
+        environment: *mut c_void,
     },
     /// The importer's FMI 3.0 `fmi3LogMessageCallback` and its environment
     /// pointer (the message as data; no instance name, no format).
     Fmi3 {
         /// The callback (non-null).
-        logger: unsafe extern "C" fn(fmi2ComponentEnvironment, Status, fmi2String, fmi2String),
+        /// `(instanceEnvironment, status, category, message)`.
+        logger: unsafe extern "C" fn(*mut c_void, Status, *const c_char, *const c_char),
         /// `instanceEnvironment`, passed back unchanged.
-        environment: fmi2ComponentEnvironment,
+        environment: *mut c_void,
     },
     /// A Rust closure (for Rust masters and tests).
     Rust(RustLogger),
@@ -292,8 +241,8 @@ impl Logger {
             bits = ALL_CATEGORIES;
         }
         for name in categories {
-            match LOG_CATEGORIES.iter().position(|c| c.name == *name) {
-                Some(i) => bits |= 1 << i,
+            match Category::named(name) {
+                Some(c) => bits |= bit(c),
                 None => unknown.push((*name).to_string()),
             }
         }
@@ -310,7 +259,7 @@ impl Logger {
         match category {
             // Errors are always reported while any logging is on.
             Category::StatusError | Category::StatusFatal => self.enabled != 0,
-            _ => self.enabled & (category.bit() | Category::All.bit()) != 0,
+            _ => self.enabled & (bit(category) | bit(Category::All)) != 0,
         }
     }
 

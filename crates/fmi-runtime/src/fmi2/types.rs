@@ -10,7 +10,9 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
-/// Pointer to an FMU instance (the `Box` of an [`Instance`](super::Instance)).
+pub use crate::types::Status;
+
+/// Pointer to an FMU instance (the `Box` of an [`Instance`](crate::Instance)).
 pub type fmi2Component = *mut c_void;
 /// Pointer to the importer's environment, passed back to its callbacks.
 pub type fmi2ComponentEnvironment = *mut c_void;
@@ -54,40 +56,8 @@ pub const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
 /// `fmi2Terminated`.
 pub const fmi2Terminated: fmi2StatusKind = 3;
 
-/// `fmi2Status` (FMI 2.0 section 2.1.3), ordered by severity.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Status {
-    /// `fmi2OK`: all well.
-    OK = 0,
-    /// `fmi2Warning`: things are not quite right, but the computation can continue.
-    Warning = 1,
-    /// `fmi2Discard`: the request was not carried out (unsupported status kind).
-    Discard = 2,
-    /// `fmi2Error`: the instance cannot continue; reset, restore a state or free it.
-    Error = 3,
-    /// `fmi2Fatal`: the instance is corrupted; only freeing it is possible.
-    Fatal = 4,
-    /// `fmi2Pending`: never returned (no asynchronous steps).
-    Pending = 5,
-}
-
-/// The C name of [`Status`].
+/// `fmi2Status`.
 pub type fmi2Status = Status;
-
-impl Status {
-    /// The C spelling, for messages (`"fmi2Error"`).
-    pub fn c_name(self) -> &'static str {
-        match self {
-            Status::OK => "fmi2OK",
-            Status::Warning => "fmi2Warning",
-            Status::Discard => "fmi2Discard",
-            Status::Error => "fmi2Error",
-            Status::Fatal => "fmi2Fatal",
-            Status::Pending => "fmi2Pending",
-        }
-    }
-}
 
 /// `fmi2CallbackLogger`: variadic, `printf`-like. The layer always calls it
 /// with the format `"%s"` and the message as the single argument.
@@ -126,7 +96,36 @@ pub struct fmi2CallbackFunctions {
 }
 
 // Layout checks against the C header on the platforms we ship (LP64).
-const _: () = assert!(std::mem::size_of::<Status>() == std::mem::size_of::<c_int>());
 const _: () = assert!(
     std::mem::size_of::<fmi2CallbackFunctions>() == 5 * std::mem::size_of::<*const c_void>()
 );
+
+/// The short names of the C types in the FMI 2.0 table ([`crate::fmi2_functions!`]).
+pub mod short {
+    use super::*;
+
+    /// [`fmi2Component`].
+    pub type Component = fmi2Component;
+    /// [`fmi2FMUstate`].
+    pub type FmuState = fmi2FMUstate;
+    /// [`fmi2Status`].
+    pub type Status = fmi2Status;
+    /// [`fmi2StatusKind`].
+    pub type StatusKind = fmi2StatusKind;
+    /// [`fmi2Type`].
+    pub type Type = fmi2Type;
+    /// [`fmi2Real`].
+    pub type Real = fmi2Real;
+    /// [`fmi2Integer`].
+    pub type Integer = fmi2Integer;
+    /// [`fmi2Boolean`].
+    pub type Boolean = fmi2Boolean;
+    /// [`fmi2String`].
+    pub type String = fmi2String;
+    /// [`fmi2Byte`].
+    pub type Byte = fmi2Byte;
+    /// [`fmi2ValueReference`].
+    pub type Vr = fmi2ValueReference;
+    /// [`fmi2CallbackFunctions`].
+    pub type Callbacks = fmi2CallbackFunctions;
+}

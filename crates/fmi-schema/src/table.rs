@@ -1,10 +1,12 @@
 //! The variable table: the single source of truth of an FMU's interface.
 //!
 //! An FMU module declares one `static` [`ModelInfo`] holding its variables,
-//! enumeration types, units and default experiment. The layer dispatches
-//! value references with it, the model description XML and the parameter
-//! reference are generated from it, and [`ModelInfo::check`] verifies it
-//! against the rules of the FMI 2.0 standard (section 2.2.7).
+//! enumeration types, units and default experiment. The runtime dispatches
+//! value references with it, the model descriptions of both standards and
+//! the parameter reference are generated from it ([`crate::xml`],
+//! [`crate::docs`]), and [`ModelInfo::check`] verifies it against the rules
+//! of the FMI 2.0 standard (section 2.2.7). What the writers derive from the
+//! rows (the model structure, the attribute texts) is in [`crate::structure`].
 //!
 //! The value reference of a variable is its position in the table: append new
 //! variables at the end to keep the references of the others.
@@ -39,7 +41,7 @@ impl Causality {
     }
 }
 
-/// `variability` (FMI 2.0 section 2.2.7). `constant` is not used by the layer.
+/// `variability` (FMI 2.0 section 2.2.7). `constant` is not used by these tables.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variability {
     /// Fixed after initialisation.
@@ -400,6 +402,21 @@ pub struct Unit {
     pub rad: i32,
 }
 
+impl Unit {
+    /// The exponents that are not zero, `(base unit, exponent)`, in the
+    /// order kg, m, s, rad (the attributes of `BaseUnit`).
+    pub fn base_exponents(&self) -> impl Iterator<Item = (&'static str, i32)> {
+        [
+            ("kg", self.kg),
+            ("m", self.m),
+            ("s", self.s),
+            ("rad", self.rad),
+        ]
+        .into_iter()
+        .filter(|&(_, exp)| exp != 0)
+    }
+}
+
 /// `DefaultExperiment`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DefaultExperiment {
@@ -411,16 +428,7 @@ pub struct DefaultExperiment {
     pub step_size: f64,
 }
 
-/// A log category (`LogCategories`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LogCategory {
-    /// The name passed to `fmi2SetDebugLogging` and to the logger.
-    pub name: &'static str,
-    /// What it reports.
-    pub description: &'static str,
-}
-
-/// Everything the layer knows about an FMU.
+/// Everything the model descriptions say about an FMU.
 #[derive(Debug)]
 pub struct ModelInfo {
     /// `modelName` and `modelIdentifier` (the shared library's file name).
@@ -435,9 +443,10 @@ pub struct ModelInfo {
     pub units: &'static [Unit],
     /// `DefaultExperiment`.
     pub default_experiment: DefaultExperiment,
-    guid: OnceLock<String>,
-    guid_hash: OnceLock<u64>,
-    layer_view: OnceLock<Box<[super::instance::VarMeta]>>,
+    /// [`ModelInfo::guid`], derived on first use ([`crate::guid`]).
+    pub(crate) guid: OnceLock<String>,
+    /// [`ModelInfo::guid_hash`], derived on first use.
+    pub(crate) guid_hash: OnceLock<u64>,
 }
 
 impl ModelInfo {
@@ -459,36 +468,7 @@ impl ModelInfo {
             default_experiment,
             guid: OnceLock::new(),
             guid_hash: OnceLock::new(),
-            layer_view: OnceLock::new(),
         }
-    }
-
-    /// The GUID: a UUID derived from the model description, so it changes
-    /// whenever the interface does (FMI 2.0 section 2.2.1).
-    pub fn guid(&self) -> &str {
-        self.guid.get_or_init(|| super::xml::derive_guid(self))
-    }
-
-    /// The FNV-1a hash of the GUID, computed once: it tags this model's
-    /// handles, which every FMI call checks.
-    #[inline]
-    pub fn guid_hash(&self) -> u64 {
-        *self
-            .guid_hash
-            .get_or_init(|| super::state::fnv1a64(self.guid().as_bytes()))
-    }
-
-    /// The FMI layer's compact view of the variables, indexed by value
-    /// reference, derived from the table once: the checks of every
-    /// get and set read it instead of matching on the rows' enums and
-    /// options on every call.
-    pub(crate) fn layer_view(&self) -> &[super::instance::VarMeta] {
-        self.layer_view.get_or_init(|| {
-            self.variables
-                .iter()
-                .map(super::instance::VarMeta::of)
-                .collect()
-        })
     }
 
     /// The variable of value reference `vr`.
