@@ -6,7 +6,8 @@
 //! control laws, open-loop structures and the time-optimal oracle
 //! (`control`), the friction processes and the exact plant (`plant`), and the
 //! numerical tools they share (`numerics`). Nothing here knows about FMI: the
-//! FMI 2.0 layer is the `fmi-layer` crate and the two FMUs are `rtoc-fmus`.
+//! FMI 2.0 and 3.0 layer is the `fmi-schema` and `fmi-runtime` crates and the
+//! two FMUs are `rtoc-fmus`.
 //! Equation numbers `[n]` refer to the paper.
 
 #![forbid(unsafe_code)]

@@ -17,7 +17,9 @@ impl ModelInfo {
 
     /// The 64-bit FNV-1a hash of the GUID, computed once: a short
     /// fingerprint of the interface (the runtime tags this model's handles
-    /// with it).
+    /// with it, and every call checks it: inlined, since the instruction
+    /// counts of `cargo xtask bench` show the call costs each FMI call).
+    #[inline]
     pub fn guid_hash(&self) -> u64 {
         *self
             .guid_hash

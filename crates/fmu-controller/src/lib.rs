@@ -1,6 +1,6 @@
 //! The `TimeOptimalController` FMU: the shared library importers load.
 //!
-//! All of it is the FMI 2.0 layer (`fmi-layer`) instantiated for the controller
+//! All of it is the FMI 2.0 front (`fmi-runtime`'s `fmi2`) instantiated for the controller
 //! model; `cargo xtask build` packages it as `TimeOptimalController.fmu`.
 
 fmi_runtime::export_fmi2!(rtoc_fmus::controller::Controller);

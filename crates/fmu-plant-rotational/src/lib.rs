@@ -1,7 +1,7 @@
 //! The `RandomFrictionPlantRotational` FMU: the rotational twin of `RandomFrictionPlant`, the
 //! shared library importers load.
 //!
-//! The FMI 2.0 layer (`fmi-layer`) instantiated for the plant model behind
+//! The FMI 2.0 front (`fmi-runtime`'s `fmi2`) instantiated for the plant model behind
 //! its rotational table (`rtoc_fmus::rotational`); `cargo xtask build`
 //! packages it as `RandomFrictionPlantRotational.fmu`.
 

@@ -387,6 +387,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
         type Probe =
             fn(&Fmu, bool, bool, &mut [f64; 1], &mut [i32; 1], &mut [fmi2String; 1]) -> c_int;
         let probes: [(&str, Probe); 8] = [
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2GetReal", |f, nv, nx, x, _, _| unsafe {
                 let vr = 0u32;
                 (f.api.get_real)(
@@ -396,6 +397,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null_mut() } else { x.as_mut_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2GetInteger", |f, nv, nx, _, i, _| unsafe {
                 let vr = 0u32;
                 (f.api.get_integer)(
@@ -405,6 +407,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null_mut() } else { i.as_mut_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2GetBoolean", |f, nv, nx, _, i, _| unsafe {
                 let vr = 0u32;
                 (f.api.get_boolean)(
@@ -414,6 +417,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null_mut() } else { i.as_mut_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2GetString", |f, nv, nx, _, _, s| unsafe {
                 let vr = 0u32;
                 (f.api.get_string)(
@@ -423,6 +427,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null_mut() } else { s.as_mut_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetReal", |f, nv, nx, x, _, _| unsafe {
                 let vr = 0u32;
                 (f.api.set_real)(
@@ -432,6 +437,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null() } else { x.as_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetInteger", |f, nv, nx, _, i, _| unsafe {
                 let vr = 0u32;
                 (f.api.set_integer)(
@@ -441,6 +447,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null() } else { i.as_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetBoolean", |f, nv, nx, _, i, _| unsafe {
                 let vr = 0u32;
                 (f.api.set_boolean)(
@@ -450,6 +457,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null() } else { i.as_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetString", |f, nv, nx, _, _, s| unsafe {
                 let vr = 0u32;
                 (f.api.set_string)(
@@ -508,33 +516,40 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             (
                 "fmi2SetDebugLogging categories NULL",
                 "categories is NULL",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe { (f.api.set_debug_logging)(f.c, 1, 2, ptr::null()) },
             ),
             (
                 "fmi2SetDebugLogging categories[0] NULL",
                 "categories[0] is NULL",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let cats: [fmi2String; 1] = [ptr::null()];
                     (f.api.set_debug_logging)(f.c, 1, 1, cats.as_ptr())
                 },
             ),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetString value[0] NULL", "value[0]", |f| unsafe {
                 let vr = f.kind.info().vr("density_samples").unwrap();
                 let v: [fmi2String; 1] = [ptr::null()];
                 (f.api.set_string)(f.c, &vr, 1, v.as_ptr())
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2GetFMUstate NULL", "FMUstate is NULL", |f| unsafe {
                 (f.api.get_fmu_state)(f.c, ptr::null_mut())
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetFMUstate NULL", "FMUstate is NULL", |f| unsafe {
                 (f.api.set_fmu_state)(f.c, ptr::null_mut())
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2FreeFMUstate NULL", "FMUstate is NULL", |f| unsafe {
                 (f.api.free_fmu_state)(f.c, ptr::null_mut())
             }),
             (
                 "fmi2SerializedFMUstateSize NULL size",
                 "size is NULL",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let s = f.get_state();
                     let st = (f.api.serialized_fmu_state_size)(f.c, s, ptr::null_mut());
@@ -545,6 +560,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             (
                 "fmi2SerializedFMUstateSize NULL state",
                 "FMUstate is NULL",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let mut n = 0;
                     (f.api.serialized_fmu_state_size)(f.c, ptr::null_mut(), &mut n)
@@ -553,6 +569,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             (
                 "fmi2SerializeFMUstate NULL buffer",
                 "serializedState is NULL",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let s = f.get_state();
                     let st = (f.api.serialize_fmu_state)(f.c, s, ptr::null_mut(), 1 << 20);
@@ -563,6 +580,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             (
                 "fmi2DeSerializeFMUstate NULL bytes",
                 "serializedState is NULL",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let mut s: fmi2FMUstate = ptr::null_mut();
                     (f.api.deserialize_fmu_state)(f.c, ptr::null(), 100, &mut s)
@@ -571,6 +589,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             (
                 "fmi2DeSerializeFMUstate NULL state",
                 "FMUstate is NULL",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let b = [0u8; 4];
                     (f.api.deserialize_fmu_state)(f.c, b.as_ptr().cast(), 4, ptr::null_mut())
@@ -579,6 +598,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             (
                 "fmi2GetRealStatus NULL value",
                 "value is NULL",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     (f.api.get_real_status)(f.c, fmi2LastSuccessfulTime, ptr::null_mut())
                 },
@@ -600,6 +620,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
         let mut null_state: fmi2FMUstate = ptr::null_mut();
         // SAFETY: a valid pointer to a NULL state.
         assert_eq!(
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             status(unsafe { (api.free_fmu_state)(f.c, &mut null_state) }),
             Status::OK
         );
@@ -914,6 +935,7 @@ fn instances_and_states_of_the_other_fmu_are_refused_not_misread() {
     let junk = vec![0u64; 64];
     // SAFETY: readable memory that is no instance.
     assert_eq!(
+        // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
         status(unsafe { (pa.terminate)(junk.as_ptr() as *mut _) }),
         Status::Error
     );

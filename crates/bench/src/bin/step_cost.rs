@@ -50,6 +50,7 @@ impl Fmu {
         reals: &[(RealVar, f64)],
         enums: &[(u32, i32)],
     ) -> Self {
+        // SAFETY: `path` is an FMU library of this project built for the driver: each symbol is the FMI 2.0 function of that name with the signature written here.
         unsafe {
             let lib = libloading::Library::new(lib).expect("load the FMU library");
             let instantiate: libloading::Symbol<
@@ -139,6 +140,7 @@ fn drive<const CHAIN: bool>(
         let t = k as f64 * h;
         if let Some(f) = fmu {
             let mut out = [0.0];
+            // SAFETY: a live instance; the arrays have the lengths passed.
             unsafe {
                 (f.set_real)(f.c, ins.as_ptr(), 2, [x1, x2].as_ptr());
                 (f.get_real)(f.c, outs.as_ptr(), 1, out.as_mut_ptr());
@@ -237,6 +239,7 @@ fn main() {
                     (cv::VELOCITY_NOISE, 1e-3),
                 ]);
             }
+            // SAFETY: `lib` is the controller library built by `cargo xtask bench`.
             let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, controller, &reals, &enums) });
             let ins = [cv::POSITION.vr(), cv::VELOCITY.vr()];
             let outs = [cv::FORCE.vr()];
@@ -261,6 +264,7 @@ fn main() {
                 enums.push((shared.process.vr(), Process::Ou.value()));
                 reals.push((shared.tau, 0.1));
             }
+            // SAFETY: `lib` is the plant library built by `cargo xtask bench`.
             let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, plant, &reals, &enums) });
             let ins = [pv::FORCE.vr()];
             let outs = [pv::POSITION.vr(), pv::VELOCITY.vr()];
@@ -270,6 +274,7 @@ fn main() {
                 let force = if (k / 250) % 2 == 0 { 0.8 } else { -0.8 };
                 if let Some(f) = &fmu {
                     let mut out = [0.0; 2];
+                    // SAFETY: a live instance; the arrays have the lengths passed.
                     unsafe {
                         (f.set_real)(f.c, ins.as_ptr(), 1, &force);
                         (f.get_real)(f.c, outs.as_ptr(), 2, out.as_mut_ptr());

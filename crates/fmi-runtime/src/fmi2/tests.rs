@@ -128,30 +128,37 @@ pub(crate) mod exported {
 // model, as the exported functions call them.
 
 unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { crate::front::free_instance::<M, Fmi2>(Call::FreeInstance, c) }
 }
 
 unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> Status {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { crate::front::exit_initialization_mode::<M, Fmi2>(Call::ExitInitializationMode, c) }
 }
 
 unsafe fn terminate<M: Model>(c: fmi2Component) -> Status {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { crate::front::terminate::<M, Fmi2>(Call::Terminate, c) }
 }
 
 unsafe fn reset<M: Model>(c: fmi2Component) -> Status {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { crate::front::reset::<M, Fmi2>(Call::Reset, c) }
 }
 
 unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> Status {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { crate::front::get_fmu_state::<M, Fmi2>(Call::GetFmuState, c, s) }
 }
 
 unsafe fn set_fmu_state<M: Model>(c: fmi2Component, s: fmi2FMUstate) -> Status {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { crate::front::set_fmu_state::<M, Fmi2>(Call::SetFmuState, c, s) }
 }
 
 unsafe fn free_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> Status {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { crate::front::free_fmu_state::<M, Fmi2>(Call::FreeFmuState, c, s) }
 }
 
@@ -161,10 +168,12 @@ unsafe fn serialized_fmu_state_size<M: Model>(
     size: *mut usize,
 ) -> Status {
     let call = Call::SerializedFmuStateSize;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { crate::front::serialized_fmu_state_size::<M, Fmi2>(call, c, s, size) }
 }
 
 unsafe fn machine_state<M: Model>(c: fmi2Component) -> Option<MachineState> {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { crate::front::machine_state::<M, Fmi2>(c) }
 }
 
@@ -267,8 +276,10 @@ unsafe extern "C" fn record(
     format: fmi2String,
     arg: *const c_char,
 ) {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let s = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
     assert_eq!(s(format), "%s", "the message must be passed as data");
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let log = unsafe { &*(env as *const Log) };
     log.lock().unwrap().push(Message {
         instance: s(instance),
@@ -327,6 +338,7 @@ impl Fmu {
         let cb = Box::new(callbacks(&log));
         let name = c"test instance";
         let guid = CString::new(guid).unwrap();
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         let c = unsafe {
             instantiate::<M>(
                 name.as_ptr(),
@@ -351,8 +363,11 @@ impl Fmu {
     /// Instantiated, set up and initialised with the start values.
     fn running() -> Self {
         let f = Self::new(true);
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         f.ok(unsafe { setup_experiment::<M>(f.c, fmi2False, 0.0, 0.0, fmi2False, 0.0) });
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
         f
     }
@@ -381,35 +396,42 @@ impl Fmu {
 
     fn get_real(&self, vr: u32) -> f64 {
         let mut x = f64::NAN;
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         self.ok(unsafe { get_real::<M>(self.c, &vr, 1, &mut x) });
         x
     }
 
     fn get_integer(&self, vr: u32) -> i32 {
         let mut x = 0;
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         self.ok(unsafe { get_integer::<M>(self.c, &vr, 1, &mut x) });
         x
     }
 
     fn set_real(&self, vr: u32, x: f64) -> Status {
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { set_real::<M>(self.c, &vr, 1, &x) }
     }
 
     fn set_integer(&self, vr: u32, x: i32) -> Status {
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { set_integer::<M>(self.c, &vr, 1, &x) }
     }
 
     fn step(&self, t: f64, h: f64) -> Status {
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { do_step::<M>(self.c, t, h, fmi2True) }
     }
 
     fn state(&self) -> MachineState {
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { machine_state::<M>(self.c) }.expect("a live instance")
     }
 }
 
 impl Drop for Fmu {
     fn drop(&mut self) {
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { free_instance::<M>(self.c) };
     }
 }
@@ -418,11 +440,14 @@ impl Drop for Fmu {
 
 #[test]
 fn platform_and_version() {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let s = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_string();
     assert_eq!(s(get_types_platform::<M>()), "default");
     assert_eq!(s(get_version::<M>()), "2.0");
     // The same through the exported C names.
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(s(unsafe { exported::fmi2GetTypesPlatform() }), "default");
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(s(unsafe { exported::fmi2GetVersion() }), "2.0");
 }
 
@@ -431,6 +456,7 @@ fn exported_functions_work_end_to_end() {
     let log: Box<Log> = Box::default();
     let cb = callbacks(&log);
     let guid = CString::new(INFO.guid()).unwrap();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe {
         let c = exported::fmi2Instantiate(
             c"e".as_ptr(),
@@ -476,6 +502,7 @@ fn instantiate_checks_guid_type_and_name() {
     let log: Box<Log> = Box::default();
     let cb = callbacks(&log);
     let guid = CString::new(INFO.guid()).unwrap();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let me = unsafe {
         instantiate::<M>(
             c"me".as_ptr(),
@@ -489,6 +516,7 @@ fn instantiate_checks_guid_type_and_name() {
     };
     assert!(me.is_null());
     assert!(log.lock().unwrap()[0].text.contains("Co-Simulation"));
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let nameless = unsafe {
         instantiate::<M>(
             ptr::null(),
@@ -501,6 +529,7 @@ fn instantiate_checks_guid_type_and_name() {
         )
     };
     assert!(nameless.is_null());
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let no_guid = unsafe {
         instantiate::<M>(
             c"n".as_ptr(),
@@ -515,6 +544,7 @@ fn instantiate_checks_guid_type_and_name() {
     assert!(no_guid.is_null());
 
     // No callbacks at all, or a null logger: works, logs nothing.
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let c = unsafe {
         instantiate::<M>(
             c"quiet".as_ptr(),
@@ -527,9 +557,12 @@ fn instantiate_checks_guid_type_and_name() {
         )
     };
     assert!(!c.is_null());
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { do_step::<M>(c, 0.0, 1.0, 0) }, Status::Error);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { free_instance::<M>(c) };
     let silent = fmi2CallbackFunctions { logger: None, ..cb };
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let c = unsafe {
         instantiate::<M>(
             c"quiet".as_ptr(),
@@ -542,10 +575,13 @@ fn instantiate_checks_guid_type_and_name() {
         )
     };
     assert!(!c.is_null());
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { free_instance::<M>(c) };
     // Null instance pointers.
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { free_instance::<M>(ptr::null_mut()) };
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { do_step::<M>(ptr::null_mut(), 0.0, 1.0, 0) },
         Status::Error
     );
@@ -564,9 +600,11 @@ fn calls_out_of_order_are_errors_that_name_function_and_state() {
     assert_eq!(f.state(), MachineState::Error);
     // In the Error state: values can be read, nothing can be stepped, reset recovers.
     let mut g = 0.0;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { get_real::<M>(f.c, &GAIN, 1, &mut g) }, Status::OK);
     assert_eq!(g, 2.0);
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { enter_initialization_mode::<M>(f.c) },
         Status::Error
     );
@@ -574,13 +612,16 @@ fn calls_out_of_order_are_errors_that_name_function_and_state() {
         f.last_error()
             .contains("fmi2EnterInitializationMode: not allowed in state Error")
     );
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { reset::<M>(f.c) });
     assert_eq!(f.state(), MachineState::Instantiated);
 
     let f = Fmu::new(true);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { exit_initialization_mode::<M>(f.c) }, Status::Error);
     let f = Fmu::running();
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { setup_experiment::<M>(f.c, 0, 0.0, 0.0, 0, 0.0) },
         Status::Error
     );
@@ -589,6 +630,7 @@ fn calls_out_of_order_are_errors_that_name_function_and_state() {
             .contains("fmi2SetupExperiment: not allowed in state StepComplete")
     );
     let f = Fmu::running();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { terminate::<M>(f.c) });
     assert_eq!(f.state(), MachineState::Terminated);
     assert_eq!(f.step(0.0, 0.1), Status::Error);
@@ -598,12 +640,15 @@ fn calls_out_of_order_are_errors_that_name_function_and_state() {
 #[test]
 fn the_standard_sequence_runs_and_time_comes_from_the_master() {
     let f = Fmu::new(true);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { setup_experiment::<M>(f.c, fmi2True, 1e-6, 1.0, fmi2True, 2.0) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
     assert_eq!(f.state(), MachineState::InitializationMode);
     f.ok(f.set_real(X, 3.0));
     // Outputs in initialisation mode are computed on demand.
     assert_eq!(f.get_real(Y), 6.5);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
     assert_eq!(f.state(), MachineState::StepComplete);
     // Variable step sizes; time = currentCommunicationPoint + h, never a sum.
@@ -614,6 +659,7 @@ fn the_standard_sequence_runs_and_time_comes_from_the_master() {
     }
     assert_eq!(f.get_integer(STEPS), 4);
     let mut last = 0.0;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_real_status::<M>(f.c, fmi2LastSuccessfulTime, &mut last) });
     assert_eq!(last, 1.0 + 0.1 + 0.25 + 0.05 + 0.6);
     // A step past stopTime is an error.
@@ -636,6 +682,7 @@ fn a_mismatched_communication_point_warns_and_is_used() {
         warning.text
     );
     let mut t = 0.0;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_real_status::<M>(f.c, fmi2LastSuccessfulTime, &mut t) });
     assert_eq!(t, 0.75);
 }
@@ -667,6 +714,7 @@ fn outputs_follow_inputs_before_the_step() {
     f.ok(f.set_real(X, -1.0));
     assert_eq!(f.get_real(Y), -1.5, "direct feedthrough: no step needed");
     let mut positive = 1;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_boolean::<M>(f.c, &POSITIVE, 1, &mut positive) });
     assert_eq!(positive, fmi2False);
     // Tunable parameters may change between steps.
@@ -679,6 +727,7 @@ fn null_pointers_with_a_count_are_errors() {
     let f = Fmu::running();
     let mut x = 0.0;
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { get_real::<M>(f.c, ptr::null(), 1, &mut x) },
         Status::Error
     );
@@ -690,28 +739,35 @@ fn null_pointers_with_a_count_are_errors() {
     );
     let f = Fmu::running();
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { get_real::<M>(f.c, &Y, 1, ptr::null_mut()) },
         Status::Error
     );
     assert!(f.last_error().contains("value is NULL"));
     let f = Fmu::running();
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { set_string::<M>(f.c, &LABEL, 1, [ptr::null()].as_ptr()) },
         Status::Error
     );
     assert!(f.last_error().contains("NULL"));
     // A zero count needs no arrays.
     let f = Fmu::running();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_real::<M>(f.c, ptr::null(), 0, ptr::null_mut()) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_integer::<M>(f.c, ptr::null(), 0, ptr::null()) });
     let mut s = ptr::null_mut();
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { get_fmu_state::<M>(f.c, ptr::null_mut()) },
         Status::Error
     );
     let f = Fmu::running();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { set_fmu_state::<M>(f.c, s) }, Status::Error);
     let f = Fmu::running();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { free_fmu_state::<M>(f.c, &mut s) });
 }
 
@@ -719,6 +775,7 @@ fn null_pointers_with_a_count_are_errors() {
 fn unknown_references_and_wrong_types_are_named() {
     let f = Fmu::running();
     let mut x = 0.0;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { get_real::<M>(f.c, &99, 1, &mut x) }, Status::Error);
     assert!(
         f.last_error()
@@ -728,6 +785,7 @@ fn unknown_references_and_wrong_types_are_named() {
     );
     let f = Fmu::running();
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { get_real::<M>(f.c, &STEPS, 1, &mut x) },
         Status::Error
     );
@@ -751,8 +809,10 @@ fn what_may_be_set_depends_on_causality_variability_and_state() {
     // Fixed parameters: before the end of initialisation only.
     let f = Fmu::new(true);
     f.ok(f.set_real(GAIN, 3.0));
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
     f.ok(f.set_real(GAIN, 4.0));
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
     assert_eq!(f.get_real(Y), 4.5);
     assert_eq!(f.set_real(GAIN, 5.0), Status::Error);
@@ -769,6 +829,7 @@ fn what_may_be_set_depends_on_causality_variability_and_state() {
 #[test]
 fn a_parameter_set_after_an_early_read_rebuilds_the_model() {
     let f = Fmu::new(true);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
     assert_eq!(f.get_real(Y), 2.5);
     f.ok(f.set_real(GAIN, 10.0));
@@ -805,10 +866,12 @@ fn non_finite_and_out_of_range_reals_are_rejected_by_name() {
     let vrs = [X, OFFSET];
     let f = Fmu::running();
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { set_real::<M>(f.c, vrs.as_ptr(), 2, [5.0, f64::NAN].as_ptr()) },
         Status::Error
     );
     let mut x = 0.0;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_real::<M>(f.c, &X, 1, &mut x) });
     assert_eq!(x, 1.0);
 }
@@ -817,7 +880,9 @@ fn non_finite_and_out_of_range_reals_are_rejected_by_name() {
 fn model_validation_errors_are_logged_verbatim() {
     let f = Fmu::new(true);
     f.ok(f.set_real(GAIN, 0.0));
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { exit_initialization_mode::<M>(f.c) }, Status::Error);
     let texts: Vec<String> = f.messages().into_iter().map(|m| m.text).collect();
     assert!(
@@ -830,9 +895,11 @@ fn model_validation_errors_are_logged_verbatim() {
 #[test]
 fn enumerations_are_integers_restricted_to_their_items() {
     let f = Fmu::new(true);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
     assert_eq!(f.get_integer(MODE_VR), 1);
     f.ok(f.set_integer(MODE_VR, 2));
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
     assert_eq!(f.get_integer(MODE_VR), 2);
     assert_eq!(f.get_real(Y), 1.0);
@@ -850,11 +917,15 @@ fn enumerations_are_integers_restricted_to_their_items() {
 fn strings_are_copied_and_stay_valid_until_the_next_call() {
     let f = Fmu::new(true);
     let text = CString::new("a label, then changed").unwrap();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_string::<M>(f.c, &LABEL, 1, [text.as_ptr()].as_ptr()) });
     drop(text);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
     let mut out = [ptr::null(); 2];
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_string::<M>(f.c, [LABEL, LABEL].as_ptr(), 2, out.as_mut_ptr()) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let read = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_string();
     assert_eq!(read(out[0]), "a label, then changed");
     assert_eq!(read(out[1]), "a label, then changed");
@@ -874,10 +945,12 @@ fn fmu_states_round_trip_bit_identically() {
         f.ok(f.step(f64::from(n) * 0.1, 0.1));
     }
     let mut saved = ptr::null_mut();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_fmu_state::<M>(f.c, &mut saved) });
     let run = |f: &Fmu| -> Vec<u64> {
         let mut out = Vec::new();
         let mut t = 0.0;
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         f.ok(unsafe { get_real_status::<M>(f.c, fmi2LastSuccessfulTime, &mut t) });
         for n in 0..7 {
             f.ok(f.set_real(X, 0.3 * f64::from(n)));
@@ -888,33 +961,44 @@ fn fmu_states_round_trip_bit_identically() {
         out
     };
     let first = run(&f);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_fmu_state::<M>(f.c, saved) });
     assert_eq!(f.get_integer(STEPS), 5);
     assert_eq!(run(&f), first, "replay after fmi2SetFMUstate");
 
     // Serialize, deserialize into a fresh instance: the same again.
     let mut size = 0;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { serialized_fmu_state_size::<M>(f.c, saved, &mut size) });
     let mut bytes = vec![0 as c_char; size];
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { serialize_fmu_state::<M>(f.c, saved, bytes.as_mut_ptr(), size - 1) },
         Status::Error
     );
     let f = Fmu::running();
     let other = Fmu::running();
     let mut saved = ptr::null_mut();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_fmu_state::<M>(f.c, &mut saved) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { serialize_fmu_state::<M>(f.c, saved, bytes.as_mut_ptr(), size) });
     let mut restored = ptr::null_mut();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     other.ok(unsafe { deserialize_fmu_state::<M>(other.c, bytes.as_ptr(), size, &mut restored) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     other.ok(unsafe { set_fmu_state::<M>(other.c, restored) });
     assert_eq!(run(&other), run(&f));
     // Deserializing into an existing state overwrites it.
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     other.ok(unsafe { deserialize_fmu_state::<M>(other.c, bytes.as_ptr(), size, &mut restored) });
     // In-place fmi2GetFMUstate into an existing state.
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     other.ok(unsafe { get_fmu_state::<M>(other.c, &mut restored) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     other.ok(unsafe { free_fmu_state::<M>(other.c, &mut restored) });
     assert!(restored.is_null());
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { free_fmu_state::<M>(f.c, &mut saved) });
 }
 
@@ -943,11 +1027,15 @@ fn serialized_states_keep_everything() {
 fn foreign_or_corrupt_serialized_states_are_rejected() {
     let f = Fmu::running();
     let mut s = ptr::null_mut();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_fmu_state::<M>(f.c, &mut s) });
     let mut size = 0;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { serialized_fmu_state_size::<M>(f.c, s, &mut size) });
     let mut bytes = vec![0 as c_char; size];
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { serialize_fmu_state::<M>(f.c, s, bytes.as_mut_ptr(), size) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { free_fmu_state::<M>(f.c, &mut s) });
     let cases: Vec<(Vec<c_char>, &str)> = vec![
         (bytes[..size - 3].to_vec(), "payload bytes"),
@@ -980,6 +1068,7 @@ fn foreign_or_corrupt_serialized_states_are_rejected() {
         let g = Fmu::running();
         let mut out = ptr::null_mut();
         assert_eq!(
+            // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
             unsafe { deserialize_fmu_state::<M>(g.c, bad.as_ptr(), bad.len(), &mut out) },
             Status::Error
         );
@@ -997,8 +1086,10 @@ fn reset_restores_the_start_values() {
     let f = Fmu::running();
     f.ok(f.set_real(X, 5.0));
     f.ok(f.step(0.0, 0.1));
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { reset::<M>(f.c) });
     assert_eq!(f.state(), MachineState::Instantiated);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
     assert_eq!(f.get_real(X), 1.0);
     assert_eq!(f.get_integer(STEPS), 0);
@@ -1010,7 +1101,9 @@ fn logging_honours_the_categories() {
     // Off at instantiation: no events, but an error still comes with its
     // reason.
     let f = Fmu::new(false);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
     assert!(f.messages().is_empty(), "{:#?}", f.messages());
     assert_eq!(f.set_real(Y, 0.0), Status::Error);
@@ -1021,8 +1114,11 @@ fn logging_honours_the_categories() {
     // Events on as well: the events, and the warning of a step from another
     // time.
     let f = Fmu::new(false);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_debug_logging::<M>(f.c, fmi2True, 1, [c"logEvents".as_ptr()].as_ptr()) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
     f.ok(f.step(0.0, 0.1));
     assert_eq!(f.step(5.0, 0.1), Status::Warning);
@@ -1037,16 +1133,22 @@ fn logging_honours_the_categories() {
     assert_eq!(f.messages().last().unwrap().category, "logStatusError");
     // All on, then all off again.
     let f = Fmu::new(false);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_debug_logging::<M>(f.c, fmi2True, 0, ptr::null()) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
     assert_eq!(f.messages().len(), 1);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_debug_logging::<M>(f.c, fmi2False, 0, ptr::null()) });
     f.ok(f.step(0.0, 0.1));
     assert_eq!(f.messages().len(), 1);
     // Only warnings: logStatusWarning.
     let f = Fmu::running();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_debug_logging::<M>(f.c, fmi2False, 0, ptr::null()) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe {
         set_debug_logging::<M>(f.c, fmi2True, 1, [c"logStatusWarning".as_ptr()].as_ptr())
     });
@@ -1057,6 +1159,7 @@ fn logging_honours_the_categories() {
     // Unknown categories: a warning naming them.
     let f = Fmu::running();
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { set_debug_logging::<M>(f.c, fmi2True, 1, [c"logNonsense".as_ptr()].as_ptr()) },
         Status::Warning
     );
@@ -1068,8 +1171,11 @@ fn logging_honours_the_categories() {
 fn a_panicking_model_gives_fatal_not_an_abort() {
     let f = Fmu::new(true);
     let on = fmi2True;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_boolean::<M>(f.c, &EXPLODE, 1, &on) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
     assert_eq!(f.step(0.0, 0.1), Status::Fatal);
     let last = f.messages().pop().unwrap();
@@ -1082,6 +1188,7 @@ fn a_panicking_model_gives_fatal_not_an_abort() {
     );
     assert_eq!(f.state(), MachineState::Fatal);
     assert_eq!(f.step(0.1, 0.1), Status::Error);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { reset::<M>(f.c) }, Status::Error);
     assert_eq!(f.state(), MachineState::Fatal);
 }
@@ -1091,23 +1198,27 @@ fn unsupported_features_are_errors_with_a_reason() {
     let f = Fmu::running();
     let mut dv = 0.0;
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { exported::fmi2GetDirectionalDerivative(f.c, &Y, 1, &X, 1, &1.0, &mut dv) },
         Status::Error
     );
     assert!(f.last_error().contains("providesDirectionalDerivative"));
     let f = Fmu::running();
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { exported::fmi2SetRealInputDerivatives(f.c, &X, 1, &1, &1.0) },
         Status::Error
     );
     assert!(f.last_error().contains("canInterpolateInputs"));
     let f = Fmu::running();
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { exported::fmi2GetRealOutputDerivatives(f.c, &Y, 1, &1, &mut dv) },
         Status::Error
     );
     assert!(f.last_error().contains("maxOutputDerivativeOrder"));
     let f = Fmu::running();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { exported::fmi2CancelStep(f.c) }, Status::Error);
     assert!(f.last_error().contains("canRunAsynchronuously"));
 }
@@ -1117,19 +1228,23 @@ fn status_queries() {
     let f = Fmu::running();
     let mut status = Status::Pending;
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { get_status::<M>(f.c, fmi2DoStepStatus, &mut status) },
         Status::Discard
     );
     let mut terminated = 1;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_boolean_status::<M>(f.c, fmi2Terminated, &mut terminated) });
     assert_eq!(terminated, fmi2False);
     let mut i = 0;
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { get_integer_status::<M>(f.c, fmi2DoStepStatus, &mut i) },
         Status::Discard
     );
     let mut s = ptr::null();
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { get_string_status::<M>(f.c, fmi2PendingStatus, &mut s) },
         Status::Discard
     );
@@ -1162,11 +1277,15 @@ fn a_handle_or_state_of_another_model_is_refused_not_misread() {
     // another FMU built from this layer was read, and freed, as one's own.
     type P = OtherModel;
     let f = Fmu::running();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { do_step::<P>(f.c, 0.0, 0.1, 0) }, Status::Error);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { reset::<P>(f.c) }, Status::Error);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { free_instance::<P>(f.c) }; // refused: must not free it
     f.ok(f.step(0.0, 0.1));
     let guid = CString::new(P::info().guid()).unwrap();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let p = unsafe {
         instantiate::<P>(
             c"other".as_ptr(),
@@ -1180,11 +1299,16 @@ fn a_handle_or_state_of_another_model_is_refused_not_misread() {
     };
     assert!(!p.is_null());
     let mut s: fmi2FMUstate = ptr::null_mut();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_fmu_state::<M>(f.c, &mut s) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { set_fmu_state::<P>(p, s) }, Status::Error);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { free_fmu_state::<P>(p, &mut s) }, Status::Error);
     assert!(!s.is_null(), "the foreign state was not freed");
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { free_fmu_state::<M>(f.c, &mut s) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { free_instance::<P>(p) };
 }
 

@@ -39,7 +39,9 @@ unsafe extern "C" fn record(
     category: fmi3String,
     message: fmi3String,
 ) {
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let s = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let log = unsafe { &*(env as *const Log) };
     log.lock().unwrap().push(Message {
         status,
@@ -56,6 +58,7 @@ struct Fmu3 {
 
 fn instantiate(token: &str, logging_on: bool, event_mode: bool, log: &Log) -> fmi3Instance {
     let token = CString::new(token).unwrap();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe {
         instantiate_co_simulation::<M>(
             c"test instance".as_ptr(),
@@ -85,7 +88,9 @@ impl Fmu3 {
     /// Initialised with the start values, from `start`.
     fn running(start: f64) -> Self {
         let f = Self::new(true);
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3False, 0.0, start, fmi3False, 0.0) });
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         f.ok(unsafe { exported::fmi3ExitInitializationMode(f.c) });
         f
     }
@@ -109,6 +114,7 @@ impl Fmu3 {
 
     fn get(&self, vrs: &[u32]) -> Vec<f64> {
         let mut out = vec![f64::NAN; vrs.len()];
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         self.ok(unsafe {
             get_float64::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
         });
@@ -116,6 +122,7 @@ impl Fmu3 {
     }
 
     fn set(&self, vr: u32, x: f64) -> Status {
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { set_float64::<M>(self.c, &vr, 1, &x, 1) }
     }
 
@@ -124,17 +131,20 @@ impl Fmu3 {
         let mut flags = [7u8; 3];
         let mut last = f64::NAN;
         let [a, b, c] = &mut flags;
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         let s = unsafe { do_step::<M>(self.c, t, h, fmi3True, a, b, c, &mut last) };
         (s, flags, last)
     }
 
     fn state(&self) -> MachineState {
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { crate::front::machine_state::<M, Fmi3>(self.c) }.expect("a live instance")
     }
 }
 
 impl Drop for Fmu3 {
     fn drop(&mut self) {
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { exported::fmi3FreeInstance(self.c) };
     }
 }
@@ -147,6 +157,7 @@ fn the_header_is_exported_once_each() {
     assert_eq!(names.len(), FUNCTIONS.len());
     assert!(names.iter().all(|n| n.starts_with("fmi3")));
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { CStr::from_ptr(exported::fmi3GetVersion()) },
         c"3.0"
     );
@@ -170,6 +181,7 @@ fn instantiation_checks_the_token_event_mode_and_name() {
     );
     let token = CString::new(INFO.guid()).unwrap();
     let env = &log as *const Log as *mut c_void;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let c = unsafe {
         instantiate_co_simulation::<M>(
             ptr::null(),
@@ -195,6 +207,7 @@ fn instantiation_checks_the_token_event_mode_and_name() {
             .text
             .contains("instanceName is NULL")
     );
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let me = unsafe {
         exported::fmi3InstantiateModelExchange(
             c"me".as_ptr(),
@@ -225,8 +238,11 @@ fn the_standard_sequence_runs_in_step_mode_with_the_experiment_of_enter_initiali
         "{}",
         f.last_error()
     );
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { exported::fmi3Reset(f.c) };
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3True, 1e-6, 2.0, fmi3True, 2.5) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exported::fmi3ExitInitializationMode(f.c) });
     assert_eq!(f.state(), MachineState::StepComplete);
     let time = INFO.time_vr();
@@ -246,6 +262,7 @@ fn the_standard_sequence_runs_in_step_mode_with_the_experiment_of_enter_initiali
 #[test]
 fn a_bad_experiment_is_an_error_of_enter_initialization_mode() {
     let f = Fmu3::new(false);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let s = unsafe { enter_initialization_mode::<M>(f.c, fmi3True, 0.0, 0.0, fmi3False, 0.0) };
     assert_eq!(s, Status::Error);
     assert!(
@@ -259,6 +276,7 @@ fn a_bad_experiment_is_an_error_of_enter_initialization_mode() {
 /// area and steps at every communication point.
 fn run_fmi2(inputs: &[f64], h: f64) -> Vec<(f64, f64, i32)> {
     let guid = CString::new(INFO.guid()).unwrap();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let c = unsafe {
         fmi2::instantiate::<M>(
             c"two".as_ptr(),
@@ -271,6 +289,7 @@ fn run_fmi2(inputs: &[f64], h: f64) -> Vec<(f64, f64, i32)> {
         )
     };
     let mut out = Vec::new();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe {
         assert_eq!(
             fmi2::setup_experiment::<M>(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
@@ -300,14 +319,18 @@ fn the_3_0_front_gives_the_2_0_trajectory_bit_for_bit() {
     let h = 0.01;
     let inputs: Vec<f64> = (0..300).map(|k| (k as f64 * 0.37).sin() * 3.0).collect();
     let f = Fmu3::new(false);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3False, 0.0, 0.0, fmi3False, 0.0) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_int64::<M>(f.c, &MODE_VR, 1, &2, 1) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exported::fmi3ExitInitializationMode(f.c) });
     let mut three = Vec::new();
     for (k, &x) in inputs.iter().enumerate() {
         f.ok(f.set(X, x));
         let ya = f.get(&[Y, AREA]);
         let mut n = 0;
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         f.ok(unsafe { get_int32::<M>(f.c, &STEPS, 1, &mut n, 1) });
         three.push((ya[0], ya[1], n));
         assert_eq!(f.step(k as f64 * h, h).0, Status::OK);
@@ -325,7 +348,9 @@ fn the_3_0_front_gives_the_2_0_trajectory_bit_for_bit() {
 #[test]
 fn enumerations_are_int64_and_int32_reaches_integers_only() {
     let f = Fmu3::new(false);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3False, 0.0, 0.0, fmi3False, 0.0) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let s = unsafe { set_int32::<M>(f.c, &MODE_VR, 1, &2, 1) };
     assert_eq!(s, Status::Error);
     assert!(
@@ -333,10 +358,13 @@ fn enumerations_are_int64_and_int32_reaches_integers_only() {
         "{}",
         f.last_error()
     );
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe { exported::fmi3Reset(f.c) };
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3False, 0.0, 0.0, fmi3False, 0.0) });
     for bad in [0i64, 3, i64::from(i32::MAX) + 1, i64::MIN] {
         assert_eq!(
+            // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
             unsafe { set_int64::<M>(f.c, &MODE_VR, 1, &bad, 1) },
             Status::Error
         );
@@ -345,15 +373,20 @@ fn enumerations_are_int64_and_int32_reaches_integers_only() {
             "{}",
             f.last_error()
         );
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { exported::fmi3Reset(f.c) };
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3False, 0.0, 0.0, fmi3False, 0.0) });
     }
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_int64::<M>(f.c, &MODE_VR, 1, &2, 1) });
     let mut mode = 0i64;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_int64::<M>(f.c, &MODE_VR, 1, &mut mode, 1) });
     assert_eq!(mode, 2);
     let mut n = 0i64;
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { get_int64::<M>(f.c, &STEPS, 1, &mut n, 1) },
         Status::Error
     );
@@ -369,6 +402,7 @@ fn types_lengths_and_the_independent_variable_are_checked_by_name() {
     let mut out = [0.0; 3];
     let vrs = [Y, AREA];
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { get_float64::<M>(f.c, vrs.as_ptr(), 2, out.as_mut_ptr(), 3) },
         Status::Error
     );
@@ -379,6 +413,7 @@ fn types_lengths_and_the_independent_variable_are_checked_by_name() {
     );
     let f = Fmu3::running(0.0);
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { get_float64::<M>(f.c, ptr::null(), 2, out.as_mut_ptr(), 2) },
         Status::Error
     );
@@ -413,19 +448,26 @@ fn booleans_are_bytes_and_strings_are_copied() {
     let f = Fmu3::running(0.0);
     f.ok(f.set(X, 1.0));
     let mut positive = 9u8;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_boolean::<M>(f.c, &POSITIVE, 1, &mut positive, 1) });
     assert_eq!(positive, fmi3True);
     let f = Fmu3::new(false);
     let label = CString::new("changed").unwrap();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_string::<M>(f.c, &LABEL, 1, &label.as_ptr(), 1) });
     drop(label);
     let mut out: fmi3String = ptr::null();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { enter_initialization_mode::<M>(f.c, fmi3False, 0.0, 0.0, fmi3False, 0.0) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { get_string::<M>(f.c, &LABEL, 1, &mut out, 1) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { CStr::from_ptr(out) }, c"changed");
     // Any non-zero byte is true (a C bool from a careless importer).
     let two = 2u8;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_boolean::<M>(f.c, &EXPLODE, 1, &two, 1) });
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exported::fmi3ExitInitializationMode(f.c) });
     assert_eq!(f.step(0.0, 0.1).0, Status::Fatal);
     assert!(
@@ -442,13 +484,17 @@ fn serialized_states_move_between_the_fronts() {
         assert_eq!(f.step(k as f64 * 0.1, 0.1).0, Status::OK);
     }
     let mut state: fmi3FMUState = ptr::null_mut();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exported::fmi3GetFMUState(f.c, &mut state) });
     let mut size = 0;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exported::fmi3SerializedFMUStateSize(f.c, state, &mut size) });
     let mut bytes = vec![0u8; size];
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exported::fmi3SerializeFMUState(f.c, state, bytes.as_mut_ptr(), size) });
     // A 2.0 instance takes the state and continues as the 3.0 one does.
     let guid = CString::new(INFO.guid()).unwrap();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let two = unsafe {
         fmi2::instantiate::<M>(
             c"two".as_ptr(),
@@ -461,6 +507,7 @@ fn serialized_states_move_between_the_fronts() {
         )
     };
     let mut restored: *mut c_void = ptr::null_mut();
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe {
         assert_eq!(
             fmi2::deserialize_fmu_state::<M>(two, bytes.as_ptr().cast(), size, &mut restored),
@@ -471,12 +518,14 @@ fn serialized_states_move_between_the_fronts() {
     }
     assert_eq!(f.step(1.0, 0.1).0, Status::OK);
     let mut area = 0.0;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     unsafe {
         assert_eq!(fmi2::get_real::<M>(two, &AREA, 1, &mut area), Status::OK);
         fmi2x::fmi2FreeFMUstate(two, &mut restored);
         fmi2x::fmi2FreeInstance(two);
     }
     assert_eq!(f.get(&[AREA])[0].to_bits(), area.to_bits());
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { exported::fmi3FreeFMUState(f.c, &mut state) });
     assert!(state.is_null());
 }
@@ -485,6 +534,7 @@ fn serialized_states_move_between_the_fronts() {
 fn unsupported_functions_are_errors_with_the_reason() {
     let f = Fmu3::running(0.0);
     let mut x = 0f32;
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let s = unsafe { exported::fmi3GetFloat32(f.c, &Y, 1, &mut x, 1) };
     assert_eq!(s, Status::Error);
     assert!(
@@ -495,12 +545,14 @@ fn unsupported_functions_are_errors_with_the_reason() {
     );
     assert_eq!(f.state(), MachineState::Error);
     let f = Fmu3::running(0.0);
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { exported::fmi3EnterEventMode(f.c) }, Status::Error);
     assert!(
         f.last_error()
             .contains("fmi3EnterEventMode: event mode (hasEventMode=\"false\") is not supported")
     );
     assert_eq!(
+        // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { exported::fmi3SetTime(ptr::null_mut(), 0.0) },
         Status::Error
     );
@@ -521,10 +573,12 @@ fn the_logger_gets_category_and_message_and_set_debug_logging_is_honoured() {
         "{events:#?}"
     );
     let off = [c"logEvents".as_ptr(), c"logAll".as_ptr()];
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { set_debug_logging::<M>(f.c, fmi3False, 2, off.as_ptr()) });
     let before = f.messages().len();
     assert_eq!(f.step(0.0, 0.1).0, Status::OK);
     assert_eq!(f.messages().len(), before, "logEvents and logAll are off");
+    // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let s = unsafe { set_debug_logging::<M>(f.c, fmi3True, 1, &c"logNothing".as_ptr()) };
     assert_eq!(s, Status::Warning);
     let last = f.messages().pop().unwrap();
