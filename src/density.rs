@@ -468,11 +468,6 @@ impl Density {
         }
     }
 
-    /// A draw by inversion from a uniform variate `u` in `[0, 1)`.
-    pub fn sample_from_uniform(&self, u: f64) -> f64 {
-        self.quantile(u)
-    }
-
     /// `H⁻¹(Φ(y))`: the level with the same rank as the standard normal `y`.
     /// Uses the upper tail for `y > 0` so extreme `y` keep their precision.
     pub fn from_gaussian(&self, y: f64) -> f64 {

@@ -464,12 +464,6 @@ impl SwitchingCurve {
         self.nu
     }
 
-    /// The braking distance `D(|x2|; ν)` from speed `|x2|` to rest.
-    #[inline]
-    pub fn braking_distance(&self, x2: f64) -> f64 {
-        self.braking.at(x2.abs())
-    }
-
     /// `k+(x2; ν)` for `x2 <= 0`: the position from which `u ≡ +1` brings the
     /// state to the origin.
     #[inline]

@@ -1,5 +1,4 @@
-//! Numerical building blocks: quadrature, root finding, monotone interpolation, the ODE integrator.
-pub mod interp;
+//! Numerical building blocks: quadrature, root finding, the ODE integrator.
 pub mod ode;
 pub mod quad;
 pub mod root;

@@ -407,11 +407,6 @@ impl Plant {
         self.config.sensors.measure(self.x1, self.x2, self.points)
     }
 
-    /// The communication steps taken so far.
-    pub fn step_count(&self) -> u64 {
-        self.points
-    }
-
     /// The current level `V`.
     pub fn nu(&self) -> f64 {
         self.nu
