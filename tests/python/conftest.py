@@ -72,6 +72,35 @@ def version(request):
     return request.param
 
 
+MESSAGES = pathlib.Path(__file__).resolve().parents[2] / "crates" / "fmi-runtime" / "messages.json"
+
+
+@functools.cache
+def _messages():
+    import json
+
+    return json.loads(MESSAGES.read_text())
+
+
+def expected(key, **fields):
+    """The message `key` of crates/fmi-runtime/messages.json (the texts every
+    suite asserts), filled with `fields`; it stops before the first
+    placeholder left out, so that a test can look for the part it knows
+    (without `call`, the message after the function's name)."""
+    text = _messages()[key]
+    if "call" not in fields:
+        text = text.removeprefix("{call}: ")
+    out = []
+    for literal, name in re.findall(r"([^{]*)(?:\{(\w+)\})?", text):
+        out.append(literal)
+        if not name:
+            continue
+        if name not in fields:
+            break
+        out.append(str(fields[name]))
+    return "".join(out)
+
+
 def fmi_name(name, version):
     """The C name of an FMI 2.0 function in `version` (FMI 3.0's for "3.0")."""
     if version == "2.0":

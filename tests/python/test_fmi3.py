@@ -19,7 +19,7 @@ from fmpy.fmi3 import (FMU3Slave, fmi3ClockUpdateCallback, fmi3IntermediateUpdat
                        fmi3LockPreemptionCallback, fmi3LogMessageCallback, fmi3UnlockPreemptionCallback)
 from fmpy.validation import validate_fmu
 
-from conftest import NAMES, Logged, fmu_path
+from conftest import NAMES, Logged, expected, fmu_path
 from master import closed_loop
 
 
@@ -149,7 +149,7 @@ def test_enumerations_are_int64_and_int32_reaches_integers_only(controller3):
     assert s.getInt64([rule]) == [2]
     with pytest.raises(FMICallException):
         s.setInt64([rule], [2**40])
-    assert "`rule` = 1099511627776 is not an item of `rule`" in errors(logged)
+    assert expected("not_an_item", call="fmi3SetInt64", name="rule", value=1099511627776, type="rule") in errors(logged)
     s.reset()
     s.enterInitializationMode(startTime=0.0)
     logged.messages.clear()
@@ -175,7 +175,7 @@ def test_time_is_the_independent_variable_read_only(plant3):
     assert s.getFloat64([t_vr, x_vr, t_vr])[0::2] == [0.75, 0.75]
     with pytest.raises(FMICallException):
         s.setFloat64([t_vr], [1.0])
-    assert f"`time` (value reference {t_vr}) is the independent variable: it cannot be set" in errors(logged)
+    assert expected("independent_variable", call="fmi3SetFloat64", vr=t_vr) in errors(logged)
     s.freeInstance()
 
 
@@ -195,7 +195,7 @@ def test_the_experiment_of_enter_initialization_mode_is_checked(plant3):
     s = plant3.new("experiment", logged=logged)
     with pytest.raises(FMICallException):
         s.enterInitializationMode(tolerance=-1.0, startTime=0.0)
-    assert "fmi3EnterInitializationMode: tolerance = -1: must be finite and > 0" in errors(logged)
+    assert expected("tolerance", call="fmi3EnterInitializationMode", tolerance=-1) in errors(logged)
     s.reset()
     s.enterInitializationMode(startTime=0.0, stopTime=0.01)
     s.exitInitializationMode()
@@ -224,7 +224,8 @@ def test_a_wrong_instantiation_token_is_refused_with_a_message(plant3, token):
     s, logged = raw(plant3), Logged()
     c, _ = instantiate(s, logged, token)
     assert not c
-    assert f"fmi3InstantiateCoSimulation: instantiationToken {token.decode()} does not match" in errors(logged)
+    call, given = "fmi3InstantiateCoSimulation", token.decode()
+    assert expected("token_mismatch", call=call, token="instantiationToken", given=given) in errors(logged)
 
 
 def test_event_mode_and_intermediate_variables_are_refused_with_a_message(plant3):

@@ -16,7 +16,7 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2CoSimulation, fmi2ModelExchange
 
-from conftest import VERSIONS, Logged, fmi_name, state_name
+from conftest import VERSIONS, Logged, expected, fmi_name, state_name
 
 FMUS = ["controller", "plant"]
 
@@ -61,7 +61,8 @@ class Raw:
         return f(c, None, n, None) if self.version == "2.0" else f(c, None, n, None, n)
 
     def null_array_message(self, n):
-        return f"{'vr' if self.version == '2.0' else 'valueReferences'} is NULL but its length is {n}"
+        array = "vr" if self.version == "2.0" else "valueReferences"
+        return expected("null_array", array=array, n=n)
 
 
 def status_of(call, *args):
@@ -130,7 +131,7 @@ def first_fixed_parameter(slaves):
 def test_do_step_before_initialisation_is_an_error_naming_the_state(slaves, state):
     s, logged = fresh(slaves, state)
     assert status_of(raw(slaves, s).do_step, s.component, 0.0, 1e-3) == 3
-    assert f"{fmi_name('fmi2DoStep', slaves.version)}: not allowed in state" in errors(logged)
+    assert expected("not_allowed", call=fmi_name("fmi2DoStep", slaves.version)) in errors(logged)
     s.freeInstance()
 
 
@@ -140,7 +141,9 @@ def test_setting_a_fixed_parameter_after_initialisation_is_an_error_naming_it(sl
     with pytest.raises(FMICallException):
         s.setReal([p.valueReference], [float(p.start)])
     state = state_name("StepComplete", slaves.version)
-    assert f"`{p.name}` (causality parameter, variability fixed) cannot be set in state {state}" in errors(logged)
+    assert expected("cannot_be_set", name=p.name, causality="parameter", variability="fixed", state=state) in errors(
+        logged
+    )
     s.freeInstance()
 
 
@@ -160,7 +163,7 @@ def test_after_terminate_only_reading_reset_and_free_remain(slaves, call):
         "terminate": lambda: r.fmi2Terminate(c),
     }[call]
     assert status_of(call_) == 3
-    assert "not allowed in state Terminated" in errors(logged)
+    assert expected("not_allowed", state="Terminated") in errors(logged)
     # Still readable, and fmi2Reset brings it back.
     s.getReal([vr])
     s.reset()
@@ -180,7 +183,7 @@ def test_unknown_value_references_are_errors_naming_them(slaves, vr):
                 getattr(s, call)([vr], [0])
             else:
                 getattr(s, call)([vr])
-        assert f"unknown value reference {vr}" in errors(logged), call
+        assert expected("unknown_value_reference", vr=vr) in errors(logged), call
         s.freeInstance()
 
 
@@ -202,7 +205,7 @@ def test_bad_step_sizes_are_errors_naming_them(slaves, h):
     s, logged = fresh(slaves, "step")
     assert status_of(raw(slaves, s).do_step, s.component, 0.0, h) == 3
     shown = {0.0: "0", -1e-3: "-0.001", math.inf: "inf"}.get(h, "NaN")
-    assert f"communicationStepSize = {shown}: must be finite and > 0" in errors(logged)
+    assert expected("step_size", h=shown) in errors(logged)
     s.reset()
     s.freeInstance()
 
@@ -227,7 +230,7 @@ def raw_instantiate(slaves, guid, fmu_type=fmi2CoSimulation, resources=b"file://
 def test_a_wrong_guid_is_refused_with_a_message(slaves2, guid):
     s, c, logged = raw_instantiate(slaves2, guid)
     assert not c
-    assert f"GUID {guid.decode()} does not match" in errors(logged)
+    assert expected("token_mismatch", call="fmi2Instantiate", token="GUID", given=guid.decode()) in errors(logged)
 
 
 @pytest.mark.parametrize("fmu_type", [fmi2ModelExchange, 2, -1])
@@ -264,7 +267,8 @@ def test_unsupported_functions_are_errors_with_the_reason(slaves2):
     order = (c_int * 1)(1)
     value = (c_double * 1)(0.0)
     assert status_of(s.fmi2SetRealInputDerivatives, s.component, vr, 1, order, value) == 3
-    assert "not supported" in errors(logged)
+    feature = 'input derivatives (canInterpolateInputs="false") are'
+    assert expected("not_supported", call="fmi2SetRealInputDerivatives", feature=feature) in errors(logged)
     s.freeInstance()
 
 

@@ -26,6 +26,7 @@
 
 pub mod api;
 pub mod cases;
+pub mod expected;
 pub mod fmi3;
 pub mod fmu;
 pub mod importer;

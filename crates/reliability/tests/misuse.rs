@@ -13,7 +13,7 @@ use fmi_runtime::fmi2::types::{
 };
 use fmi_schema::VarType;
 use reliability::oracle::{Func, State};
-use reliability::{Fmu, Instantiation, Kind, Status, Val, status};
+use reliability::{Fmu, Instantiation, Kind, Status, Val, expected, status};
 
 /// A raw call on an instance.
 type RawCall = fn(&Fmu) -> c_int;
@@ -256,8 +256,10 @@ fn every_function_in_every_state_answers_as_the_standard_says() {
                     );
                     if !func.allowed_in(s) {
                         assert!(
-                            errors.contains(&format!("not allowed in state {s:?}"))
-                                || (!func.provided() && errors.contains("not supported")),
+                            errors.contains(&expected::message(
+                                "not_allowed",
+                                &[("call", &func.c_name()), ("state", &format!("{s:?}"))]
+                            )) || (!func.provided() && errors.contains("not supported")),
                             "{what}: the error message must name the state: {errors:?}"
                         );
                     }
@@ -354,8 +356,10 @@ fn unknown_value_references_and_wrong_types_are_named_and_touch_nothing() {
                 assert_eq!(got, Status::Error, "{what}");
                 let errors = f.errors();
                 assert!(
-                    errors.contains(&format!("unknown value reference {vr}"))
-                        || errors.contains("is Real, not")
+                    errors.contains(&expected::message(
+                        "unknown_value_reference",
+                        &[("vr", &vr)]
+                    )) || errors.contains("is Real, not")
                         || errors.contains("cannot be set"),
                     "{what}: {errors:?}"
                 );
@@ -479,8 +483,10 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     kind.name()
                 );
                 assert!(
-                    f.errors()
-                        .contains(&format!("{what} is NULL but its length is 1")),
+                    f.errors().contains(&expected::message(
+                        "null_array",
+                        &[("call", &name), ("array", &what), ("n", &1)]
+                    )),
                     "{}: {name}: {}",
                     kind.name(),
                     f.errors()
@@ -674,8 +680,9 @@ fn bad_step_sizes_and_communication_points_are_errors_that_name_them() {
             let f = Fmu::running(kind);
             assert_eq!(f.step(0.0, h), Status::Error, "{}: h = {h}", kind.name());
             assert!(
-                f.errors().contains(&format!(
-                    "communicationStepSize = {h}: must be finite and > 0"
+                f.errors().contains(&expected::message(
+                    "step_size",
+                    &[("call", &"fmi2DoStep"), ("h", &h)]
                 )),
                 "{}: {}",
                 kind.name(),
@@ -779,7 +786,14 @@ fn instantiate_rejects_bad_arguments_with_a_message_and_ignores_resources() {
             let text: Vec<&str> = log.iter().map(|m| m.text.as_str()).collect();
             assert!(
                 log.iter().any(|m| m.is_error()
-                    && m.text.contains(&format!("GUID {guid} does not match"))
+                    && m.text.contains(&expected::message(
+                        "token_mismatch",
+                        &[
+                            ("call", &"fmi2Instantiate"),
+                            ("token", &"GUID"),
+                            ("given", &guid)
+                        ]
+                    ))
                     && m.category == "logStatusError"),
                 "{}: {guid:?}: {text:?}",
                 kind.name()
@@ -999,8 +1013,10 @@ fn after_terminate_only_reading_reset_and_free_remain() {
             let f = in_state(kind, State::Terminated);
             assert_eq!(c(&f, input), Status::Error, "{}: {name}", kind.name());
             assert!(
-                f.errors()
-                    .contains(&format!("{name}: not allowed in state Terminated")),
+                f.errors().contains(&expected::message(
+                    "not_allowed",
+                    &[("call", &name), ("state", &"Terminated")]
+                )),
                 "{}",
                 f.errors()
             );

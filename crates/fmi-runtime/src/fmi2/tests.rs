@@ -13,6 +13,34 @@ use super::types::*;
 use super::{Call, Fmi2};
 use crate::*;
 
+// ---------------------------------------------------------------- the expected messages
+
+/// The message `key` of `messages.json`, the texts every suite asserts,
+/// filled with `fields` up to the first placeholder left out (as
+/// `reliability::expected::message` fills them; without `call`, the
+/// message after the function's name).
+pub(crate) fn expected(key: &str, fields: &[(&str, &dyn std::fmt::Display)]) -> String {
+    let all: serde_json::Value =
+        serde_json::from_str(include_str!("../../messages.json")).expect("messages.json");
+    let template = all[key].as_str().expect("a message of messages.json");
+    let known = |name: &str| fields.iter().find(|(n, _)| *n == name).map(|(_, v)| v);
+    let mut rest = template;
+    if known("call").is_none() {
+        rest = rest.strip_prefix("{call}: ").unwrap_or(rest);
+    }
+    let mut out = String::new();
+    while let Some(open) = rest.find('{') {
+        out.push_str(&rest[..open]);
+        let close = open + rest[open..].find('}').expect("a closed placeholder");
+        match known(&rest[open + 1..close]) {
+            Some(v) => out.push_str(&v.to_string()),
+            None => return out,
+        }
+        rest = &rest[close + 1..];
+    }
+    out + rest
+}
+
 // ---------------------------------------------------------------- the test model
 
 pub(crate) use fmi_schema::example::{INFO, MODE, Mode, VARIABLES};
@@ -592,8 +620,10 @@ fn calls_out_of_order_are_errors_that_name_function_and_state() {
     let f = Fmu::new(true);
     assert_eq!(f.step(0.0, 0.1), Status::Error);
     assert!(
-        f.last_error()
-            .contains("fmi2DoStep: not allowed in state Instantiated"),
+        f.last_error().contains(&expected(
+            "not_allowed",
+            &[("call", &"fmi2DoStep"), ("state", &"Instantiated")]
+        )),
         "{}",
         f.last_error()
     );
@@ -608,10 +638,13 @@ fn calls_out_of_order_are_errors_that_name_function_and_state() {
         unsafe { enter_initialization_mode::<M>(f.c) },
         Status::Error
     );
-    assert!(
-        f.last_error()
-            .contains("fmi2EnterInitializationMode: not allowed in state Error")
-    );
+    assert!(f.last_error().contains(&expected(
+        "not_allowed",
+        &[
+            ("call", &"fmi2EnterInitializationMode"),
+            ("state", &"Error")
+        ]
+    )));
     // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { reset::<M>(f.c) });
     assert_eq!(f.state(), MachineState::Instantiated);
@@ -625,10 +658,10 @@ fn calls_out_of_order_are_errors_that_name_function_and_state() {
         unsafe { setup_experiment::<M>(f.c, 0, 0.0, 0.0, 0, 0.0) },
         Status::Error
     );
-    assert!(
-        f.last_error()
-            .contains("fmi2SetupExperiment: not allowed in state StepComplete")
-    );
+    assert!(f.last_error().contains(&expected(
+        "not_allowed",
+        &[("call", &"fmi2SetupExperiment"), ("state", &"StepComplete")]
+    )));
     let f = Fmu::running();
     // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     f.ok(unsafe { terminate::<M>(f.c) });
@@ -732,8 +765,10 @@ fn null_pointers_with_a_count_are_errors() {
         Status::Error
     );
     assert!(
-        f.last_error()
-            .contains("fmi2GetReal: vr is NULL but its length is 1"),
+        f.last_error().contains(&expected(
+            "null_array",
+            &[("call", &"fmi2GetReal"), ("array", &"vr"), ("n", &1)]
+        )),
         "{}",
         f.last_error()
     );
@@ -778,8 +813,10 @@ fn unknown_references_and_wrong_types_are_named() {
     // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { get_real::<M>(f.c, &99, 1, &mut x) }, Status::Error);
     assert!(
-        f.last_error()
-            .contains("fmi2GetReal: unknown value reference 99"),
+        f.last_error().contains(&expected(
+            "unknown_value_reference",
+            &[("call", &"fmi2GetReal"), ("vr", &99)]
+        )),
         "{}",
         f.last_error()
     );
@@ -805,7 +842,13 @@ fn what_may_be_set_depends_on_causality_variability_and_state() {
     // Outputs: never.
     let f = Fmu::new(true);
     assert_eq!(f.set_real(Y, 1.0), Status::Error);
-    assert!(f.last_error().contains("variable `y` (causality output, variability continuous) cannot be set in state Instantiated"));
+    let fields: [(&str, &dyn std::fmt::Display); 4] = [
+        ("name", &"y"),
+        ("causality", &"output"),
+        ("variability", &"continuous"),
+        ("state", &"Instantiated"),
+    ];
+    assert!(f.last_error().contains(&expected("cannot_be_set", &fields)));
     // Fixed parameters: before the end of initialisation only.
     let f = Fmu::new(true);
     f.ok(f.set_real(GAIN, 3.0));
@@ -816,7 +859,13 @@ fn what_may_be_set_depends_on_causality_variability_and_state() {
     f.ok(unsafe { exit_initialization_mode::<M>(f.c) });
     assert_eq!(f.get_real(Y), 4.5);
     assert_eq!(f.set_real(GAIN, 5.0), Status::Error);
-    assert!(f.last_error().contains("variable `gain` (causality parameter, variability fixed) cannot be set in state StepComplete"));
+    let fields: [(&str, &dyn std::fmt::Display); 4] = [
+        ("name", &"gain"),
+        ("causality", &"parameter"),
+        ("variability", &"fixed"),
+        ("state", &"StepComplete"),
+    ];
+    assert!(f.last_error().contains(&expected("cannot_be_set", &fields)));
     // Inputs and tunable parameters: any time after instantiation.
     let f = Fmu::running();
     f.ok(f.set_real(X, 2.0));
@@ -906,8 +955,15 @@ fn enumerations_are_integers_restricted_to_their_items() {
     let f = Fmu::new(true);
     assert_eq!(f.set_integer(MODE_VR, 3), Status::Error);
     assert!(
-        f.last_error()
-            .contains("`mode` = 3 is not an item of `mode`: allowed 1 = add, 2 = multiply"),
+        f.last_error().contains(&expected(
+            "not_an_item",
+            &[
+                ("name", &"mode"),
+                ("value", &3),
+                ("type", &"mode"),
+                ("items", &"1 = add, 2 = multiply")
+            ]
+        )),
         "{}",
         f.last_error()
     );

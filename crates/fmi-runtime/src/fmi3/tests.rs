@@ -12,7 +12,7 @@ use super::{FUNCTIONS, Fmi3};
 use crate::fmi2::ffi as fmi2;
 use crate::fmi2::tests::exported as fmi2x;
 use crate::fmi2::tests::{
-    AREA, EXPLODE, GAIN, INFO, LABEL, MODE_VR, POSITIVE, STEPS, TestModel, X, Y,
+    AREA, EXPLODE, GAIN, INFO, LABEL, MODE_VR, POSITIVE, STEPS, TestModel, X, Y, expected,
 };
 use crate::fmi2::types::{fmi2CoSimulation, fmi2False, fmi2True};
 use crate::{MachineState, Status};
@@ -169,8 +169,15 @@ fn instantiation_checks_the_token_event_mode_and_name() {
     assert!(instantiate("{wrong}", true, false, &log).is_null());
     let text = log.lock().unwrap().pop().unwrap().text;
     assert!(
-        text.contains("fmi3InstantiateCoSimulation: instantiationToken {wrong} does not match the instantiationToken")
-            && text.contains(INFO.guid()),
+        text.contains(&expected(
+            "token_mismatch",
+            &[
+                ("call", &"fmi3InstantiateCoSimulation"),
+                ("token", &"instantiationToken"),
+                ("given", &"{wrong}"),
+                ("expected", &INFO.guid()),
+            ]
+        )),
         "{text}"
     );
     assert!(instantiate(INFO.guid(), true, true, &log).is_null());
@@ -233,8 +240,10 @@ fn the_standard_sequence_runs_in_step_mode_with_the_experiment_of_enter_initiali
     let (s, ..) = f.step(0.0, 0.1);
     assert_eq!(s, Status::Error);
     assert!(
-        f.last_error()
-            .contains("fmi3DoStep: not allowed in state Instantiated"),
+        f.last_error().contains(&expected(
+            "not_allowed",
+            &[("call", &"fmi3DoStep"), ("state", &"Instantiated")]
+        )),
         "{}",
         f.last_error()
     );
@@ -265,10 +274,10 @@ fn a_bad_experiment_is_an_error_of_enter_initialization_mode() {
     // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let s = unsafe { enter_initialization_mode::<M>(f.c, fmi3True, 0.0, 0.0, fmi3False, 0.0) };
     assert_eq!(s, Status::Error);
-    assert!(
-        f.last_error()
-            .contains("fmi3EnterInitializationMode: tolerance = 0: must be finite and > 0")
-    );
+    assert!(f.last_error().contains(&expected(
+        "tolerance",
+        &[("call", &"fmi3EnterInitializationMode"), ("tolerance", &0)]
+    )));
     assert_eq!(f.state(), MachineState::Error);
 }
 
@@ -369,7 +378,16 @@ fn enumerations_are_int64_and_int32_reaches_integers_only() {
             Status::Error
         );
         assert!(
-            f.last_error().contains(&format!("fmi3SetInt64: `mode` = {bad} is not an item of `mode`: allowed 1 = add, 2 = multiply")),
+            f.last_error().contains(&expected(
+                "not_an_item",
+                &[
+                    ("call", &"fmi3SetInt64"),
+                    ("name", &"mode"),
+                    ("value", &bad),
+                    ("type", &"mode"),
+                    ("items", &"1 = add, 2 = multiply")
+                ]
+            )),
             "{}",
             f.last_error()
         );
@@ -417,24 +435,33 @@ fn types_lengths_and_the_independent_variable_are_checked_by_name() {
         unsafe { get_float64::<M>(f.c, ptr::null(), 2, out.as_mut_ptr(), 2) },
         Status::Error
     );
-    assert!(
-        f.last_error()
-            .contains("fmi3GetFloat64: valueReferences is NULL but its length is 2")
-    );
+    assert!(f.last_error().contains(&expected(
+        "null_array",
+        &[
+            ("call", &"fmi3GetFloat64"),
+            ("array", &"valueReferences"),
+            ("n", &2)
+        ]
+    )));
     let f = Fmu3::running(0.0);
     let time = INFO.time_vr();
     assert_eq!(f.set(time, 1.0), Status::Error);
-    assert!(f.last_error().contains(&format!(
-        "`time` (value reference {time}) is the independent variable: it cannot be set"
+    assert!(f.last_error().contains(&expected(
+        "independent_variable",
+        &[("call", &"fmi3SetFloat64"), ("vr", &time)]
     )));
     let f = Fmu3::running(0.0);
     assert_eq!(f.set(STEPS, 1.0), Status::Error);
     assert!(f.last_error().contains("fmi3SetFloat64: variable `steps` (value reference 8) is Int32: fmi3SetFloat64 cannot reach it, use fmi3GetInt32/fmi3SetInt32"));
     let f = Fmu3::running(0.0);
     assert_eq!(f.set(GAIN, 3.0), Status::Error);
-    assert!(f.last_error().contains(
-        "variable `gain` (causality parameter, variability fixed) cannot be set in state StepMode"
-    ));
+    let fields: [(&str, &dyn std::fmt::Display); 4] = [
+        ("name", &"gain"),
+        ("causality", &"parameter"),
+        ("variability", &"fixed"),
+        ("state", &"StepMode"),
+    ];
+    assert!(f.last_error().contains(&expected("cannot_be_set", &fields)));
     let f = Fmu3::running(0.0);
     assert_eq!(f.set(X, f64::NAN), Status::Error);
     assert!(
@@ -538,8 +565,13 @@ fn unsupported_functions_are_errors_with_the_reason() {
     let s = unsafe { exported::fmi3GetFloat32(f.c, &Y, 1, &mut x, 1) };
     assert_eq!(s, Status::Error);
     assert!(
-        f.last_error()
-            .contains("fmi3GetFloat32: Float32 variables are not supported"),
+        f.last_error().contains(&expected(
+            "not_supported",
+            &[
+                ("call", &"fmi3GetFloat32"),
+                ("feature", &"Float32 variables are")
+            ]
+        )),
         "{}",
         f.last_error()
     );
@@ -547,10 +579,13 @@ fn unsupported_functions_are_errors_with_the_reason() {
     let f = Fmu3::running(0.0);
     // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     assert_eq!(unsafe { exported::fmi3EnterEventMode(f.c) }, Status::Error);
-    assert!(
-        f.last_error()
-            .contains("fmi3EnterEventMode: event mode (hasEventMode=\"false\") is not supported")
-    );
+    assert!(f.last_error().contains(&expected(
+        "not_supported",
+        &[
+            ("call", &"fmi3EnterEventMode"),
+            ("feature", &"event mode (hasEventMode=\"false\") is")
+        ]
+    )));
     assert_eq!(
         // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
         unsafe { exported::fmi3SetTime(ptr::null_mut(), 0.0) },
