@@ -17,9 +17,11 @@ impl ModelInfo {
 
     /// The 64-bit FNV-1a hash of the GUID, computed once: a short
     /// fingerprint of the interface (the runtime tags this model's handles
-    /// with it, and every call checks it: inlined, since the instruction
-    /// counts of `cargo xtask bench` show the call costs each FMI call).
-    #[inline]
+    /// with it, and every FMI call checks the tag). Always inlined: out of
+    /// line, the call cost 5 instructions per FMI call, 15 per
+    /// co-simulation step (`cargo xtask bench steps`: 997 instead of 983
+    /// for the controller's Coulomb bang-bang case).
+    #[inline(always)]
     pub fn guid_hash(&self) -> u64 {
         *self
             .guid_hash
