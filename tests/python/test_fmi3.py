@@ -93,7 +93,8 @@ def test_the_variables_are_those_of_the_2_0_build(pair):
         for a in ("name", "valueReference", "causality", "variability", "initial",
                   "unit", "min", "max", "start"):
             assert getattr(v3, a) == getattr(v2, a), (v2.name, a)
-        assert v3.description == in_fmi3(v2.description), v2.name
+        # the tables word each description for both standards
+        assert v3.description == v2.description, v2.name
         if v2.type == "Enumeration":
             i2 = [(i.name, i.value, i.description) for i in v2.declaredType.items]
             i3 = [(i.name, i.value, i.description) for i in v3.declaredType.items]
@@ -102,13 +103,6 @@ def test_the_variables_are_those_of_the_2_0_build(pair):
     o3 = [(u.variable.name, [d.name for d in u.dependencies or []]) for u in md3.outputs]
     assert o3 == o2
     assert [u.variable.name for u in md3.initialUnknowns] == [u.variable.name for u in md2.initialUnknowns]
-
-
-def in_fmi3(text):
-    """A 2.0 description as the 3.0 build words it: the functions it names
-    are FMI 3.0's."""
-    return (text.replace("fmi2SetupExperiment", "fmi3EnterInitializationMode")
-            .replace("fmi2SetInteger", "fmi3SetInt64"))
 
 
 def same(a, b):
