@@ -145,7 +145,8 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
 ///
 /// Inlined: each instance of it serves one C function (its closure's type
 /// is that function's), and out of line the function only moved its
-/// arguments into a closure for it.
+/// arguments into a closure for it (86 instructions per co-simulation
+/// step, `cargo xtask bench steps`).
 ///
 /// # Safety
 ///
@@ -177,7 +178,7 @@ pub(crate) unsafe fn guard<M: Model, F: Front>(
 
 /// What a contained panic of `call` gives: a logged message and the fatal
 /// status. Out of line, so that the functions it guards keep nothing for
-/// the message.
+/// the message (with [`null_array`], 78 instructions per co-simulation step).
 #[cold]
 #[inline(never)]
 fn contained<M: Model, F: Front>(
@@ -315,7 +316,6 @@ pub trait CApi: Front {
 /// # Safety
 ///
 /// `vr` is null or points to `nvr` value references.
-#[inline(always)]
 unsafe fn value_references<'a, M: Model, F: CApi>(
     inst: &mut Instance<M, F>,
     call: F::Call,
@@ -335,7 +335,6 @@ unsafe fn value_references<'a, M: Model, F: CApi>(
 ///
 /// `vr` is null or points to `nvr` value references, `values` null or to
 /// `n_values` writable values.
-#[inline(always)]
 unsafe fn get_arrays<'a, M: Model, F: CApi, T>(
     inst: &mut Instance<M, F>,
     call: F::Call,
@@ -358,7 +357,6 @@ unsafe fn get_arrays<'a, M: Model, F: CApi, T>(
 ///
 /// `vr` is null or points to `nvr` value references, `values` null or to
 /// `n_values` values.
-#[inline(always)]
 unsafe fn set_arrays<'a, M: Model, F: CApi, T>(
     inst: &mut Instance<M, F>,
     call: F::Call,
@@ -382,7 +380,6 @@ unsafe fn set_arrays<'a, M: Model, F: CApi, T>(
 /// # Safety
 ///
 /// As [`guard`] and [`get_arrays`].
-#[inline(always)]
 pub(crate) unsafe fn get_direct<M: Model, F: CApi, T>(
     c: *mut c_void,
     call: F::Call,
@@ -438,7 +435,6 @@ pub(crate) unsafe fn get_converted<M: Model, F: CApi, T: Copy + Default, C>(
 /// # Safety
 ///
 /// As [`guard`] and [`set_arrays`].
-#[inline(always)]
 pub(crate) unsafe fn set_direct<M: Model, F: CApi, T>(
     c: *mut c_void,
     call: F::Call,

@@ -56,21 +56,18 @@ macro_rules! __fmi_calls {
         pub const FUNCTIONS: &[&str] = &[$(stringify!($cname)),*];
 
         impl $crate::instance::Call for Call {
-            #[inline]
             fn name(self) -> &'static str {
                 match self {
                     $(Call::$Call => stringify!($cname),)*
                 }
             }
 
-            #[inline]
             fn mask(self) -> u8 {
                 match self {
                     $(Call::$Call => $mask,)*
                 }
             }
 
-            #[inline]
             fn reaches(self) -> u8 {
                 match self {
                     $(Call::$Call => 0 $(| $crate::instance::Access::$acc.bit())*,)*
@@ -80,7 +77,6 @@ macro_rules! __fmi_calls {
 
         /// The function of this standard that serves `op` (the table's `for`
         /// column): a compile error if a table leaves an operation out.
-        #[inline]
         const fn call_of(op: $crate::instance::Op) -> Call {
             match op {
                 $($($crate::instance::Op::$op => Call::$Call,)*)*

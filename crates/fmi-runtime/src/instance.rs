@@ -252,7 +252,6 @@ impl VarMeta {
 
     /// Within the declared range: neither below a declared minimum nor above
     /// a declared maximum (NaN fails both comparisons).
-    #[inline]
     fn in_range(&self, x: f64) -> bool {
         x >= self.min && x <= self.max
     }
@@ -262,7 +261,6 @@ impl VarMeta {
 /// and every step is checked, and `is_finite` (and `|x| < inf`, which the
 /// compiler turns into it) becomes a test of the exponent bits of about ten
 /// instructions.
-#[inline(always)]
 fn finite(x: f64) -> bool {
     x.abs() <= f64::MAX
 }
@@ -455,7 +453,6 @@ impl<M: Model, F: Front> Instance<M, F> {
     }
 
     /// Checks the state machine for `call`.
-    #[inline]
     fn enter(&mut self, call: F::Call) -> Result<(), Status> {
         if call.mask() & self.core.state.bit() != 0 {
             return Ok(());
@@ -513,7 +510,6 @@ impl<M: Model, F: Front> Instance<M, F> {
 
     /// Builds the model if needed and recomputes stale outputs. Only in
     /// initialisation mode and step complete; elsewhere the stored values stand.
-    #[inline]
     fn refresh(&mut self, call: F::Call) -> Result<(), Status> {
         if !matches!(
             self.core.state,
@@ -536,7 +532,9 @@ impl<M: Model, F: Front> Instance<M, F> {
 
     /// [`refresh`](Self::refresh) without a model: builds it and computes
     /// the outputs. Kept out of line: it runs once per initialisation, and
-    /// inlined it would make every get and step reserve its stack frame.
+    /// inlined it would make every get and step reserve its stack frame
+    /// (out of line with `not_allowed` and `model_failed`, 65 instructions
+    /// fewer per co-simulation step, `cargo xtask bench steps`).
     #[inline(never)]
     fn build(&mut self, call: F::Call) -> Result<(), Status> {
         let core = &mut self.core;
@@ -653,7 +651,6 @@ impl<M: Model, F: Front> Instance<M, F> {
     ///
     /// `accepts` is `call.reaches()`, computed by the caller,
     /// where `call` is a constant (this function may stay out of line).
-    #[inline]
     fn prepare_get(&mut self, call: F::Call, accepts: u8, vrs: &[u32]) -> Result<(), Status> {
         self.enter(call)?;
         let mut calculated = false;
@@ -669,7 +666,9 @@ impl<M: Model, F: Front> Instance<M, F> {
         Ok(())
     }
 
-    /// The error of [`prepare_get`](Self::prepare_get) for `vr`.
+    /// The error of [`prepare_get`](Self::prepare_get) for `vr` (out of
+    /// line, as `lookup` and `refused_reals`: 12 instructions per
+    /// co-simulation step).
     #[cold]
     #[inline(never)]
     fn not_gettable(&mut self, call: F::Call, vr: u32) -> Status {
@@ -693,7 +692,6 @@ impl<M: Model, F: Front> Instance<M, F> {
 
     /// Common checks of the `fmi2Set<Type>` functions: known, right type,
     /// settable now; `accepts` as for [`prepare_get`](Self::prepare_get).
-    #[inline]
     fn prepare_set(&mut self, call: F::Call, accepts: u8, vrs: &[u32]) -> Result<(), Status> {
         self.enter(call)?;
         let state = self.core.state.bit();
@@ -707,8 +705,6 @@ impl<M: Model, F: Front> Instance<M, F> {
     }
 
     /// The error of [`prepare_set`](Self::prepare_set) for `vr`.
-    #[cold]
-    #[inline(never)]
     fn not_settable(&mut self, call: F::Call, vr: u32) -> Status {
         match self.lookup(call, vr) {
             Err(status) => status,
@@ -733,7 +729,6 @@ impl<M: Model, F: Front> Instance<M, F> {
 
     /// What a successful set changes: a parameter set before the end of
     /// initialisation invalidates the model; anything invalidates the outputs.
-    #[inline(always)]
     fn after_set(&mut self, parameter: bool) {
         let before_step = matches!(
             self.core.state,
@@ -747,7 +742,6 @@ impl<M: Model, F: Front> Instance<M, F> {
 
     /// `shown` is only formatted when the value is out of range (the hot path
     /// of `fmi2SetReal` must not format numbers).
-    #[inline]
     fn check_range(
         &mut self,
         call: F::Call,
@@ -761,7 +755,6 @@ impl<M: Model, F: Front> Instance<M, F> {
         Err(self.out_of_range(call, vr, shown))
     }
 
-    #[cold]
     fn out_of_range(&mut self, call: F::Call, vr: u32, shown: &dyn std::fmt::Display) -> Status {
         let v = &M::info().variables[vr as usize];
         self.fail(
@@ -774,7 +767,6 @@ impl<M: Model, F: Front> Instance<M, F> {
         )
     }
 
-    #[cold]
     fn not_finite(&mut self, call: F::Call, vr: u32, x: f64) -> Status {
         let v = &M::info().variables[vr as usize];
         // Name the declared range too, so that the message says what
@@ -809,7 +801,6 @@ impl<M: Model, F: Front> Instance<M, F> {
         self.get_integers(F::call(Op::GetEnumeration), vrs, out)
     }
 
-    #[inline]
     fn get_integers(&mut self, call: F::Call, vrs: &[u32], out: &mut [i32]) -> Status {
         assert_eq!(vrs.len(), out.len());
         if let Err(s) = self.prepare_get(call, call.reaches(), vrs) {
@@ -916,7 +907,6 @@ impl<M: Model, F: Front> Instance<M, F> {
         self.set_integers(F::call(Op::SetEnumeration), vrs, values)
     }
 
-    #[inline]
     fn set_integers(&mut self, call: F::Call, vrs: &[u32], values: &[i32]) -> Status {
         assert_eq!(vrs.len(), values.len());
         if let Err(s) = self.prepare_set(call, call.reaches(), vrs) {
@@ -1027,7 +1017,8 @@ impl<M: Model, F: Front> Instance<M, F> {
     }
 
     // The messages of `fmi2DoStep`, out of line: they take only numbers, so
-    // that the step keeps nothing for formatting them.
+    // that the step keeps nothing for formatting them (6 instructions per
+    // co-simulation step).
 
     #[cold]
     #[inline(never)]

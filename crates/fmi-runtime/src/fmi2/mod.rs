@@ -142,6 +142,8 @@ impl Front for Fmi2 {
     const STANDARD: Standard = Standard::Fmi2;
     const INSTANTIATE: Call = Call::Instantiate;
 
+    /// Inlined (across the crate boundary) so that the call of a constant
+    /// operation is a constant: 81 instructions per co-simulation step.
     #[inline]
     fn call(op: Op) -> Call {
         call_of(op)
@@ -177,7 +179,6 @@ impl CApi for Fmi2 {
     const NAMES: (&'static str, &'static str) = ("vr", "value");
 
     /// FMI 2.0 passes one length for both arrays: nothing more to check.
-    #[inline(always)]
     fn check<M: Model>(
         _inst: &mut Instance<M, Self>,
         _call: Call,

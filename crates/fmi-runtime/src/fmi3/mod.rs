@@ -240,6 +240,8 @@ impl Front for Fmi3 {
     const STANDARD: Standard = Standard::Fmi3;
     const INSTANTIATE: Call = Call::InstantiateCoSimulation;
 
+    /// Inlined as [`Fmi2`](crate::fmi2::Fmi2)'s (whose steps are the ones
+    /// measured).
     #[inline]
     fn call(op: Op) -> Call {
         call_of(op)
