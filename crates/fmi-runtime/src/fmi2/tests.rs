@@ -467,6 +467,24 @@ impl Drop for Fmu {
 // ---------------------------------------------------------------- the tests
 
 #[test]
+fn the_table_has_the_34_functions_of_fmi2_co_simulation_once_each() {
+    // FMI 2.0 sections 2.1 and 4.2: 2 of the platform, 25 common, 7 of Co-Simulation.
+    let mut names = super::FUNCTIONS.to_vec();
+    assert_eq!(names.len(), 34);
+    assert_eq!(super::Call::ALL.len(), 34);
+    assert!(names.iter().all(|n| n.starts_with("fmi2")));
+    names.sort_unstable();
+    names.dedup();
+    assert_eq!(names.len(), 34);
+    for (call, name) in super::Call::ALL.iter().zip(super::FUNCTIONS) {
+        assert_eq!(crate::instance::Call::name(*call), *name);
+    }
+    // The operations each call serves are the calls the instance names.
+    assert_eq!(Fmi2::call(Op::DoStep), Call::DoStep);
+    assert_eq!(Fmi2::call(Op::GetEnumeration), Call::GetInteger);
+}
+
+#[test]
 fn platform_and_version() {
     // SAFETY: what an importer may pass: a live instance of the test (or null, or another model's, whose check reads only the 8-byte tag), arrays of the lengths given, NUL-terminated strings.
     let s = |p: *const c_char| unsafe { CStr::from_ptr(p) }.to_str().unwrap().to_string();

@@ -151,6 +151,8 @@ impl Drop for Fmu3 {
 
 #[test]
 fn the_header_is_exported_once_each() {
+    // fmi3Functions.h declares 75 functions.
+    assert_eq!(FUNCTIONS.len(), 75);
     let mut names = FUNCTIONS.to_vec();
     names.sort_unstable();
     names.dedup();
