@@ -1,5 +1,5 @@
 //! The C side both fronts share, generic over the model and the front: the
-//! handles, the frame of every function that takes an instance ([`guard`]:
+//! handles, the frame of every function that takes an instance (`guard`:
 //! panic containment, the handle check, the state-machine mask), the arrays
 //! and strings of the get and set functions, instance creation and the
 //! decoding of its names, the FMU state functions and the refusal of a
@@ -109,7 +109,7 @@ unsafe fn fmu_state<'a, M: Model>(s: *mut c_void) -> Option<&'a mut FmuState<M>>
 ///
 /// # Safety
 ///
-/// As [`instance`].
+/// As the [module's contract](self).
 #[cfg(test)]
 pub(crate) unsafe fn machine_state<M: Model, F: Front>(
     c: *mut c_void,
@@ -150,7 +150,7 @@ fn panic_message(payload: &(dyn Any + Send)) -> String {
 ///
 /// # Safety
 ///
-/// As [`instance`].
+/// As the [module's contract](self).
 #[inline(always)]
 pub(crate) unsafe fn guard<M: Model, F: Front>(
     c: *mut c_void,
@@ -586,7 +586,7 @@ pub(crate) unsafe fn set_debug_logging<M: Model, F: Front>(
 ///
 /// # Safety
 ///
-/// As [`instance`]; `c` is not used after this call.
+/// As the [module's contract](self); `c` is not used after this call.
 pub unsafe fn free_instance<M: Model, F: Front>(_call: F::Call, c: *mut c_void) {
     // SAFETY: caller contract.
     if unsafe { instance::<M, F>(c) }.is_none() {
@@ -604,7 +604,7 @@ pub unsafe fn free_instance<M: Model, F: Front>(_call: F::Call, c: *mut c_void) 
 ///
 /// # Safety
 ///
-/// As [`instance`].
+/// As the [module's contract](self).
 pub unsafe fn exit_initialization_mode<M: Model, F: Front>(
     call: F::Call,
     c: *mut c_void,
@@ -617,7 +617,7 @@ pub unsafe fn exit_initialization_mode<M: Model, F: Front>(
 ///
 /// # Safety
 ///
-/// As [`instance`].
+/// As the [module's contract](self).
 pub unsafe fn terminate<M: Model, F: Front>(call: F::Call, c: *mut c_void) -> Status {
     // SAFETY: caller contract.
     unsafe { guard::<M, F>(c, call, |inst| inst.terminate()) }
@@ -627,7 +627,7 @@ pub unsafe fn terminate<M: Model, F: Front>(call: F::Call, c: *mut c_void) -> St
 ///
 /// # Safety
 ///
-/// As [`instance`].
+/// As the [module's contract](self).
 pub unsafe fn reset<M: Model, F: Front>(call: F::Call, c: *mut c_void) -> Status {
     // SAFETY: caller contract.
     unsafe { guard::<M, F>(c, call, |inst| inst.reset()) }
@@ -638,7 +638,7 @@ pub unsafe fn reset<M: Model, F: Front>(call: F::Call, c: *mut c_void) -> Status
 ///
 /// # Safety
 ///
-/// As [`instance`]; `state` null or a valid slot holding null or one of our states.
+/// As the [module's contract](self); `state` null or a valid slot holding null or one of our states.
 pub unsafe fn get_fmu_state<M: Model, F: Front>(
     call: F::Call,
     c: *mut c_void,
@@ -672,7 +672,7 @@ pub unsafe fn get_fmu_state<M: Model, F: Front>(
 ///
 /// # Safety
 ///
-/// As [`instance`]; `state` null or one of our states.
+/// As the [module's contract](self); `state` null or one of our states.
 pub unsafe fn set_fmu_state<M: Model, F: Front>(
     call: F::Call,
     c: *mut c_void,
@@ -693,7 +693,7 @@ pub unsafe fn set_fmu_state<M: Model, F: Front>(
 ///
 /// # Safety
 ///
-/// As [`instance`]; `state` null or a valid slot holding null or one of our states.
+/// As the [module's contract](self); `state` null or a valid slot holding null or one of our states.
 pub unsafe fn free_fmu_state<M: Model, F: Front>(
     call: F::Call,
     c: *mut c_void,
@@ -742,7 +742,7 @@ unsafe fn state_bytes<M: Model, F: Front>(
 ///
 /// # Safety
 ///
-/// As [`instance`]; `state` null or one of our states; `size` null or writable.
+/// As the [module's contract](self); `state` null or one of our states; `size` null or writable.
 pub unsafe fn serialized_fmu_state_size<M: Model, F: Front>(
     call: F::Call,
     c: *mut c_void,
@@ -770,7 +770,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model, F: Front>(
 ///
 /// # Safety
 ///
-/// As [`instance`]; `state` null or one of our states; `serialized` null or
+/// As the [module's contract](self); `state` null or one of our states; `serialized` null or
 /// `size` writable bytes.
 pub unsafe fn serialize_fmu_state<M: Model, F: CApi>(
     call: F::Call,
@@ -808,7 +808,7 @@ pub unsafe fn serialize_fmu_state<M: Model, F: CApi>(
 ///
 /// # Safety
 ///
-/// As [`instance`]; `serialized` null or `size` bytes; `state` null or a
+/// As the [module's contract](self); `serialized` null or `size` bytes; `state` null or a
 /// valid slot holding null or one of our states.
 pub unsafe fn deserialize_fmu_state<M: Model, F: Front>(
     call: F::Call,
@@ -850,7 +850,7 @@ pub unsafe fn deserialize_fmu_state<M: Model, F: Front>(
 ///
 /// # Safety
 ///
-/// As [`instance`].
+/// As the [module's contract](self).
 pub unsafe fn refuse<M: Model, F: Front>(c: *mut c_void, call: F::Call, what: &str) -> Status {
     // SAFETY: caller contract.
     unsafe { guard::<M, F>(c, call, |inst| inst.unsupported(call, what)) }

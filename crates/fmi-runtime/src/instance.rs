@@ -852,7 +852,7 @@ impl<M: Model, F: Front> Instance<M, F> {
 
     /// `fmi2SetReal`: all values are checked (settable, finite, in range)
     /// before any is set, in one pass with one look-up of each variable's
-    /// [`VarMeta`]. The declared range is clipped to the finite numbers, so
+    /// `VarMeta`. The declared range is clipped to the finite numbers, so
     /// being in range implies being finite.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
         assert_eq!(vrs.len(), values.len());

@@ -105,10 +105,10 @@ impl Slot {
 
 /// The values of all variables of one instance, indexed by value reference.
 ///
-/// Stored by type ([`Slot`]s and the Strings apart) rather than as a
+/// Stored by type (`Slot`s and the Strings apart) rather than as a
 /// [`Value`] per variable: the FMI layer and the models' hot paths read and
 /// write them by value reference on every step. FMU states are still
-/// serialized as a list of [`Value`]s ([`to_slots`](Self::to_slots)).
+/// serialized as a list of [`Value`]s (`to_slots`).
 #[derive(Clone)]
 pub struct Values {
     info: &'static ModelInfo,

@@ -4,7 +4,7 @@
 //!
 //! * [`table`]: the variable table of an FMU ([`ModelInfo`]), the single
 //!   source of truth, checked against the FMI rules by [`ModelInfo::check`];
-//! * [`enumeration`]: FMI Enumeration types as Rust enums
+//! * [`enumeration`](mod@enumeration): FMI Enumeration types as Rust enums
 //!   ([`enumeration!`](macro@crate::enumeration));
 //! * [`structure`]: what the writers derive from the rows, once: the
 //!   outputs' dependencies, the initial unknowns, the attribute texts;

@@ -1,6 +1,6 @@
 //! The FMI 3.0 Co-Simulation front: its table of C functions
 //! ([`fmi3_functions!`](crate::fmi3_functions)) over the same
-//! [`Instance`](crate::instance::Instance), state machine, value dispatch,
+//! [`Instance`], state machine, value dispatch,
 //! checks, logging and FMU state format as the FMI 2.0 front, and what FMI
 //! 3.0 does differently, which is all this module adds:
 //!
