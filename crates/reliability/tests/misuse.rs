@@ -517,17 +517,19 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                 );
             }
         }
-        // The other pointer arguments.
+        // The other pointer arguments: each case names the argument the
+        // message must say is NULL (the `value[0]` of a string set is
+        // named with its value reference).
         let cases: [(&str, &str, RawCall); 12] = [
             (
                 "fmi2SetDebugLogging categories NULL",
-                "categories is NULL",
+                "categories",
                 // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe { (f.api.set_debug_logging)(f.c, 1, 2, ptr::null()) },
             ),
             (
                 "fmi2SetDebugLogging categories[0] NULL",
-                "categories[0] is NULL",
+                "categories[0]",
                 // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let cats: [fmi2String; 1] = [ptr::null()];
@@ -541,20 +543,20 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                 (f.api.set_string)(f.c, &vr, 1, v.as_ptr())
             }),
             // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
-            ("fmi2GetFMUstate NULL", "FMUstate is NULL", |f| unsafe {
+            ("fmi2GetFMUstate NULL", "FMUstate", |f| unsafe {
                 (f.api.get_fmu_state)(f.c, ptr::null_mut())
             }),
             // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
-            ("fmi2SetFMUstate NULL", "FMUstate is NULL", |f| unsafe {
+            ("fmi2SetFMUstate NULL", "FMUstate", |f| unsafe {
                 (f.api.set_fmu_state)(f.c, ptr::null_mut())
             }),
             // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
-            ("fmi2FreeFMUstate NULL", "FMUstate is NULL", |f| unsafe {
+            ("fmi2FreeFMUstate NULL", "FMUstate", |f| unsafe {
                 (f.api.free_fmu_state)(f.c, ptr::null_mut())
             }),
             (
                 "fmi2SerializedFMUstateSize NULL size",
-                "size is NULL",
+                "size",
                 // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let s = f.get_state();
@@ -565,7 +567,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             ),
             (
                 "fmi2SerializedFMUstateSize NULL state",
-                "FMUstate is NULL",
+                "FMUstate",
                 // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let mut n = 0;
@@ -574,7 +576,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             ),
             (
                 "fmi2SerializeFMUstate NULL buffer",
-                "serializedState is NULL",
+                "serializedState",
                 // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let s = f.get_state();
@@ -585,7 +587,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             ),
             (
                 "fmi2DeSerializeFMUstate NULL bytes",
-                "serializedState is NULL",
+                "serializedState",
                 // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let mut s: fmi2FMUstate = ptr::null_mut();
@@ -594,7 +596,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             ),
             (
                 "fmi2DeSerializeFMUstate NULL state",
-                "FMUstate is NULL",
+                "FMUstate",
                 // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let b = [0u8; 4];
@@ -603,19 +605,23 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             ),
             (
                 "fmi2GetRealStatus NULL value",
-                "value is NULL",
+                "value",
                 // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     (f.api.get_real_status)(f.c, fmi2LastSuccessfulTime, ptr::null_mut())
                 },
             ),
         ];
-        for (what, fragment, case) in cases {
+        for (what, argument, case) in cases {
             let f = Fmu::running(kind);
             f.ok(f.step(0.0, 1e-3), "step");
             assert_eq!(status(case(&f)), Status::Error, "{}: {what}", kind.name());
+            let fragment = match argument {
+                "value[0]" => argument.to_string(),
+                _ => expected::message("null_argument", &[("argument", &argument)]),
+            };
             assert!(
-                f.errors().contains(fragment),
+                f.errors().contains(&fragment),
                 "{}: {what}: {}",
                 kind.name(),
                 f.errors()
@@ -807,7 +813,10 @@ fn instantiate_rejects_bad_arguments_with_a_message_and_ignores_resources() {
             .err()
             .expect("a NULL GUID is refused");
         assert!(
-            log.iter().any(|m| m.text.contains("fmuGUID is NULL")),
+            log.iter().any(|m| m.text.contains(&expected::message(
+                "null_argument",
+                &[("call", &"fmi2Instantiate"), ("argument", &"fmuGUID")]
+            ))),
             "{log:?}"
         );
         for fmu_type in [0, 2, -1, i32::MAX] {
@@ -833,7 +842,10 @@ fn instantiate_rejects_bad_arguments_with_a_message_and_ignores_resources() {
             .err()
             .expect("a NULL name is refused");
         assert!(
-            log.iter().any(|m| m.text.contains("instanceName is NULL")),
+            log.iter().any(|m| m.text.contains(&expected::message(
+                "null_argument",
+                &[("call", &"fmi2Instantiate"), ("argument", &"instanceName")]
+            ))),
             "{log:?}"
         );
         // The models need no resources: any location, or none, is accepted.
