@@ -18,7 +18,6 @@ pub(crate) mod tests;
 use fmi_schema::{Standard, Variable};
 
 use crate::front::CApi;
-#[allow(clippy::wildcard_imports)]
 use crate::instance::mask::*;
 use crate::instance::{Call as _, Front, Instance, MachineState, Op};
 use crate::model::Model;

@@ -38,7 +38,6 @@ mod tests;
 use fmi_schema::{Standard, Variable};
 
 use crate::front::CApi;
-#[allow(clippy::wildcard_imports)]
 use crate::instance::mask::*;
 use crate::instance::{Access, Call as _, Front, Instance, MachineState, Op};
 use crate::model::Model;
