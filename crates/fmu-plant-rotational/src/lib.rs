@@ -1,8 +1,8 @@
 //! The `RandomFrictionPlantRotational` FMU: the rotational twin of `RandomFrictionPlant`, the
 //! shared library importers load.
 //!
-//! The FMI 2.0 layer (`fmi-layer`) instantiated for the plant model behind
+//! The FMI 2.0 front (`fmi-runtime`'s `fmi2`) instantiated for the plant model behind
 //! its rotational table (`rtoc_fmus::rotational`); `cargo xtask build`
 //! packages it as `RandomFrictionPlantRotational.fmu`.
 
-fmi_layer::export_fmi2!(rtoc_fmus::rotational::PlantRotational);
+fmi_runtime::export_fmi2!(rtoc_fmus::rotational::PlantRotational);

@@ -7,13 +7,13 @@
 use std::ffi::{CString, c_int};
 use std::ptr;
 
-use fmi_layer::VarType;
-use fmi_layer::types::{
+use fmi_runtime::fmi2::types::{
     fmi2DoStepStatus, fmi2FMUstate, fmi2LastSuccessfulTime, fmi2PendingStatus, fmi2String,
     fmi2Terminated,
 };
+use fmi_schema::VarType;
 use reliability::oracle::{Func, State};
-use reliability::{Fmu, Instantiation, Kind, Status, Val, status};
+use reliability::{Fmu, Instantiation, Kind, Status, Val, expected, status};
 
 /// A raw call on an instance.
 type RawCall = fn(&Fmu) -> c_int;
@@ -56,7 +56,7 @@ fn probed(f: &Fmu) -> State {
 }
 
 /// The first variable of `kind` matching `pred`, as (vr, name).
-fn first(kind: Kind, pred: impl Fn(&fmi_layer::Variable) -> bool) -> (u32, &'static str) {
+fn first(kind: Kind, pred: impl Fn(&fmi_schema::Variable) -> bool) -> (u32, &'static str) {
     let info = kind.info();
     let i = info
         .variables
@@ -67,10 +67,10 @@ fn first(kind: Kind, pred: impl Fn(&fmi_layer::Variable) -> bool) -> (u32, &'sta
 }
 
 /// What a valid call of `func` touches: the variable it sets (if any).
-fn target(kind: Kind, func: Func) -> Option<&'static fmi_layer::Variable> {
-    use fmi_layer::Causality::*;
+fn target(kind: Kind, func: Func) -> Option<&'static fmi_schema::Variable> {
+    use fmi_schema::Causality::*;
     let info = kind.info();
-    let pick = |pred: &dyn Fn(&fmi_layer::Variable) -> bool| {
+    let pick = |pred: &dyn Fn(&fmi_schema::Variable) -> bool| {
         info.variables.iter().find(|v| pred(v)).expect("a variable")
     };
     match func {
@@ -89,7 +89,7 @@ fn call(f: &Fmu, func: Func) -> Status {
     let c = f.c;
     let kind = f.kind;
     let real_out = first(kind, |v| {
-        v.causality == fmi_layer::Causality::Output && matches!(v.ty, VarType::Real { .. })
+        v.causality == fmi_schema::Causality::Output && matches!(v.ty, VarType::Real { .. })
     })
     .0;
     let int_var = first(kind, |v| matches!(v.ty, VarType::Integer { .. })).0;
@@ -256,8 +256,10 @@ fn every_function_in_every_state_answers_as_the_standard_says() {
                     );
                     if !func.allowed_in(s) {
                         assert!(
-                            errors.contains(&format!("not allowed in state {s:?}"))
-                                || (!func.provided() && errors.contains("not supported")),
+                            errors.contains(&expected::message(
+                                "not_allowed",
+                                &[("call", &func.c_name()), ("state", &format!("{s:?}"))]
+                            )) || (!func.provided() && errors.contains("not supported")),
                             "{what}: the error message must name the state: {errors:?}"
                         );
                     }
@@ -354,8 +356,10 @@ fn unknown_value_references_and_wrong_types_are_named_and_touch_nothing() {
                 assert_eq!(got, Status::Error, "{what}");
                 let errors = f.errors();
                 assert!(
-                    errors.contains(&format!("unknown value reference {vr}"))
-                        || errors.contains("is Real, not")
+                    errors.contains(&expected::message(
+                        "unknown_value_reference",
+                        &[("vr", &vr)]
+                    )) || errors.contains("is Real, not")
                         || errors.contains("cannot be set"),
                     "{what}: {errors:?}"
                 );
@@ -387,6 +391,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
         type Probe =
             fn(&Fmu, bool, bool, &mut [f64; 1], &mut [i32; 1], &mut [fmi2String; 1]) -> c_int;
         let probes: [(&str, Probe); 8] = [
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2GetReal", |f, nv, nx, x, _, _| unsafe {
                 let vr = 0u32;
                 (f.api.get_real)(
@@ -396,6 +401,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null_mut() } else { x.as_mut_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2GetInteger", |f, nv, nx, _, i, _| unsafe {
                 let vr = 0u32;
                 (f.api.get_integer)(
@@ -405,6 +411,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null_mut() } else { i.as_mut_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2GetBoolean", |f, nv, nx, _, i, _| unsafe {
                 let vr = 0u32;
                 (f.api.get_boolean)(
@@ -414,6 +421,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null_mut() } else { i.as_mut_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2GetString", |f, nv, nx, _, _, s| unsafe {
                 let vr = 0u32;
                 (f.api.get_string)(
@@ -423,6 +431,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null_mut() } else { s.as_mut_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetReal", |f, nv, nx, x, _, _| unsafe {
                 let vr = 0u32;
                 (f.api.set_real)(
@@ -432,6 +441,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null() } else { x.as_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetInteger", |f, nv, nx, _, i, _| unsafe {
                 let vr = 0u32;
                 (f.api.set_integer)(
@@ -441,6 +451,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null() } else { i.as_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetBoolean", |f, nv, nx, _, i, _| unsafe {
                 let vr = 0u32;
                 (f.api.set_boolean)(
@@ -450,6 +461,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     if nx { ptr::null() } else { i.as_ptr() },
                 )
             }),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetString", |f, nv, nx, _, _, s| unsafe {
                 let vr = 0u32;
                 (f.api.set_string)(
@@ -471,8 +483,10 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                     kind.name()
                 );
                 assert!(
-                    f.errors()
-                        .contains(&format!("{what} is NULL but its length is 1")),
+                    f.errors().contains(&expected::message(
+                        "null_array",
+                        &[("call", &name), ("array", &what), ("n", &1)]
+                    )),
                     "{}: {name}: {}",
                     kind.name(),
                     f.errors()
@@ -503,38 +517,47 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
                 );
             }
         }
-        // The other pointer arguments.
+        // The other pointer arguments: each case names the argument the
+        // message must say is NULL (the `value[0]` of a string set is
+        // named with its value reference).
         let cases: [(&str, &str, RawCall); 12] = [
             (
                 "fmi2SetDebugLogging categories NULL",
-                "categories is NULL",
+                "categories",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe { (f.api.set_debug_logging)(f.c, 1, 2, ptr::null()) },
             ),
             (
                 "fmi2SetDebugLogging categories[0] NULL",
-                "categories[0] is NULL",
+                "categories[0]",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let cats: [fmi2String; 1] = [ptr::null()];
                     (f.api.set_debug_logging)(f.c, 1, 1, cats.as_ptr())
                 },
             ),
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             ("fmi2SetString value[0] NULL", "value[0]", |f| unsafe {
                 let vr = f.kind.info().vr("density_samples").unwrap();
                 let v: [fmi2String; 1] = [ptr::null()];
                 (f.api.set_string)(f.c, &vr, 1, v.as_ptr())
             }),
-            ("fmi2GetFMUstate NULL", "FMUstate is NULL", |f| unsafe {
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
+            ("fmi2GetFMUstate NULL", "FMUstate", |f| unsafe {
                 (f.api.get_fmu_state)(f.c, ptr::null_mut())
             }),
-            ("fmi2SetFMUstate NULL", "FMUstate is NULL", |f| unsafe {
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
+            ("fmi2SetFMUstate NULL", "FMUstate", |f| unsafe {
                 (f.api.set_fmu_state)(f.c, ptr::null_mut())
             }),
-            ("fmi2FreeFMUstate NULL", "FMUstate is NULL", |f| unsafe {
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
+            ("fmi2FreeFMUstate NULL", "FMUstate", |f| unsafe {
                 (f.api.free_fmu_state)(f.c, ptr::null_mut())
             }),
             (
                 "fmi2SerializedFMUstateSize NULL size",
-                "size is NULL",
+                "size",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let s = f.get_state();
                     let st = (f.api.serialized_fmu_state_size)(f.c, s, ptr::null_mut());
@@ -544,7 +567,8 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             ),
             (
                 "fmi2SerializedFMUstateSize NULL state",
-                "FMUstate is NULL",
+                "FMUstate",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let mut n = 0;
                     (f.api.serialized_fmu_state_size)(f.c, ptr::null_mut(), &mut n)
@@ -552,7 +576,8 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             ),
             (
                 "fmi2SerializeFMUstate NULL buffer",
-                "serializedState is NULL",
+                "serializedState",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let s = f.get_state();
                     let st = (f.api.serialize_fmu_state)(f.c, s, ptr::null_mut(), 1 << 20);
@@ -562,7 +587,8 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             ),
             (
                 "fmi2DeSerializeFMUstate NULL bytes",
-                "serializedState is NULL",
+                "serializedState",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let mut s: fmi2FMUstate = ptr::null_mut();
                     (f.api.deserialize_fmu_state)(f.c, ptr::null(), 100, &mut s)
@@ -570,7 +596,8 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             ),
             (
                 "fmi2DeSerializeFMUstate NULL state",
-                "FMUstate is NULL",
+                "FMUstate",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     let b = [0u8; 4];
                     (f.api.deserialize_fmu_state)(f.c, b.as_ptr().cast(), 4, ptr::null_mut())
@@ -578,18 +605,23 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
             ),
             (
                 "fmi2GetRealStatus NULL value",
-                "value is NULL",
+                "value",
+                // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
                 |f| unsafe {
                     (f.api.get_real_status)(f.c, fmi2LastSuccessfulTime, ptr::null_mut())
                 },
             ),
         ];
-        for (what, fragment, case) in cases {
+        for (what, argument, case) in cases {
             let f = Fmu::running(kind);
             f.ok(f.step(0.0, 1e-3), "step");
             assert_eq!(status(case(&f)), Status::Error, "{}: {what}", kind.name());
+            let fragment = match argument {
+                "value[0]" => argument.to_string(),
+                _ => expected::message("null_argument", &[("argument", &argument)]),
+            };
             assert!(
-                f.errors().contains(fragment),
+                f.errors().contains(&fragment),
                 "{}: {what}: {}",
                 kind.name(),
                 f.errors()
@@ -600,6 +632,7 @@ fn null_arrays_with_a_count_are_errors_and_empty_calls_are_no_ops() {
         let mut null_state: fmi2FMUstate = ptr::null_mut();
         // SAFETY: a valid pointer to a NULL state.
         assert_eq!(
+            // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
             status(unsafe { (api.free_fmu_state)(f.c, &mut null_state) }),
             Status::OK
         );
@@ -653,8 +686,9 @@ fn bad_step_sizes_and_communication_points_are_errors_that_name_them() {
             let f = Fmu::running(kind);
             assert_eq!(f.step(0.0, h), Status::Error, "{}: h = {h}", kind.name());
             assert!(
-                f.errors().contains(&format!(
-                    "communicationStepSize = {h}: must be finite and > 0"
+                f.errors().contains(&expected::message(
+                    "step_size",
+                    &[("call", &"fmi2DoStep"), ("h", &h)]
                 )),
                 "{}: {}",
                 kind.name(),
@@ -758,7 +792,14 @@ fn instantiate_rejects_bad_arguments_with_a_message_and_ignores_resources() {
             let text: Vec<&str> = log.iter().map(|m| m.text.as_str()).collect();
             assert!(
                 log.iter().any(|m| m.is_error()
-                    && m.text.contains(&format!("GUID {guid} does not match"))
+                    && m.text.contains(&expected::message(
+                        "token_mismatch",
+                        &[
+                            ("call", &"fmi2Instantiate"),
+                            ("token", &"GUID"),
+                            ("given", &guid)
+                        ]
+                    ))
                     && m.category == "logStatusError"),
                 "{}: {guid:?}: {text:?}",
                 kind.name()
@@ -772,7 +813,10 @@ fn instantiate_rejects_bad_arguments_with_a_message_and_ignores_resources() {
             .err()
             .expect("a NULL GUID is refused");
         assert!(
-            log.iter().any(|m| m.text.contains("fmuGUID is NULL")),
+            log.iter().any(|m| m.text.contains(&expected::message(
+                "null_argument",
+                &[("call", &"fmi2Instantiate"), ("argument", &"fmuGUID")]
+            ))),
             "{log:?}"
         );
         for fmu_type in [0, 2, -1, i32::MAX] {
@@ -798,7 +842,10 @@ fn instantiate_rejects_bad_arguments_with_a_message_and_ignores_resources() {
             .err()
             .expect("a NULL name is refused");
         assert!(
-            log.iter().any(|m| m.text.contains("instanceName is NULL")),
+            log.iter().any(|m| m.text.contains(&expected::message(
+                "null_argument",
+                &[("call", &"fmi2Instantiate"), ("argument", &"instanceName")]
+            ))),
             "{log:?}"
         );
         // The models need no resources: any location, or none, is accepted.
@@ -914,6 +961,7 @@ fn instances_and_states_of_the_other_fmu_are_refused_not_misread() {
     let junk = vec![0u64; 64];
     // SAFETY: readable memory that is no instance.
     assert_eq!(
+        // SAFETY: the library under test with a live instance of it; a null, freed or foreign pointer is the misuse it must refuse (its handle check reads only the 8-byte tag of a pointer that is not null).
         status(unsafe { (pa.terminate)(junk.as_ptr() as *mut _) }),
         Status::Error
     );
@@ -964,7 +1012,7 @@ fn corrupt_or_truncated_serialized_states_are_refused_with_the_reason() {
 #[test]
 fn after_terminate_only_reading_reset_and_free_remain() {
     for kind in Kind::ALL {
-        let input = first(kind, |v| v.causality == fmi_layer::Causality::Input).0;
+        let input = first(kind, |v| v.causality == fmi_schema::Causality::Input).0;
         let calls: [(&str, VrCall); 6] = [
             ("fmi2DoStep", |f, _| f.step(0.0, 1e-3)),
             ("fmi2SetReal", |f, vr| f.set_real_vr(vr, 0.5)),
@@ -977,8 +1025,10 @@ fn after_terminate_only_reading_reset_and_free_remain() {
             let f = in_state(kind, State::Terminated);
             assert_eq!(c(&f, input), Status::Error, "{}: {name}", kind.name());
             assert!(
-                f.errors()
-                    .contains(&format!("{name}: not allowed in state Terminated")),
+                f.errors().contains(&expected::message(
+                    "not_allowed",
+                    &[("call", &name), ("state", &"Terminated")]
+                )),
                 "{}",
                 f.errors()
             );

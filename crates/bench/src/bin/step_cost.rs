@@ -17,7 +17,8 @@
 use std::ffi::{CString, c_char, c_int, c_uint, c_void};
 use std::hint::black_box;
 
-use fmi_layer::{Enumeration, ModelInfo, RealVar};
+use fmi_runtime::RealVar;
+use fmi_schema::{Enumeration, ModelInfo};
 use rtoc_fmus::controller::variables::var as cv;
 use rtoc_fmus::plant::variables::var as pv;
 use rtoc_fmus::types::{Adaptation, FrictionModel, Process, Rule, Structure};
@@ -50,6 +51,7 @@ impl Fmu {
         enums: &[(u32, i32)],
         bools: &[(u32, c_int)],
     ) -> Self {
+        // SAFETY: `path` is an FMU library of this project built for the driver: each symbol is the FMI 2.0 function of that name with the signature written here.
         unsafe {
             let lib = libloading::Library::new(lib).expect("load the FMU library");
             let instantiate: libloading::Symbol<
@@ -145,6 +147,7 @@ fn drive<const CHAIN: bool>(
         let t = k as f64 * h;
         if let Some(f) = fmu {
             let mut out = [0.0];
+            // SAFETY: a live instance; the arrays have the lengths passed.
             unsafe {
                 (f.set_real)(f.c, ins.as_ptr(), 2, [x1, x2].as_ptr());
                 (f.get_real)(f.c, outs.as_ptr(), 1, out.as_mut_ptr());
@@ -224,6 +227,8 @@ fn drive_servo(fmu: Option<&Fmu>, ins: &[u32; 3], outs: &[u32; 1], steps: usize,
         let u = match fmu {
             Some(f) => {
                 let mut out = [0.0];
+                // SAFETY: `f.c` is a live instance of the loaded library, and
+                // the arrays hold as many values as the counts passed.
                 unsafe {
                     (f.set_real)(
                         f.c,
@@ -315,6 +320,7 @@ fn main() {
                     (cv::VELOCITY_NOISE, 1e-3),
                 ]);
             }
+            // SAFETY: `lib` is the controller library built by `cargo xtask bench`.
             let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, controller, &reals, &enums, &[]) });
             let ins = [cv::POSITION.vr(), cv::VELOCITY.vr()];
             let outs = [cv::FORCE.vr()];
@@ -370,6 +376,7 @@ fn main() {
             if readings == 1 {
                 bools.push((cv::VELOCITY_INPUT.vr(), 0));
             }
+            // SAFETY: `lib` is the controller library built by `cargo xtask bench`.
             let fmu =
                 (!dry).then(|| unsafe { Fmu::load(&lib, controller, &reals, &enums, &bools) });
             let ins = [
@@ -391,6 +398,7 @@ fn main() {
                 enums.push((shared.process.vr(), Process::Ou.value()));
                 reals.push((shared.tau, 0.1));
             }
+            // SAFETY: `lib` is the plant library built by `cargo xtask bench`.
             let fmu = (!dry).then(|| unsafe { Fmu::load(&lib, plant, &reals, &enums, &[]) });
             let ins = [pv::FORCE.vr()];
             let outs = [pv::POSITION.vr(), pv::VELOCITY.vr()];
@@ -400,6 +408,7 @@ fn main() {
                 let force = if (k / 250) % 2 == 0 { 0.8 } else { -0.8 };
                 if let Some(f) = &fmu {
                     let mut out = [0.0; 2];
+                    // SAFETY: a live instance; the arrays have the lengths passed.
                     unsafe {
                         (f.set_real)(f.c, ins.as_ptr(), 1, &force);
                         (f.get_real)(f.c, outs.as_ptr(), 2, out.as_mut_ptr());

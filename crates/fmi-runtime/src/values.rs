@@ -10,8 +10,7 @@ use std::marker::PhantomData;
 
 use serde::{Deserialize, Serialize};
 
-use super::enumeration::Enumeration;
-use super::table::{ModelInfo, VarType, Variable};
+use fmi_schema::{Enumeration, ModelInfo, VarType, Variable};
 
 /// One variable's value.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -106,10 +105,10 @@ impl Slot {
 
 /// The values of all variables of one instance, indexed by value reference.
 ///
-/// Stored by type ([`Slot`]s and the Strings apart) rather than as a
+/// Stored by type (`Slot`s and the Strings apart) rather than as a
 /// [`Value`] per variable: the FMI layer and the models' hot paths read and
 /// write them by value reference on every step. FMU states are still
-/// serialized as a list of [`Value`]s ([`to_slots`](Self::to_slots)).
+/// serialized as a list of [`Value`]s (`to_slots`).
 #[derive(Clone)]
 pub struct Values {
     info: &'static ModelInfo,
@@ -228,7 +227,9 @@ impl Values {
     /// Sets the Reals at `vrs` to `xs`, for `fmi2SetReal` (all known Reals,
     /// checked before). The loop stops at a reference that is not, which the
     /// checks rule out: an exit that also keeps the compiler from unrolling
-    /// a loop that mostly runs once or twice.
+    /// a loop that mostly runs once or twice. Inlined into the instance's
+    /// get and set (across the crate boundary): 15 instructions per
+    /// co-simulation step with `get_reals`.
     #[inline(always)]
     pub(crate) fn put_reals(&mut self, vrs: &[u32], xs: &[f64]) {
         let slots = &mut self.slots[..];
@@ -306,14 +307,12 @@ impl Values {
 
     /// The slot of handle `vr`, which the handle's constructor checked to
     /// be of `kind` in the table these values are built from.
-    #[inline(always)]
     fn slot(&self, vr: u32, kind: Kind) -> Slot {
         let s = self.slots[vr as usize];
         debug_assert_eq!(s.kind, kind);
         s
     }
 
-    #[inline(always)]
     fn slot_mut(&mut self, vr: u32, kind: Kind) -> &mut Slot {
         let s = &mut self.slots[vr as usize];
         debug_assert_eq!(s.kind, kind);
@@ -321,7 +320,6 @@ impl Values {
     }
 
     /// The number of variables (value references `0..len`).
-    #[inline(always)]
     pub fn len(&self) -> usize {
         self.slots.len()
     }
@@ -332,7 +330,6 @@ impl Values {
     }
 
     /// The Real `var`.
-    #[inline(always)]
     pub fn real(&self, var: RealVar) -> f64 {
         self.slot(var.0, Kind::Real).as_f64()
     }
@@ -340,7 +337,6 @@ impl Values {
     /// The Reals `vars`, in their order. One range check for all (the
     /// handles are constants, so is their largest reference) instead of one
     /// per handle: a model reads its inputs this way on every step.
-    #[inline(always)]
     pub fn reals<const N: usize>(&self, vars: [RealVar; N]) -> [f64; N] {
         let end = vars.iter().fold(0, |end, var| end.max(var.0 as usize + 1));
         let slots = &self.slots[..end];
@@ -353,7 +349,6 @@ impl Values {
 
     /// Sets the Reals `vars` to their values, with one range check for all
     /// (as [`reals`](Self::reals)): a model writes its outputs this way.
-    #[inline(always)]
     pub fn set_reals<const N: usize>(&mut self, vars: [(RealVar, f64); N]) {
         let end = vars
             .iter()
@@ -368,31 +363,26 @@ impl Values {
 
     /// Sets the Real `var` (no causality or range check: for the model's own
     /// outputs, and for tests that set parameters directly).
-    #[inline(always)]
     pub fn set_real(&mut self, var: RealVar, x: f64) {
         self.slot_mut(var.0, Kind::Real).bits = x.to_bits();
     }
 
     /// The Integer `var`.
-    #[inline(always)]
     pub fn integer(&self, var: IntegerVar) -> i32 {
         self.slot(var.0, Kind::Integer).as_i32()
     }
 
     /// Sets the Integer `var`.
-    #[inline(always)]
     pub fn set_integer(&mut self, var: IntegerVar, x: i32) {
         self.slot_mut(var.0, Kind::Integer).bits = Slot::int(Kind::Integer, x).bits;
     }
 
     /// The Boolean `var`.
-    #[inline(always)]
     pub fn boolean(&self, var: BooleanVar) -> bool {
         self.slot(var.0, Kind::Boolean).bits != 0
     }
 
     /// Sets the Boolean `var`.
-    #[inline(always)]
     pub fn set_boolean(&mut self, var: BooleanVar, x: bool) {
         self.slot_mut(var.0, Kind::Boolean).bits = u64::from(x);
     }
@@ -466,7 +456,8 @@ impl std::error::Error for UnknownItem {}
 /// A misspelt name does not build:
 ///
 /// ```compile_fail
-/// use fmi_layer::{RealVar, Variable};
+/// use fmi_runtime::RealVar;
+/// use fmi_schema::Variable;
 /// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
 /// const MASS: RealVar = RealVar::named(VARS, "mas");
 /// let _ = MASS;
@@ -475,7 +466,8 @@ impl std::error::Error for UnknownItem {}
 /// nor does a handle of another type:
 ///
 /// ```compile_fail
-/// use fmi_layer::{IntegerVar, Variable};
+/// use fmi_runtime::IntegerVar;
+/// use fmi_schema::Variable;
 /// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
 /// const MASS: IntegerVar = IntegerVar::named(VARS, "mass");
 /// let _ = MASS;
@@ -484,7 +476,8 @@ impl std::error::Error for UnknownItem {}
 /// while the right one does:
 ///
 /// ```
-/// use fmi_layer::{RealVar, Variable};
+/// use fmi_runtime::RealVar;
+/// use fmi_schema::Variable;
 /// const VARS: &[Variable] = &[Variable::parameter_real("mass", 1.0, "", "Mass, > 0.")];
 /// const MASS: RealVar = RealVar::named(VARS, "mass");
 /// assert_eq!(MASS.vr(), 0);
@@ -620,9 +613,9 @@ impl<E: Enumeration> EnumVar<E> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::table::{DefaultExperiment, ModelInfo};
+    use fmi_schema::DefaultExperiment;
 
-    crate::enumeration! {
+    fmi_schema::enumeration! {
         /// A test type.
         enum Colour = "colour", "A colour" {
             Red = "red", "Red",
