@@ -212,6 +212,69 @@ def test_scheduler_and_two_workers_give_the_same_rows(local, config_file, tmp_pa
     same_rows(pd.read_parquet(tmp_path / "out" / "runs.parquet"), local.rows)
 
 
+def without_the_package(module):
+    """`python -m module` in an environment that cannot import rtoc_campaign
+    (as if started from another venv), whatever is installed here."""
+    return [sys.executable, "-c", "import runpy, sys; sys.modules['rtoc_campaign'] = None; "
+            f"sys.argv[0] = {module!r}; runpy.run_module({module!r}, run_name='__main__')"]
+
+
+@pytest.mark.parametrize("lacking", ["scheduler", "workers"])
+def test_a_cluster_without_the_package_is_refused_naming_the_fix(lacking, config_file, tmp_path,
+                                                                 processes):
+    """The scheduler unpickles the task graph, so it needs the package as the
+    workers do: either one lacking it is named, with how to start it, before
+    any run (not dask's bare ModuleNotFoundError, or a worker dying)."""
+    from dask.distributed import Client
+
+    def launch(module, *args, bare):
+        cmd = without_the_package(module) if bare else [sys.executable, "-m", module]
+        return processes.start(cmd + list(args))
+
+    port = free_port()
+    address = f"tcp://127.0.0.1:{port}"
+    launch("distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", str(port),
+           "--no-dashboard", bare=lacking == "scheduler")
+    for _ in range(2):
+        # no nanny: the worker runs in the process the environment was made for
+        launch("distributed.cli.dask_worker", address, "--host", "127.0.0.1", "--nthreads", "1",
+               "--no-dashboard", "--no-nanny", bare=lacking == "workers")
+    deadline = time.monotonic() + 60
+    while True:
+        try:
+            with Client(address, timeout="5s") as client:
+                client.wait_for_workers(2, timeout=60)
+            break
+        except OSError:
+            assert time.monotonic() < deadline
+            time.sleep(0.2)
+    out = tmp_path / "out"
+    r = subprocess.run([sys.executable, "-m", "rtoc_campaign", str(config_file), "--out", str(out),
+                        "--scheduler", address, "--no-progress"],
+                       env=env(), capture_output=True, text=True, timeout=120)
+    assert r.returncode == 1, r.stderr
+    said = r.stderr.strip().splitlines()[-1]
+    who = f"the scheduler at {address}" if lacking == "scheduler" else "the workers tcp://127.0.0.1:"
+    assert said.startswith(f"campaign: error: {who}"), said
+    assert "cannot import rtoc_campaign" in said and "Traceback" not in r.stderr, r.stderr
+    assert "start `dask scheduler` and every `dask worker` from an environment like the client's" in said
+    assert "pip install -r tests/requirements.txt -e tools/python" in said
+    assert not list((out / "parts").glob("*.parquet"))
+
+
+def test_a_module_missing_on_the_cluster_is_found_in_the_error_chain():
+    from rtoc_campaign.engine import missing_module
+
+    try:
+        try:
+            import rtoc_campaign_not_installed  # noqa: F401
+        except ModuleNotFoundError as e:
+            raise RuntimeError("Error during deserialization of the task graph") from e
+    except RuntimeError as e:
+        assert missing_module(e) == "rtoc_campaign_not_installed"
+    assert missing_module(RuntimeError("other")) is None
+
+
 def test_killed_campaign_resumes_with_the_same_rows(local, config_file, tmp_path, processes):
     out = tmp_path / "out"
     p = processes.start([sys.executable, "-m", "rtoc_campaign", str(config_file), "--out", str(out),

@@ -99,6 +99,19 @@ pub fn venv() -> Result<std::path::PathBuf> {
     if python.exists() && std::fs::read_to_string(&stamp).is_ok_and(|s| s == wanted) {
         return Ok(python);
     }
+    // The first time (and after a change of the requirements) this takes
+    // about a minute: say so, let pip show its progress, and count after.
+    let pinned = wanted
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .count();
+    println!(
+        "creating the Python environment {} from {} ({pinned} pinned packages; about a minute)",
+        dir.display(),
+        requirements.display()
+    );
+    let started = std::time::Instant::now();
     run(Command::new("python3")
         .args(["-m", "venv", "--clear"])
         .arg(&dir))?;
@@ -107,11 +120,17 @@ pub fn venv() -> Result<std::path::PathBuf> {
             "-m",
             "pip",
             "install",
-            "--quiet",
+            "--progress-bar",
+            "off",
             "--disable-pip-version-check",
             "-r",
         ])
         .arg(&requirements))?;
     std::fs::write(&stamp, wanted).map_err(|e| format!("cannot write {}: {e}", stamp.display()))?;
+    println!(
+        "{}: {pinned} packages installed in {:.0} s",
+        dir.display(),
+        started.elapsed().as_secs_f64()
+    );
     Ok(python)
 }

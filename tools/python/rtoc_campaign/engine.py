@@ -12,6 +12,8 @@ joined, sorted by run, into `OUT/runs.parquet` and the report is written.
 
 The FMUs travel to the workers as bytes (scattered once), so a worker on
 another machine needs only this package and its requirements, not the files.
+The scheduler needs them too: it unpickles the task graph, which names this
+package's functions (`environment_missing` says so before any task is sent).
 """
 
 import json
@@ -176,6 +178,41 @@ def cluster(scheduler, workers):
     return Client(lc), lc
 
 
+ENVIRONMENT_FIX = (
+    "start `dask scheduler` and every `dask worker` from an environment like the client's "
+    "(`pip install -r tests/requirements.txt -e tools/python`, or PYTHONPATH=tools/python; "
+    "docs/campaigns.md, \"On a cluster\")")
+
+
+def environment_missing(client):
+    """Refuses a cluster whose scheduler or workers cannot import this package.
+
+    Without it the scheduler fails to unpickle the task graph (a bare
+    ModuleNotFoundError in its log, a RuntimeError here) and a worker dies on
+    its first task (the scattered FMUs lost with it): say instead which of
+    them lacks the package and how to start them."""
+    from importlib.util import find_spec
+
+    package = __package__
+    missing = []
+    if client.run_on_scheduler(find_spec, package) is None:
+        missing.append(f"the scheduler at {client.scheduler.address}")
+    workers = sorted(w for w, spec in client.run(find_spec, package).items() if spec is None)
+    if workers:
+        missing.append(f"the worker{'s' if len(workers) > 1 else ''} {', '.join(workers)}")
+    if missing:
+        raise CampaignError(f"{' and '.join(missing)} cannot import {package}: {ENVIRONMENT_FIX}")
+
+
+def missing_module(error):
+    """The module a ModuleNotFoundError in `error`'s chain names, or None."""
+    while error is not None:
+        if isinstance(error, ModuleNotFoundError):
+            return error.name
+        error = error.__cause__ or error.__context__
+    return None
+
+
 def run_campaign(campaign, out, *, scheduler=None, workers=None, progress=True, fresh=False,
                  report=True, client=None):
     """Runs (or finishes) `campaign` into the directory `out`; returns a Result.
@@ -198,6 +235,7 @@ def run_campaign(campaign, out, *, scheduler=None, workers=None, progress=True, 
         if own:
             client, lc = cluster(scheduler, workers)
         try:
+            environment_missing(client)
             sp = spec(campaign)
             [blob_future] = client.scatter([blobs], broadcast=True)
             prefix = f"rtoc-campaign-{campaign.fingerprint[:12]}"
@@ -207,7 +245,14 @@ def run_campaign(campaign, out, *, scheduler=None, workers=None, progress=True, 
                        unit="run", desc=campaign.name, disable=not progress, smoothing=0.1)
             with bar:
                 for fut in as_completed(futures):
-                    task, rows = fut.result()
+                    try:
+                        task, rows = fut.result()
+                    except Exception as e:  # a scheduler or worker replaced mid-campaign
+                        module = missing_module(e)
+                        if module is None:
+                            raise
+                        raise CampaignError(f"the cluster cannot import {module}: "
+                                            f"{ENVIRONMENT_FIX}") from e
                     write_part(out, task, rows)
                     bar.update(len(rows))
                     fut.release()
