@@ -68,7 +68,7 @@ import shutil
 import subprocess
 import sys
 import zipfile
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import pytest
 
@@ -82,7 +82,7 @@ FENCE = re.compile(r"^```(\w*)\s*$")
 KEYS = {"name", "after", "fragment", "into", "before", "output", "file", "lines", "why",
         "fresh", "table", "skip"}
 RUNS_AS_IS = {"python", "sh", "rust", "toml", "json", "xml"}
-TIMEOUT = 900  # s, for one block (the example campaign takes about a minute)
+TIMEOUT = 900  # s, for one command (the example campaign takes about half a minute)
 
 
 @dataclass
@@ -287,7 +287,6 @@ def run_sh(block, scratch):
     commands = [line for line in block.code.splitlines()
                 if line.strip() and not line.strip().startswith("#")]
     if "lines" in block.marks:
-        assert "why" in block.marks, f"{block.id}: `lines` needs a `why`"
         commands = [commands[int(n) - 1] for n in block.marks["lines"].split(",")]
     if "fresh" in block.marks:
         path = (TARGET / pathlib.Path(block.marks["fresh"]).relative_to("target")).resolve()
@@ -408,9 +407,7 @@ def test_every_block_is_run_checked_or_skipped_with_a_reason():
                 ref(b, key)
         assert ("into" in b.marks) == ("fragment" in b.marks) == ("before" in b.marks), \
             f"{b.id}: a fragment needs into= and before="
-    # every Python block the docs show runs: none is only a fragment that nothing runs
-    assert not [b.id for b in BLOCKS if b.lang == "python" and "fragment" in b.marks
-                and "into" not in b.marks]
+        assert "lines" not in b.marks or "why" in b.marks, f"{b.id}: `lines` needs a `why`"
 
 
 @pytest.mark.parametrize("block", TESTED, ids=lambda b: f"{b.id}-{b.lang}")
@@ -439,7 +436,7 @@ def inline_references():
 
 
 @pytest.mark.parametrize("doc, name, args", inline_references(),
-                         ids=lambda v: v if "/" in v or "." in v else None)
+                         ids=[f"{d}-{n}" for d, n, _ in inline_references()])
 def test_inline_names_exist_and_literal_calls_run(doc, name, args, scratch):
     """A name the text gives exists (`fmpy.validation.validate_fmu`, not
     `fmpy.validate_fmu`); a call with literal arguments runs as written."""
