@@ -119,7 +119,7 @@ impl Adaptive {
     }
 
     /// Commits the reading of `inputs` at `time` and the control `u` (world
-    /// frame) applied from it: returns the new estimate `ν̂`. `frame`: the
+    /// frame) applied from it: returns the new estimate `(ν̂, a_max)`. `frame`: the
     /// state in the target frame `(x1, x2, w)` for the horizon of the
     /// predicted braking level and the braking latch. `impulse`: behind a
     /// drive chain, `∫F dt` of the force that reached the body over the
@@ -133,7 +133,7 @@ impl Adaptive {
         u: f64,
         frame: (f64, f64, f64),
         a_max: f64,
-    ) -> f64 {
+    ) -> (f64, f64) {
         let est = &self.estimator;
         let (y, x) = (inputs.velocity, inputs.position);
         match impulse {
@@ -168,7 +168,7 @@ impl Adaptive {
         } else if m * u * dir < 0.0 && x1 * dir < 0.0 {
             self.braking = dir;
         }
-        self.summary.nu_hat
+        (self.summary.nu_hat, self.summary.a_hat)
     }
 
     /// The control `u` of the law (target frame state `(x1, x2)`, target
@@ -190,8 +190,11 @@ impl Adaptive {
         if along < 0.0 {
             let v = x2.abs() - 3.0 * se;
             if v > 0.0 {
+                // the highest braking the posterior allows (with a mass
+                // known to a range, the lightest mass's point)
                 let upper = Model {
                     levels: [self.summary.upper; 3],
+                    a_max: [self.summary.a_upper; 3],
                     ..*model
                 };
                 let floor = dir * upper.velocity_control(dir * v, 0.0, h);

@@ -43,6 +43,7 @@ use super::adaptive::{Adaptive, AdaptiveMemory};
 use super::family::LevelFamily;
 use super::geometry::Part;
 use super::law::{Law, LawParams, LawValue, Structure};
+use super::load::AccelRange;
 use super::model::Model;
 use super::posterior::{Estimator, Summary};
 use super::region::Region;
@@ -229,9 +230,23 @@ impl ClosedLoop {
         })
     }
 
+    /// The closed loop for a mass known only to the range `range` of
+    /// `a_max` (docs/design.md section 12), which holds the law's `a_max`
+    /// (the one its rule picks, [`super::decision::Rule::acceleration`]):
+    /// the region and a moving target's parts above and below `w_f` take
+    /// the box ([`Law::with_range`]). Give the adaptive estimate the same
+    /// range ([`Estimator::with_mass_range`]).
+    pub fn with_mass_range(mut self, range: AccelRange) -> ParamResult<Self> {
+        let law = (*self.law).clone().with_range(range)?;
+        self.law = Arc::new(law);
+        Ok(self)
+    }
+
     /// The closed loop with the adaptive estimate (docs/design.md section
     /// 9): `ν̂` then follows the posterior of the level, its curves from a
-    /// [`LevelFamily`] over the support (and the band's outer levels).
+    /// [`LevelFamily`] over the support (and the band's outer levels); with
+    /// a mass known to a range ([`with_mass_range`](Self::with_mass_range))
+    /// the curves' `a_max` follows the posterior of the pair.
     pub fn with_adaptation(mut self, estimator: Estimator) -> ParamResult<Self> {
         let p = self.law.params();
         let off = if p.structure.is_banded() {
@@ -242,8 +257,12 @@ impl ClosedLoop {
         let s = p.support;
         let family = LevelFamily::new(&p.shape, p.a_max, s.nu_min - off, s.nu_max);
         let adaptive = Adaptive::new(estimator, family);
-        if !Arc::make_mut(&mut self.law).set_estimate(adaptive.family(), adaptive.summary().nu_hat)
-        {
+        let summary = adaptive.summary();
+        if !Arc::make_mut(&mut self.law).set_estimate(
+            adaptive.family(),
+            summary.nu_hat,
+            summary.a_hat,
+        ) {
             return Err(ParamError::new(
                 "adaptation",
                 "posterior",
@@ -268,8 +287,8 @@ impl ClosedLoop {
     pub(crate) fn forget_evidence(&mut self) {
         if let Some(a) = self.adaptive.as_deref_mut() {
             a.forget();
-            let nu_hat = a.summary().nu_hat;
-            Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat);
+            let s = a.summary();
+            Arc::make_mut(&mut self.law).set_estimate(a.family(), s.nu_hat, s.a_hat);
         }
     }
 
@@ -323,8 +342,8 @@ impl ClosedLoop {
         self.switch_count = memory.switch_count;
         if let (Some(a), Some(m)) = (self.adaptive.as_deref_mut(), memory.adaptive) {
             a.restore(m);
-            let nu_hat = a.summary().nu_hat;
-            Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat);
+            let s = a.summary();
+            Arc::make_mut(&mut self.law).set_estimate(a.family(), s.nu_hat, s.a_hat);
         }
     }
 
@@ -424,9 +443,14 @@ impl ClosedLoop {
         let p = self.law.params();
         let inner = self.law.inner(w);
         Model {
-            a_max: p.a_max,
+            // the a_max and levels of the inner curve's parts
+            // (Law::model_a_max, Law::model_level)
+            a_max: [
+                inner.reverse.a_max(),
+                inner.below.a_max(),
+                inner.above.a_max(),
+            ],
             shape: p.shape,
-            // the levels of the inner curve's parts (Law::model_level)
             levels: [inner.reverse.nu(), inner.below.nu(), inner.above.nu()],
             w,
         }
@@ -502,7 +526,8 @@ impl ClosedLoop {
     #[cold]
     fn at_rest_since_latch(&self, time: f64) -> bool {
         let p = self.law.params();
-        let stop = p.a_max * p.support.nu_min * p.shape.limit_at_zero();
+        // the heaviest mass of the support: the weakest friction stop
+        let stop = self.law.range().lo * p.support.nu_min * p.shape.limit_at_zero();
         self.latch
             .is_some_and(|l| stop > 0.0 && time - l.time > 2.0 * self.velocity_tolerance / stop)
     }
@@ -643,9 +668,9 @@ impl ClosedLoop {
         };
         let f = Self::frame_of(frame);
         let a_max = self.law.params().a_max;
-        let nu_hat = a.commit(time, inputs, impulse, u, (f.x1, f.x2, f.w), a_max);
+        let (nu_hat, a_hat) = a.commit(time, inputs, impulse, u, (f.x1, f.x2, f.w), a_max);
         // copies the law only while an FMU state shares it
-        Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat);
+        Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat, a_hat);
     }
 
     /// The terminal mode: hold a rest target, cruise with a moving one.
@@ -655,6 +680,7 @@ impl ClosedLoop {
         // make the velocity correction alternate every step.
         let model = || Model {
             levels: [self.nu_hat(); 3],
+            a_max: [self.law.params().a_max; 3],
             ..self.model(f.w)
         };
         let mode = if f.w == 0.0 { Mode::Hold } else { Mode::Cruise };
@@ -782,7 +808,8 @@ impl ClosedLoop {
         }
         let model = self.model(f.w);
         let nu_max = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
-        if Self::no_switch_within(f, &v0, a_max, nu_max, h) {
+        let a_min = model.a_max[0].min(model.a_max[1]).min(model.a_max[2]);
+        if Self::no_switch_within(f, &v0, (a_min, a_max), nu_max, h) {
             return (u0, Mode::Law);
         }
         self.switch_within(f, &model, h, &v0)
@@ -861,11 +888,13 @@ impl ClosedLoop {
     /// (Runge–Kutta combines values within that bound too), so over the step
     /// the velocity moves by less than `dv = 3·a_max·h`, the position by less
     /// than `(|x2| + dv)·h`, and the curve, whose slope is
-    /// `|dX/dx2| = |x2| / (a_max·(1 ± ν·g)) <= (|x2| + dv) / (a_max·(1 − |ν|))`
+    /// `|dX/dx2| = |x2| / (a_max·(1 ± ν·g)) <= (|x2| + dv) / (a_min·(1 − |ν|))`
     /// there, by less than that slope times `dv`. Twice the sum, plus room
-    /// for rounding, separates the state from the curve.
+    /// for rounding, separates the state from the curve. `(a_min, a_max)`:
+    /// the smallest and largest `a_max` of the model's parts.
     #[inline(always)]
-    fn no_switch_within(f: &Frame, v0: &LawValue, a_max: f64, nu: f64, h: f64) -> bool {
+    fn no_switch_within(f: &Frame, v0: &LawValue, a: (f64, f64), nu: f64, h: f64) -> bool {
+        let (a_min, a_max) = a;
         let dv = 3.0 * a_max * h;
         let speed = f.x2.abs() + dv;
         // the part cannot change: no velocity within dv of 0 or of w
@@ -873,7 +902,7 @@ impl ClosedLoop {
             return false;
         }
         let travel = speed * h;
-        let shift = speed * dv / (a_max * (1.0 - nu));
+        let shift = speed * dv / (a_min * (1.0 - nu));
         let curve = f.x1 - v0.switching;
         v0.switching.abs() > 2.0 * (travel + shift) + 1e-9 * (1.0 + f.x1.abs() + curve.abs())
     }
@@ -1007,7 +1036,7 @@ mod tests {
             let f = Frame { m: 1.0, x1, x2, w, se: 0.0 };
             let model = cl.model(w);
             let v0 = cl.law.bang(x1, x2, w);
-            if v0.u != 0.0 && ClosedLoop::along_curve(&f, &v0, model.a_max, h) {
+            if v0.u != 0.0 && ClosedLoop::along_curve(&f, &v0, model.a_largest(), h) {
                 let e = model.advance((x1, x2), v0.u, h);
                 let ve = cl.law.bang(e.0, e.1, w);
                 prop_assert_eq!(ve.part, v0.part);
@@ -1016,7 +1045,7 @@ mod tests {
                 // other than Coulomb, at steps up to 50 ms), a small part of
                 // the step's travel; without the invariance it would change
                 // by about the travel
-                let travel = x2.abs() * h + 3.0 * model.a_max * h * h;
+                let travel = x2.abs() * h + 3.0 * model.a_largest() * h * h;
                 let tol = 1e-3 * travel + 1e-12 * (1.0 + x1.abs());
                 prop_assert!((ve.switching - v0.switching).abs() <= tol,
                     "{} -> {}", v0.switching, ve.switching);
@@ -1041,7 +1070,8 @@ mod tests {
             let model = cl.model(w);
             let v0 = cl.law.bang(x1, x2, w);
             let nu = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
-            if v0.u != 0.0 && ClosedLoop::no_switch_within(&f, &v0, model.a_max, nu, h) {
+            let a = (model.a_max[0], model.a_largest());
+            if v0.u != 0.0 && ClosedLoop::no_switch_within(&f, &v0, a, nu, h) {
                 for u in [u, v0.u, -1.0, 1.0] {
                     let e = model.advance((x1, x2), u, h);
                     prop_assert_eq!(cl.law.bang(e.0, e.1, w).u, v0.u, "u = {}", u);

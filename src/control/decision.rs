@@ -11,6 +11,13 @@
 //! * minimax with both losses finite: `(p ν+ + q ν−)/(p + q)`, where the two
 //!   branches of `ℓ_m(ν̂) = max(p(ν+ − ν̂), q(ν̂ − ν−))` [37] meet;
 //! * fixed: given by the user.
+//!
+//! With the mass known only to a range (docs/design.md section 12), each
+//! rule also picks the `a_max = force_max/mass` its curves and model take
+//! ([`Rule::acceleration`]): the heaviest mass where overshoot is
+//! forbidden, the lightest where sliding is, the same weighted combination
+//! of the two for finite losses, and the told mass for Bayes (the mass has
+//! a range, no density) and for a fixed estimate.
 
 use serde::{Deserialize, Serialize};
 
@@ -83,6 +90,38 @@ impl Rule {
                     Err(ParamError::new("nu_hat_fixed", nu, "-1 < nu_hat_fixed < 1"))
                 }
             }
+        }
+    }
+}
+
+impl Rule {
+    /// The `a_max` the rule's curves and model take, for the told mass's
+    /// `told` and the range `range` of `a_max` over the mass support
+    /// (docs/design.md section 12):
+    ///
+    /// * `minimax_no_overshoot`: `range.lo`, the heaviest mass: with the
+    ///   lowest level `ν−`, the lowest braking deceleration of the box, so
+    ///   that no mass and level of the supports end past the target;
+    /// * `minimax_no_sliding`: `range.hi`, the lightest mass (with `ν+`);
+    /// * `minimax` with losses `p`, `q`: the mass `(p·mass_min +
+    ///   q·mass_max)/(p + q)`, the combination [37] gives the level (too
+    ///   heavy a mass brakes early, as too low a level does);
+    /// * `bayes` and `fixed`: `told` (the mass has a range and no density).
+    ///
+    /// With a known mass every rule takes `told`.
+    pub fn acceleration(&self, told: f64, range: crate::control::load::AccelRange) -> f64 {
+        if range.is_point() {
+            return told;
+        }
+        match *self {
+            Self::MinimaxNoOvershoot => range.lo,
+            Self::MinimaxNoSliding => range.hi,
+            Self::Minimax { p, q } => {
+                // the masses are force_max/a: their combination in 1/a
+                let inv = (p / range.hi + q / range.lo) / (p + q);
+                (1.0 / inv).clamp(range.lo, range.hi)
+            }
+            Self::Bayes { .. } | Self::Fixed(_) => told,
         }
     }
 }

@@ -67,18 +67,19 @@ impl LevelFamily {
     }
 
     /// Moves the two levels `a.0`, `b.0` to the curves of the levels `a.1`,
-    /// `b.1` ([`level`](Self::level)): `false`, and both unchanged, where
-    /// either is outside the tabulated interval. Closed forms are written
-    /// in place ([`Level::set_closed_form`]): for the estimate that moves
-    /// every step, building two new levels and moving them into the law
-    /// copied some 900 bytes of curves a step and ran their drop glue.
-    pub fn set_levels(&self, a: (&mut Level, f64), b: (&mut Level, f64)) -> bool {
+    /// `b.1` at `a_max` ([`level_at`](Self::level_at)): `false`, and both
+    /// unchanged, where either is outside the tabulated interval. Closed
+    /// forms are written in place ([`Level::set_closed_form`]): for the
+    /// estimate that moves every step, building two new levels and moving
+    /// them into the law copied some 900 bytes of curves a step and ran
+    /// their drop glue.
+    pub fn set_levels(&self, a: (&mut Level, f64), b: (&mut Level, f64), a_max: f64) -> bool {
         if self.grid.is_none() {
             // the shape has closed forms at every level: neither fails
-            return a.0.set_closed_form(&self.shape, a.1, self.a_max)
-                && b.0.set_closed_form(&self.shape, b.1, self.a_max);
+            return a.0.set_closed_form(&self.shape, a.1, a_max)
+                && b.0.set_closed_form(&self.shape, b.1, a_max);
         }
-        let (Some(la), Some(lb)) = (self.level(a.1), self.level(b.1)) else {
+        let (Some(la), Some(lb)) = (self.level_at(a.1, a_max), self.level_at(b.1, a_max)) else {
             return false;
         };
         *a.0 = la;
@@ -86,10 +87,19 @@ impl LevelFamily {
         true
     }
 
-    /// The curves of level `nu`; `None` outside the tabulated interval.
+    /// The curves of level `nu` at the family's `a_max`; `None` outside the
+    /// tabulated interval.
     pub fn level(&self, nu: f64) -> Option<Level> {
+        self.level_at(nu, self.a_max)
+    }
+
+    /// The curves of level `nu` at `a_max` (a mass known to a range,
+    /// docs/design.md section 12): the distance scales as `1/a_max`, so
+    /// the tables serve every `a_max`. `None` outside the tabulated
+    /// interval.
+    pub fn level_at(&self, nu: f64, a_max: f64) -> Option<Level> {
         let Some(g) = &self.grid else {
-            return Level::closed_form(&self.shape, nu, self.a_max);
+            return Level::closed_form(&self.shape, nu, a_max);
         };
         let n = g.brake.len() - 1;
         let t = (nu - g.lo) / g.step;
@@ -99,8 +109,8 @@ impl LevelFamily {
         let i = (t.max(0.0) as usize).min(n.saturating_sub(1));
         let j = (i + 1).min(n);
         // braking: μ = ν rises with i; driving: μ = −ν falls with i
-        let brake = Distance::between(&g.brake[i], &g.brake[j], nu);
-        let drive = Distance::between(&g.drive[j], &g.drive[i], -nu);
+        let brake = Distance::between(&g.brake[i], &g.brake[j], nu).at_a_max(a_max);
+        let drive = Distance::between(&g.drive[j], &g.drive[i], -nu).at_a_max(a_max);
         Some(Level::from_distances(nu, brake, drive))
     }
 }
@@ -167,13 +177,13 @@ mod tests {
             let fam = LevelFamily::new(&shape, 2.0, 0.1, 0.4);
             let (mut a, mut b) = (fam.level(0.2).unwrap(), fam.level(0.1).unwrap());
             for (na, nb) in [(0.3137, 0.2137), (0.4, 0.1), (0.25, 0.15)] {
-                assert!(fam.set_levels((&mut a, na), (&mut b, nb)));
+                assert!(fam.set_levels((&mut a, na), (&mut b, nb), 2.0));
                 assert_eq!(a, fam.level(na).unwrap());
                 assert_eq!(b, fam.level(nb).unwrap());
             }
             if fam.grid.is_some() {
                 let before = (a.clone(), b.clone());
-                assert!(!fam.set_levels((&mut a, 0.3), (&mut b, 0.05)));
+                assert!(!fam.set_levels((&mut a, 0.3), (&mut b, 0.05), 2.0));
                 assert_eq!((a, b), before);
             }
         }

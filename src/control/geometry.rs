@@ -112,6 +112,11 @@ impl Level {
         self.nu
     }
 
+    /// The `a_max` of its distance functions (m/s²).
+    pub fn a_max(&self) -> f64 {
+        self.brake.a_max()
+    }
+
     /// Distance to brake from speed `w` to rest (control against the motion).
     #[inline(always)]
     pub fn brake(&self, w: f64) -> f64 {

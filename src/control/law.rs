@@ -20,11 +20,19 @@
 //!
 //! Everything is evaluated in the target frame: `x1 − p_f`, and mirrored so
 //! the target velocity is `>= 0` (see [`super::geometry`]).
+//!
+//! A mass known only to a range ([`Law::with_range`], docs/design.md
+//! section 12): the estimate's curves take the `a_max` of the rule
+//! ([`LawParams::a_max`]); the parts of a moving target's curve above and
+//! below `w_f`, which guarantee the passing speed, and the switching region
+//! take the box: `(a−, ν−)` and `(a−, ν+)` for the parts (the heaviest
+//! mass), `(a−, ν−)` to `(a+, ν+)` for the region (every mass and level).
 
 use serde::{Deserialize, Serialize};
 
 use super::family::LevelFamily;
 use super::geometry::{CurveLevels, Level, Part};
+use super::load::AccelRange;
 use super::region::{Region, classify};
 use crate::density::Support;
 use crate::error::{ParamError, ParamResult};
@@ -104,7 +112,9 @@ pub struct LawParams {
     pub structure: Structure,
     /// The friction shape the controller assumes.
     pub shape: FrictionShape,
-    /// `a_max = force_max / mass` (m/s²).
+    /// `a_max = force_max / mass` (m/s²) of the estimate's curves: the
+    /// told mass's, or the one its rule picks from a mass support
+    /// ([`super::decision::Rule::acceleration`]).
     pub a_max: f64,
     /// The support `[ν−, ν+]`.
     pub support: Support,
@@ -136,11 +146,14 @@ pub struct Law {
     /// The support's extremes, for the region output.
     lowest: Level,
     highest: Level,
-    /// The `ν̂` whose curves from a family [`set_estimate`](Self::set_estimate)
-    /// put in `estimate` (`None`: the curves built with the law): an
-    /// estimate that did not move needs no new curves.
+    /// The `(ν̂, a_max)` whose curves from a family
+    /// [`set_estimate`](Self::set_estimate) put in `estimate` (`None`: the
+    /// curves built with the law): an estimate that did not move needs no
+    /// new curves.
     #[serde(default)]
-    followed: Option<f64>,
+    followed: Option<(f64, f64)>,
+    /// The range of `a_max` over the mass support ([`with_range`](Self::with_range)).
+    range: AccelRange,
 }
 
 /// What the law says at one state.
@@ -196,35 +209,86 @@ impl Law {
             below: band(s.nu_max, s.nu_max + off),
             lowest: level(s.nu_min),
             highest: level(s.nu_max),
+            range: AccelRange::known(a),
             params,
             followed: None,
         })
     }
 
-    /// Moves the estimate `ν̂` (rest targets, and `ν̂3` of moving targets)
-    /// and its band's outer level to `nu_hat`, with the curves of `family`
-    /// (the adaptive estimate, docs/design.md section 9). Returns `false`,
-    /// changing nothing, where the family does not cover the levels or
-    /// `nu_hat` is out of `(−1, 1)` with its band.
-    pub fn set_estimate(&mut self, family: &LevelFamily, nu_hat: f64) -> bool {
-        let p = &self.params;
-        let off = if p.structure.is_banded() {
-            p.nu_tilde_offset
+    /// The law for a mass known only to a range of `a_max`
+    /// (docs/design.md section 12), which must contain the estimate's
+    /// `a_max`: a moving target's parts above and below `w_f` take the
+    /// heaviest mass, the region the whole box. A range of one `a_max`
+    /// changes nothing.
+    pub fn with_range(mut self, range: AccelRange) -> ParamResult<Self> {
+        crate::error::acceleration_limit(range.lo)?;
+        crate::error::acceleration_limit(range.hi)?;
+        let a = self.params.a_max;
+        if !(range.lo <= range.hi && range.contains(a)) {
+            return Err(ParamError::real(
+                "a_max",
+                a,
+                format!(
+                    "force_max/mass_max = {} <= a_max <= force_max/mass_min = {}",
+                    range.lo, range.hi
+                ),
+            ));
+        }
+        if range.is_point() {
+            return Ok(self);
+        }
+        let (shape, s) = (self.params.shape, self.params.support);
+        let off = self.band_offset();
+        let at = |nu: f64, a: f64| Level::new(&shape, nu, a);
+        self.above = Band {
+            inner: at(s.nu_min, range.lo),
+            outer: at(s.nu_min - off, range.lo),
+        };
+        self.below = Band {
+            inner: at(s.nu_max, range.lo),
+            outer: at(s.nu_max + off, range.lo),
+        };
+        self.lowest = at(s.nu_min, range.lo);
+        self.highest = at(s.nu_max, range.hi);
+        self.range = range;
+        Ok(self)
+    }
+
+    /// The range of `a_max` over the mass support.
+    pub fn range(&self) -> AccelRange {
+        self.range
+    }
+
+    /// `ν̂ − ν̃` of the banded structures, 0 for bang-bang.
+    fn band_offset(&self) -> f64 {
+        if self.params.structure.is_banded() {
+            self.params.nu_tilde_offset
         } else {
             0.0
-        };
-        if !(nu_hat.abs() < 1.0 && (nu_hat - off) > -1.0) {
+        }
+    }
+
+    /// Moves the estimate `ν̂` (rest targets, and `ν̂3` of moving targets)
+    /// and its band's outer level to `nu_hat`, and their curves' `a_max`
+    /// to `a_max`, with the curves of `family` (the adaptive estimate,
+    /// docs/design.md sections 9 and 12). Returns `false`, changing
+    /// nothing, where the family does not cover the levels, `nu_hat` is
+    /// out of `(−1, 1)` with its band or `a_max` out of the range.
+    pub fn set_estimate(&mut self, family: &LevelFamily, nu_hat: f64, a_max: f64) -> bool {
+        let off = self.band_offset();
+        if !(nu_hat.abs() < 1.0 && (nu_hat - off) > -1.0 && self.range.contains(a_max)) {
             return false;
         }
-        if self.followed == Some(nu_hat) {
+        if self.followed == Some((nu_hat, a_max)) {
             return true;
         }
         let Band { inner, outer } = &mut self.estimate;
-        if !family.set_levels((inner, nu_hat), (outer, nu_hat - off)) {
+        if !family.set_levels((inner, nu_hat), (outer, nu_hat - off), a_max) {
             return false;
         }
         self.params.nu_hat = nu_hat;
-        self.followed = Some(nu_hat);
+        self.params.a_max = a_max;
+        self.followed = Some((nu_hat, a_max));
         true
     }
 
@@ -267,6 +331,18 @@ impl Law {
             Part::Above => c.above.nu(),
             Part::Below => c.below.nu(),
             Part::Reverse => c.reverse.nu(),
+        }
+    }
+
+    /// The `a_max` the controller's own model uses on `part`: that of the
+    /// inner curve there (docs/design.md section 12: a moving target's
+    /// parts above and below `w_f` take the heaviest mass).
+    pub fn model_a_max(&self, part: Part, w: f64) -> f64 {
+        let c = self.inner(w);
+        match part {
+            Part::Above => c.above.a_max(),
+            Part::Below => c.below.a_max(),
+            Part::Reverse => c.reverse.a_max(),
         }
     }
 

@@ -21,8 +21,10 @@ pub type State = (f64, f64);
 /// The controller's prediction model for one target velocity `w >= 0`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Model {
-    /// `a_max` (m/s²).
-    pub a_max: f64,
+    /// `a_max` (m/s²) on `x2 < 0`, `0 <= x2 <= w`, `x2 > w` (the same on
+    /// all but for a moving target with a mass known to a range,
+    /// docs/design.md section 12).
+    pub a_max: [f64; 3],
     /// The assumed friction shape.
     pub shape: FrictionShape,
     /// Levels on `x2 < 0`, `0 <= x2 <= w`, `x2 > w`.
@@ -57,14 +59,33 @@ fn substeps(y: f64) -> usize {
 }
 
 impl Model {
+    /// The index of part `p` in [`levels`](Self::levels) and
+    /// [`a_max`](Self::a_max).
+    #[inline]
+    fn index(p: Part) -> usize {
+        match p {
+            Part::Reverse => 0,
+            Part::Below => 1,
+            Part::Above => 2,
+        }
+    }
+
     /// The level on part `p`.
     #[inline]
     fn level(&self, p: Part) -> f64 {
-        match p {
-            Part::Reverse => self.levels[0],
-            Part::Below => self.levels[1],
-            Part::Above => self.levels[2],
-        }
+        self.levels[Self::index(p)]
+    }
+
+    /// `a_max` on part `p`.
+    #[inline]
+    fn a(&self, p: Part) -> f64 {
+        self.a_max[Self::index(p)]
+    }
+
+    /// The largest `a_max` of the parts.
+    #[inline]
+    pub fn a_largest(&self) -> f64 {
+        self.a_max[0].max(self.a_max[1]).max(self.a_max[2])
     }
 
     /// Coulomb friction's acceleration while moving with velocity `x2 != 0`
@@ -73,8 +94,8 @@ impl Model {
     /// compiler would evaluate here too, speculatively.
     #[inline]
     fn accel_coulomb(&self, x2: f64, u: f64) -> f64 {
-        let nu = self.level(Part::of(x2, self.w));
-        self.a_max * (u - nu * x2.signum())
+        let part = Part::of(x2, self.w);
+        self.a(part) * (u - self.level(part) * x2.signum())
     }
 
     /// Acceleration at rest: `None` while stuck, else the direction and the
@@ -97,7 +118,7 @@ impl Model {
         if u.abs() <= (nu * g0).max(0.0) {
             None
         } else {
-            Some((dir, self.a_max * (u - dir * nu * g0)))
+            Some((dir, self.a(part) * (u - dir * nu * g0)))
         }
     }
 
@@ -125,7 +146,7 @@ impl Model {
         let (x1, x2) = x;
         if !self.shape.is_coulomb() && x2 != 0.0 {
             let part = Part::of(x2, self.w);
-            let a = self.a_max * (u - self.level(part) * self.shape.f(x2));
+            let a = self.a(part) * (u - self.level(part) * self.shape.f(x2));
             let v = x2 + a * dt;
             if v * x2 > 0.0 && Part::of(v, self.w) == part && v != self.w {
                 return (x1 + (x2 + 0.5 * a * dt) * dt, v);
@@ -148,11 +169,11 @@ impl Model {
             } else if x2 == self.w && self.w > 0.0 {
                 // At the level change: go up with the upper level if it
                 // accelerates, else down with the lower one.
-                let up = self.a_max * (u - self.level(Part::Above));
+                let up = self.a(Part::Above) * (u - self.level(Part::Above));
                 if up > 0.0 {
                     up
                 } else {
-                    self.a_max * (u - self.level(Part::Below))
+                    self.a(Part::Below) * (u - self.level(Part::Below))
                 }
             } else {
                 self.accel_coulomb(x2, u)
@@ -198,8 +219,9 @@ impl Model {
     /// the velocity at the start), so the right-hand side is smooth and a
     /// stop shows as a sign change of `x2`.
     fn rk4(&self, (x1, x2): State, u: f64, h: f64, dir: f64) -> State {
-        let nu = self.level(Part::of(x2, self.w));
-        let f = |v: f64| self.a_max * (u - nu * dir * self.shape.magnitude(v.abs()));
+        let part = Part::of(x2, self.w);
+        let (a, nu) = (self.a(part), self.level(part));
+        let f = |v: f64| a * (u - nu * dir * self.shape.magnitude(v.abs()));
         let k1 = f(x2);
         let k2 = f(x2 + 0.5 * h * k1);
         let k3 = f(x2 + 0.5 * h * k2);
@@ -229,7 +251,7 @@ impl Model {
                     }
                 }
             }
-            let amax = self.a_max * 2.0;
+            let amax = self.a_largest() * 2.0;
             let n = substeps(amax * left / (0.25 * scale));
             let h = left / n as f64;
             let mut crossed = false;
@@ -278,16 +300,17 @@ impl Model {
                 self.shape.f(z)
             }
         };
-        let nu = self.level(Part::of(
+        let part = Part::of(
             if x2 != 0.0 {
                 x2
             } else {
                 dir * f64::MIN_POSITIVE
             },
             self.w,
-        ));
+        );
+        let nu = self.level(part);
         let mean_f = (f(x2) + 4.0 * f(0.5 * (x2 + v)) + f(v)) / 6.0;
-        (v - x2) / (self.a_max * dt) + nu * mean_f
+        (v - x2) / (self.a(part) * dt) + nu * mean_f
     }
 }
 
@@ -312,7 +335,7 @@ mod tests {
                 FrictionShape::stribeck(0.5, 0.05, 2.0).unwrap(),
                 FrictionShape::coulomb_viscous(0.3, 2.0).unwrap(),
             ][s];
-            let m = Model { a_max: 2.0, shape, levels: [nu, 0.5 * nu, nu.abs()], w };
+            let m = Model { a_max: [2.0; 3], shape, levels: [nu, 0.5 * nu, nu.abs()], w };
             let mid = m.midpoint((x1, x2), u, dt);
             let exact = m.advance((x1, x2), u, dt);
             if shape.is_coulomb() {
@@ -331,7 +354,7 @@ mod tests {
 
     fn coulomb(nu: f64) -> Model {
         Model {
-            a_max: 2.0,
+            a_max: [2.0; 3],
             shape: FrictionShape::Coulomb,
             levels: [nu; 3],
             w: 0.0,

@@ -74,10 +74,28 @@
 //!
 //! (the mean and variance of the average of an Ornstein–Uhlenbeck path
 //! started from the current level), a normal truncated to the support.
+//!
+//! **A mass known to a range** (docs/design.md section 12). The same
+//! readings are linear in the pair `(ρ, τ) = (a/a_told, ρ·ν)`:
+//! `y_j = v0 + ρ·A_j − τ·B_j`, so each segment also keeps `ΣA`, `ΣA²`,
+//! `ΣAB` and `Σ r·A`, and the likelihood is a Gaussian of the pair whose
+//! information is the 2 × 2 matrix of the centred sums
+//! (`[[S̃_AA, −S̃_AB], [−S̃_AB, S̃_BB]]`, vector `(S̃_rA + S̃_AA, −S̃_rB − S̃_AB)`);
+//! with `ρ = 1` it is the level's above. The posterior is the prior (the
+//! mass uniform on its support) times that Gaussian on the box, and the
+//! rules take a point of it ([`super::pair`]): `minimax_no_overshoot` the
+//! lowest point of the credible set (the heaviest mass the readings allow,
+//! with its level), `minimax_no_sliding` the highest, `minimax` their
+//! combination, `bayes` the mass at its posterior mean with the level's
+//! quantile of order `p/(p + q)` at that mass. Time-varying levels do not
+//! learn the mass: their filter runs at the heaviest mass of the support
+//! (the worst case).
 
 use serde::{Deserialize, Serialize};
 
 use super::decision::Rule;
+use super::load::AccelRange;
+use super::pair::{Credible, PairBox, Quadratic};
 use crate::density::{
     Density, Support, std_normal_cdf, std_normal_pdf, std_normal_quantile, std_normal_sf,
 };
@@ -131,7 +149,7 @@ pub struct AdaptationParams {
     pub noise: f64,
     /// What the evidence forgets.
     pub memory: Memory,
-    /// `a_max = force_max / mass` (m/s²).
+    /// `a_max = force_max / mass` (m/s²) of the told mass.
     pub a_max: f64,
     /// The friction shape the controller assumes.
     pub shape: FrictionShape,
@@ -148,6 +166,9 @@ struct Segment {
     /// `A_j`, `B_j` of the last reading.
     a: f64,
     b: f64,
+    /// The pair's sums `ΣA`, `ΣA²`, `ΣAB`, `Σ r·A` (a mass known to a
+    /// range only; zero otherwise).
+    pair: [f64; 4],
 }
 
 impl Segment {
@@ -157,6 +178,28 @@ impl Segment {
         self.sb += b;
         self.sbb += b * b;
         self.srb += r * b;
+    }
+
+    /// The pair's sums of the reading just added (`r`, `A`, `B`).
+    fn add_pair(&mut self, r: f64, a: f64, b: f64) {
+        let s = &mut self.pair;
+        s[0] += a;
+        s[1] += a * a;
+        s[2] += a * b;
+        s[3] += r * a;
+    }
+
+    /// The pair's centred sums `(S̃_AA, S̃_AB, S̃_rA)`, times `σ²`.
+    fn pair_information(&self) -> (f64, f64, f64) {
+        if self.w <= 1.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let [sa, saa, sab, sra] = self.pair;
+        (
+            saa - sa * sa / self.w,
+            sab - sa * self.sb / self.w,
+            sra - self.sr * sa / self.w,
+        )
     }
 
     fn scale(&mut self, k: f64) {
@@ -201,6 +244,9 @@ pub struct Evidence {
     last: Option<Reading>,
     /// The filter of time-varying levels.
     filter: Filter,
+    /// The closed segments' pair information `(S̃_AA, S̃_AB, S̃_rA)`, times
+    /// `σ²` (a mass known to a range).
+    pair: [f64; 3],
     /// The friction shape at the end of the last step that counted,
     /// `(velocity, f(velocity))`: the Simpson mean of the next step starts
     /// at that reading ([`Estimator::step_shape`]). Derived from the
@@ -241,6 +287,17 @@ pub struct Summary {
     pub lower: f64,
     /// The upper credible bound.
     pub upper: f64,
+    /// `a_max` of the estimate (m/s²): the told mass's, or for a mass
+    /// known to a range the rule's point of the pair (docs/design.md
+    /// section 12).
+    pub a_hat: f64,
+    /// `a_max` at the upper credible bound (the pair's highest point).
+    pub a_upper: f64,
+    /// The posterior mean of `a_max`.
+    pub a_mean: f64,
+    /// The posterior mean and standard deviation of the mass, relative to
+    /// the told mass (`(1, 0)` for a known mass).
+    pub mass: (f64, f64),
 }
 
 /// The model-fitted velocity of the last reading and its standard error.
@@ -263,6 +320,16 @@ pub struct Estimator {
     /// The prior's Gaussian factor `(mean, precision)` for the uniform
     /// (precision 0) and truncated-normal priors.
     gaussian: Option<(f64, f64)>,
+    /// The `a_max` of the level's model: the told one, or for a
+    /// time-varying level with a mass known to a range the heaviest mass's.
+    a_model: f64,
+    /// The range of `a_max` over the mass support
+    /// ([`with_mass_range`](Self::with_mass_range); a point: the mass is
+    /// known).
+    accel: AccelRange,
+    /// The support box of the pair, for a constant level with a mass known
+    /// to a range (docs/design.md section 12).
+    pair: Option<PairBox>,
 }
 
 /// Cells of the grid posterior.
@@ -291,6 +358,7 @@ impl Estimator {
         let (prior_mean, prior_std) = moments(prior);
         let c = params.credibility;
         let (lower, upper) = (prior.quantile(1.0 - c), prior.quantile(c));
+        let a_model = params.a_max;
         let mut est = Self {
             gaussian: prior.gaussian_factor(),
             prior_mean,
@@ -301,11 +369,65 @@ impl Estimator {
                 std: prior_std,
                 lower,
                 upper,
+                a_hat: a_model,
+                a_upper: a_model,
+                a_mean: a_model,
+                mass: (1.0, 0.0),
             },
+            a_model,
+            accel: AccelRange::known(a_model),
+            pair: None,
             params,
         };
         est.prior_summary.nu_hat = est.rule(|q| est.params.prior.quantile(q), lower, upper);
         Ok(est)
+    }
+
+    /// The estimate for a mass known only to the range `range` of `a_max`,
+    /// which holds the told one (docs/design.md section 12): with a
+    /// constant level it learns the pair `(a_max, ν)`; a time-varying
+    /// level's filter runs at the heaviest mass. A range of one `a_max`
+    /// changes nothing.
+    pub fn with_mass_range(mut self, range: AccelRange) -> ParamResult<Self> {
+        let told = self.params.a_max;
+        if !(range.lo <= range.hi && range.contains(told)) {
+            return Err(ParamError::real(
+                "a_max",
+                told,
+                format!(
+                    "force_max/mass_max = {} <= a_max <= force_max/mass_min = {}",
+                    range.lo, range.hi
+                ),
+            ));
+        }
+        if range.is_point() {
+            return Ok(self);
+        }
+        self.accel = range;
+        if self.params.memory.varies() {
+            self.a_model = range.lo;
+            let s = &mut self.prior_summary;
+            (s.a_hat, s.a_upper, s.a_mean) = (range.lo, range.lo, range.lo);
+            s.mass = Self::mass_prior(told, range);
+            return Ok(self);
+        }
+        let s = self.params.prior.support();
+        self.pair = Some(PairBox {
+            rho: (range.lo / told, range.hi / told),
+            nu: (s.nu_min, s.nu_max),
+        });
+        self.prior_summary = self.pair_summary(&Evidence::default());
+        Ok(self)
+    }
+
+    /// The mass uniform on its support, relative to the told mass: its mean
+    /// and standard deviation.
+    fn mass_prior(told: f64, range: AccelRange) -> (f64, f64) {
+        if range.is_point() {
+            return (1.0, 0.0);
+        }
+        let (lo, hi) = (told / range.hi, told / range.lo);
+        (0.5 * (lo + hi), (hi - lo) / 12f64.sqrt())
     }
 
     /// The settings.
@@ -321,7 +443,7 @@ impl Estimator {
     /// evidence (the control applied over it was recorded by
     /// [`applied`](Self::applied)).
     pub fn observe(&self, e: &mut Evidence, time: f64, y: f64, x: f64) {
-        self.observe_with(e, time, y, x, |dt, u| self.params.a_max * dt * u);
+        self.observe_with(e, time, y, x, |dt, u| self.a_model * dt * u);
     }
 
     /// As [`observe`](Self::observe), for a body driven through a drive
@@ -330,7 +452,7 @@ impl Estimator {
     /// lag, in place of the control recorded by [`applied`](Self::applied)
     /// times the step.
     pub fn observe_impulse(&self, e: &mut Evidence, time: f64, y: f64, x: f64, impulse: f64) {
-        self.observe_with(e, time, y, x, |_, _| self.params.a_max * impulse);
+        self.observe_with(e, time, y, x, |_, _| self.a_model * impulse);
     }
 
     /// The step's evidence; `pushed(dt, u)`: the velocity the force added
@@ -373,8 +495,11 @@ impl Estimator {
         }
         let mean_f = self.step_shape(&mut e.shape_at, r.velocity, y);
         seg.a += pushed(dt, r.u);
-        seg.b += self.params.a_max * dt * mean_f;
+        seg.b += self.a_model * dt * mean_f;
         seg.add(y - seg.a, seg.b);
+        if self.pair.is_some() {
+            seg.add_pair(y - seg.a, seg.a, seg.b);
+        }
     }
 
     /// The filter's step for time-varying levels (`keep`: the level's
@@ -401,7 +526,7 @@ impl Estimator {
             k.pvn = 0.0;
         }
         let g = if moving {
-            self.params.a_max * dt * self.step_shape(&mut e.shape_at, r.velocity, y)
+            self.a_model * dt * self.step_shape(&mut e.shape_at, r.velocity, y)
         } else {
             0.0
         };
@@ -450,6 +575,12 @@ impl Estimator {
         let (p, l) = e.segment.information();
         e.p += p;
         e.l += l;
+        if self.pair.is_some() && p > 0.0 {
+            let (aa, ab, ra) = e.segment.pair_information();
+            e.pair[0] += aa;
+            e.pair[1] += ab;
+            e.pair[2] += ra;
+        }
         e.segment = Segment::default();
     }
 
@@ -519,6 +650,9 @@ impl Estimator {
     /// (`position`, m) left to stop, over which the braking level is
     /// predicted.
     pub fn summary(&self, e: &Evidence, horizon: f64) -> Summary {
+        if self.pair.is_some() {
+            return self.pair_summary(e);
+        }
         let post = self.posterior(e);
         let (mean, std) = match post {
             Posterior::Prior(_) if !self.params.memory.varies() => return self.prior_summary,
@@ -543,6 +677,68 @@ impl Estimator {
             std,
             lower,
             upper,
+            ..self.prior_summary
+        }
+    }
+
+    /// The pair's quadratic form (a mass known to a range): the closed
+    /// segments' information and the open one's, in `1/σ²`.
+    fn pair_quadratic(&self, e: &Evidence, b: &PairBox) -> Quadratic {
+        let (p, l) = e.segment.information();
+        let (aa, ab, ra) = if p > 0.0 {
+            e.segment.pair_information()
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        let s2 = self.params.noise * self.params.noise;
+        let (p, l) = (e.p + p, e.l + l);
+        let (aa, ab, ra) = (e.pair[0] + aa, e.pair[1] + ab, e.pair[2] + ra);
+        Quadratic::new(
+            aa / s2,
+            -ab / s2,
+            p / s2,
+            ((ra + aa) / s2, (l - ab) / s2),
+            b,
+        )
+    }
+
+    /// The summary for a mass known to a range: the rule's point of the
+    /// pair (docs/design.md section 12).
+    fn pair_summary(&self, e: &Evidence) -> Summary {
+        let b = self.pair.expect("a pair box");
+        let c = self.params.credibility;
+        let z = std_normal_quantile(c);
+        let set = Credible::new(self.pair_quadratic(e, &b), &b, z);
+        let (lo, hi) = (set.extreme(1.0), set.extreme(-1.0));
+        let moments = set.moments(&self.params.prior);
+        let nu = |p: (f64, f64)| (p.1 / p.0).clamp(b.nu.0, b.nu.1);
+        let (rho, nu_hat) = match self.params.rule {
+            Rule::MinimaxNoSliding => (hi.0, nu(hi)),
+            Rule::Minimax { p, q } => {
+                // in the mass (1/ρ) as the rule without adaptation combines
+                let inv = (p / hi.0 + q / lo.0) / (p + q);
+                (1.0 / inv, (p * nu(hi) + q * nu(lo)) / (p + q))
+            }
+            Rule::Bayes { p, q } => {
+                let rho = moments.rho_mean.clamp(b.rho.0, b.rho.1);
+                let (pc, lc) = set.conditional(rho);
+                (rho, self.posterior_of(pc, lc).quantile(p / (p + q)))
+            }
+            // MinimaxNoOvershoot, and Fixed (refused by `new`)
+            _ => (lo.0, nu(lo)),
+        };
+        let told = self.params.a_max;
+        let a = |rho: f64| (told * rho).clamp(self.accel.lo, self.accel.hi);
+        Summary {
+            nu_hat,
+            mean: moments.nu_mean,
+            std: moments.nu_std,
+            lower: nu(lo),
+            upper: nu(hi),
+            a_hat: a(rho),
+            a_upper: a(hi.0),
+            a_mean: a(moments.rho_mean),
+            mass: (moments.mass_mean, moments.mass_std),
         }
     }
 
@@ -595,6 +791,9 @@ impl Estimator {
         if seg.w < 3.0 - 1e-9 || e.last.is_none() {
             return reading;
         }
+        if let Some(b) = &self.pair {
+            return self.pair_fitted(&e, b);
+        }
         let (p, l) = self.likelihood(&e);
         let s = self.support();
         let nu = if p > 0.0 {
@@ -611,6 +810,60 @@ impl Estimator {
             se: sigma * var.sqrt(),
         }
     }
+}
+
+impl Estimator {
+    /// [`fitted`](Self::fitted) for a mass known to a range: the velocity
+    /// of the box's best fit of the pair at the last reading of the
+    /// segment, and its standard error (the segment's own information).
+    fn pair_fitted(&self, e: &Evidence, b: &PairBox) -> Fit {
+        let seg = &e.segment;
+        let sigma = self.params.noise;
+        let set = Credible::new(self.pair_quadratic(e, b), b, 0.0);
+        let (rho, tau) = set.fit;
+        let [sa, ..] = seg.pair;
+        // r = v0 + (ρ − 1)·A − τ·B
+        let v0 = (seg.sr - (rho - 1.0) * sa + tau * seg.sb) / seg.w;
+        // the fit's variance at the last reading: 1/W + gᵀ M⁻¹ g over the
+        // directions the segment itself informs
+        let (p, _) = seg.information();
+        let (aa, ab, _) = seg.pair_information();
+        let g = (seg.a - sa / seg.w, -(seg.b - seg.sb / seg.w));
+        let m = [[aa, -ab], [-ab, p]];
+        Fit {
+            velocity: v0 + rho * seg.a - tau * seg.b,
+            se: sigma * (1.0 / seg.w + inverse_form(m, g)).sqrt(),
+        }
+    }
+}
+
+/// `gᵀ M⁺ g` for a 2 × 2 symmetric positive semi-definite `M`, over its
+/// directions above rounding.
+fn inverse_form(m: [[f64; 2]; 2], g: (f64, f64)) -> f64 {
+    let (a, b, c) = (m[0][0], m[0][1], m[1][1]);
+    let (mean, half) = (0.5 * (a + c), 0.5 * (a - c));
+    let l1 = mean + half.hypot(b);
+    if l1.is_nan() || l1 <= 0.0 {
+        return 0.0;
+    }
+    let l2 = ((a * c - b * b) / l1).max(0.0);
+    let e1 = if half >= 0.0 {
+        (l1 - c, b)
+    } else {
+        (b, l1 - a)
+    };
+    let n = e1.0.hypot(e1.1);
+    let e1 = if n > 0.0 {
+        (e1.0 / n, e1.1 / n)
+    } else {
+        (1.0, 0.0)
+    };
+    let (g1, g2) = (g.0 * e1.0 + g.1 * e1.1, -g.0 * e1.1 + g.1 * e1.0);
+    let mut s = g1 * g1 / l1;
+    if l2 > 1e-12 * l1 {
+        s += g2 * g2 / l2;
+    }
+    s
 }
 
 /// Checks `credibility` (`0.5 < c < 1`) and `adaptation_noise` (`> 0`).

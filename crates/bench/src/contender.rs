@@ -5,6 +5,7 @@ use rtoc::control::chain::{Chain, ChainParams};
 use rtoc::control::controller::{Actuator, ClosedLoop, ControllerParams, Inputs};
 use rtoc::control::decision::Rule;
 use rtoc::control::law::{LawParams, Structure};
+use rtoc::control::load::AccelRange;
 use rtoc::control::openloop::{OpenLoop, OpenLoopKind, OpenLoopParams};
 use rtoc::control::oracle::Mechanics;
 use rtoc::control::posterior::{AdaptationParams, Estimator, Memory};
@@ -67,6 +68,9 @@ pub struct Contender {
     /// the state estimator where the readings are noisy); `false`: acts on
     /// the readings as if the chain were ideal.
     pub told: bool,
+    /// `true`: told the scenario's mass support; `false`: only its told
+    /// mass, as if it were known.
+    pub told_load: bool,
 }
 
 /// A contender instantiated for one manoeuvre.
@@ -113,6 +117,7 @@ impl Contender {
             },
             peer: false,
             told: true,
+            told_load: true,
         }
     }
 
@@ -127,6 +132,7 @@ impl Contender {
             },
             peer: false,
             told: true,
+            told_load: true,
         }
     }
 
@@ -198,12 +204,14 @@ impl Contender {
                 kind: Kind::Open(OpenLoopKind::ExpectedControl),
                 peer: false,
                 told: true,
+                told_load: true,
             },
             Self {
                 name: "open loop, expected switching (Ex. 10)".into(),
                 kind: Kind::Open(OpenLoopKind::ExpectedSwitching),
                 peer: false,
                 told: true,
+                told_load: true,
             },
             Self {
                 name: "peer: friction-blind bang-bang (nu_hat = 0)".into(),
@@ -215,6 +223,7 @@ impl Contender {
                 },
                 peer: true,
                 told: true,
+                told_load: true,
             },
             Self {
                 name: "peer: friction-blind bang-bang, on/off (textbook sampling)".into(),
@@ -226,6 +235,7 @@ impl Contender {
                 },
                 peer: true,
                 told: true,
+                told_load: true,
             },
         ]
     }
@@ -239,6 +249,14 @@ impl Contender {
             Kind::Open(_) => sc.target.1 == 0.0 && sc.lag == 0.0,
             Kind::Ptos(_) | Kind::Pid(_) => sc.target.1 == 0.0,
         }
+    }
+
+    /// The same contender told only the scenario's told mass, not its
+    /// support.
+    pub fn not_told_load(mut self) -> Self {
+        self.told_load = false;
+        self.name.push_str(", told the mass only");
+        self
     }
 
     /// The same contender, not told the drive chain.
@@ -300,11 +318,12 @@ impl Contender {
             } => {
                 let d = density();
                 let nu_hat = rule.estimate(&d).expect("valid rule");
+                let (told, range) = self.told_a_max(sc);
                 let c = ClosedLoop::new(ControllerParams {
                     law: LawParams {
                         structure,
                         shape: sc.shape,
-                        a_max: sc.a_max(),
+                        a_max: rule.acceleration(told, range),
                         support: d.support(),
                         nu_hat,
                         nu_tilde_offset: offset,
@@ -314,6 +333,7 @@ impl Contender {
                     position_tolerance: sc.tolerance.0,
                     velocity_tolerance: sc.tolerance.1,
                 })
+                .and_then(|c| c.with_mass_range(range))
                 .expect("valid controller");
                 Policy::Closed(Box::new(c))
             }
@@ -342,9 +362,10 @@ impl Contender {
                         ADAPTATION_NOISE
                     },
                     memory,
-                    a_max: sc.a_max(),
+                    a_max: self.told_a_max(sc).0,
                     shape: sc.shape,
                 })
+                .and_then(|e| e.with_mass_range(self.told_a_max(sc).1))
                 .expect("valid adaptation");
                 Policy::Closed(Box::new(
                     c.with_adaptation(estimator).expect("a closed-form curve"),
@@ -376,7 +397,7 @@ impl Contender {
                     &OpenLoopParams {
                         kind,
                         mechanics: Mechanics {
-                            a_max: sc.a_max(),
+                            a_max: self.told_a_max(sc).0,
                             shape: sc.shape,
                             stiction: 1.0,
                         },
@@ -395,6 +416,17 @@ impl Contender {
             }
             Kind::Ptos(p) => Policy::Ptos(p),
             Kind::Pid(p) => Policy::Pid(Pid { integral: 0.0, ..p }),
+        }
+    }
+
+    /// The `a_max` of the told mass and its range over the told support
+    /// (a point when the contender is not told the support).
+    fn told_a_max(&self, sc: &Scenario) -> (f64, AccelRange) {
+        let (told, range) = sc.told_a_max();
+        if self.told_load {
+            (told, range)
+        } else {
+            (told, AccelRange::known(told))
         }
     }
 

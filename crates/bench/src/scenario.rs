@@ -12,6 +12,7 @@
 //! the controllers read the true state.
 
 use rtoc::control::chain::ChainParams;
+use rtoc::control::load::{AccelRange, MassSupport};
 use rtoc::density::{Density, DensityKind, Support};
 use rtoc::error::ParamResult;
 use rtoc::friction::FrictionShape;
@@ -75,8 +76,12 @@ pub struct Scenario {
     /// What the controller is told about the chain (dead time, lag,
     /// readings): the ideal chain everywhere but in the drive-loop groups.
     pub told: ChainParams,
-    /// `mass` (kg; the rotary servo axis: its inertia, kg·m²).
+    /// `mass` (kg; the rotary servo axis: its inertia, kg·m²): the plant's.
     pub mass: f64,
+    /// What the controller is told of the mass: `mass`, and the support
+    /// `mass_min`, `mass_max` (the plant's mass, known, everywhere but in
+    /// the groups of a load known to a range).
+    pub told_mass: MassSupport,
     /// `force_max` (N; the rotary servo axis: its torque, N·m).
     pub force_max: f64,
     /// Position and velocity tolerances (m, m/s).
@@ -87,9 +92,17 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// `a_max = force_max / mass` (m/s²).
+    /// `a_max = force_max / mass` (m/s²) of the plant.
     pub fn a_max(&self) -> f64 {
         self.force_max / self.mass
+    }
+
+    /// The `a_max` of the mass the controller is told, and its range over
+    /// the support it is told.
+    pub fn told_a_max(&self) -> (f64, AccelRange) {
+        self.told_mass
+            .accel(self.force_max)
+            .expect("a valid mass support")
     }
 
     /// The plant of this scenario.
@@ -210,6 +223,7 @@ fn product(
                 velocity_noise: 0.0,
                 told: ChainParams::IDEAL,
                 mass: 1.0,
+                told_mass: MassSupport::known(1.0),
                 force_max: 1.0,
                 tolerance: TOLERANCE,
                 unit: "m",
@@ -512,6 +526,7 @@ pub fn servo_axis() -> Vec<Scenario> {
                 velocity_noise: c.velocity_noise,
                 told,
                 mass: SERVO_MECHANICS.0,
+                told_mass: MassSupport::known(SERVO_MECHANICS.0),
                 force_max: SERVO_MECHANICS.1,
                 tolerance: SERVO_TOLERANCE,
                 unit: "rad",
@@ -548,3 +563,70 @@ pub const SERVO_GROUPS: [[&str; 3]; 4] = [
 ];
 /// The servo axis' group with a mis-told lag.
 pub const SERVO_MISTOLD: &str = "servo: lag 50 ms told 35 ms + dead time 10 ms, exact readings";
+
+/// The plant's mass against the told one in the groups of a load known to
+/// a range.
+pub const MASS_FACTORS: [f64; 3] = [0.9, 1.0, 1.1];
+/// The support the controller is told there, relative to the told mass.
+pub const MASS_SUPPORT: (f64, f64) = (0.9, 1.1);
+
+/// A load known to a range (docs/benchmarks.md, "A load known to a
+/// range"): the rest-to-rest moves of 0.2, 1 and 3 m both ways at the
+/// levels 0.2, 0.3 and 0.4, 1 ms, the plant's mass 0.9, 1 and 1.1 of the
+/// told 1 kg, the controller told the support `mass ± 10 %`; `T*` is the
+/// true mass's and level's.
+pub fn load_range() -> Vec<Scenario> {
+    let levels: Vec<LevelSpec> = [0.2, 0.3, 0.4].map(LevelSpec::Constant).to_vec();
+    let mut v = Vec::new();
+    for factor in MASS_FACTORS {
+        for sc in product(LOAD_GROUP, &rest_to_rest(), &levels, 1e-3, 0.0) {
+            v.push(with_load(sc, factor));
+        }
+    }
+    v
+}
+
+/// The group of [`load_range`].
+pub const LOAD_GROUP: &str = "load known to +-10 %: rest-to-rest, 1 ms";
+
+/// `sc` with the plant's mass `factor` times the told one, the support
+/// [`MASS_SUPPORT`] told.
+fn with_load(sc: Scenario, factor: f64) -> Scenario {
+    let told = sc.mass;
+    Scenario {
+        mass: told * factor,
+        told_mass: MassSupport {
+            mass: told,
+            min: told * MASS_SUPPORT.0,
+            max: told * MASS_SUPPORT.1,
+        },
+        ..sc
+    }
+}
+
+/// The servo axis with a load known to a range: the exact-readings
+/// groups of [`servo_axis`] (every chain), the plant's inertia 0.9, 1 and
+/// 1.1 of the told one, the support `inertia ± 10 %` told.
+pub fn servo_load_range() -> Vec<Scenario> {
+    let exact: Vec<&str> = SERVO_GROUPS.iter().map(|g| g[0]).collect();
+    let mut v = Vec::new();
+    for sc in servo_axis() {
+        if let Some(i) = exact.iter().position(|g| *g == sc.group) {
+            for factor in MASS_FACTORS {
+                v.push(Scenario {
+                    group: SERVO_LOAD_GROUPS[i],
+                    ..with_load(sc.clone(), factor)
+                });
+            }
+        }
+    }
+    v
+}
+
+/// The groups of [`servo_load_range`], one per chain.
+pub const SERVO_LOAD_GROUPS: [&str; 4] = [
+    "servo, load known to +-10 %: lag 2 ms + dead time 2 ms, exact readings",
+    "servo, load known to +-10 %: lag 5 ms + dead time 4 ms, exact readings",
+    "servo, load known to +-10 %: lag 20 ms + dead time 10 ms, exact readings",
+    "servo, load known to +-10 %: lag 50 ms + dead time 10 ms, exact readings",
+];

@@ -11,7 +11,8 @@ use bench::peers::{Pid, Ptos};
 
 use bench::report::{Row, markdown, row};
 use bench::scenario::{
-    LevelSpec, SERVO_GROUPS, SERVO_MISTOLD, Scenario, drive_loop, lagged, servo_axis, standard,
+    LOAD_GROUP, LevelSpec, SERVO_GROUPS, SERVO_LOAD_GROUPS, SERVO_MISTOLD, Scenario, drive_loop,
+    lagged, load_range, servo_axis, servo_load_range, standard,
 };
 use rayon::prelude::*;
 use rtoc::control::controller::Actuator;
@@ -75,6 +76,7 @@ fn best_ptos(grid: &[Ptos], h: f64, levels: &[f64]) -> (f64, Ptos) {
                 kind: Kind::Ptos(*p),
                 peer: true,
                 told: true,
+                told_load: true,
             };
             (tuning_score(&c, h, levels), *p)
         })
@@ -118,6 +120,7 @@ fn tune(h: f64) -> Tuned {
                 kind: Kind::Pid(*p),
                 peer: true,
                 told: true,
+                told_load: true,
             };
             (tuning_score(&c, h, &[NOMINAL]), *p)
         })
@@ -233,18 +236,21 @@ fn peers(t: Tuned) -> Vec<Contender> {
             kind: Kind::Ptos(t.ptos),
             peer: true,
             told: true,
+            told_load: true,
         },
         Contender {
             name: "peer: PTOS (Workman), tuned over the support".into(),
             kind: Kind::Ptos(t.ptos_support),
             peer: true,
             told: true,
+            told_load: true,
         },
         Contender {
             name: "peer: saturated PID, tuned on nu = 0.3".into(),
             kind: Kind::Pid(t.pid),
             peer: true,
             told: true,
+            told_load: true,
         },
     ]
 }
@@ -332,6 +338,63 @@ fn servo_contenders(sc: &Scenario) -> Vec<Contender> {
     cs
 }
 
+/// The contenders of a load known to a range: the adaptive estimate (over
+/// the pair), the minimax estimate over the box (bang-bang and the
+/// boundary layer), and both told the mass only, as if it were known.
+fn load_contenders() -> Vec<Contender> {
+    let adaptive: Vec<Contender> = Contender::standard()
+        .into_iter()
+        .filter(|c| matches!(c.kind, Kind::Adaptive { .. }))
+        .collect();
+    let bb = Contender::closed(
+        "bang-bang, minimax no overshoot",
+        Structure::BangBang,
+        Actuator::Proportional,
+        Rule::MinimaxNoOvershoot,
+        0.0,
+    );
+    let bl = Contender::closed(
+        "boundary layer, minimax no overshoot, offset 0.1",
+        Structure::BoundaryLayer,
+        Actuator::Proportional,
+        Rule::MinimaxNoOvershoot,
+        0.1,
+    );
+    let mut cs = adaptive.clone();
+    cs.extend([bb.clone(), bl]);
+    cs.push(adaptive[0].clone().not_told_load());
+    cs.push(bb.not_told_load());
+    cs
+}
+
+/// Every job of a load known to a range: the ideal loop, and the servo
+/// axis behind its chains (the adaptive estimate, told the support and
+/// not).
+fn load_jobs() -> Vec<(Contender, Scenario)> {
+    let mut jobs = Vec::new();
+    for sc in load_range() {
+        for c in load_contenders() {
+            jobs.push((c, sc.clone()));
+        }
+    }
+    for sc in servo_load_range() {
+        let adaptive: Vec<Contender> = Contender::standard()
+            .into_iter()
+            .filter(|c| matches!(c.kind, Kind::Adaptive { .. }))
+            .collect();
+        let blind = adaptive[0].clone().not_told_load();
+        for c in adaptive.into_iter().chain([blind]) {
+            jobs.push((c, sc.clone()));
+        }
+    }
+    jobs
+}
+
+/// The groups of a load known to a range in the report's order.
+fn load_groups() -> Vec<&'static str> {
+    [LOAD_GROUP].into_iter().chain(SERVO_LOAD_GROUPS).collect()
+}
+
 /// Every servo-axis job.
 fn servo_jobs() -> Vec<(Contender, Scenario)> {
     servo_axis()
@@ -364,6 +427,21 @@ fn main() {
             for ((c, s), o) in jobs.iter().zip(&outcomes) {
                 if o.ratio().is_none_or(|r| r > 1.01) || o.overshoot > 0.0 {
                     println!("{} | {} | {:?}", c.name, s.label(), o);
+                }
+            }
+        }
+        return;
+    }
+    if std::env::var("QUALITY_LOAD").is_ok() {
+        // the groups of a load known to a range alone
+        let jobs = load_jobs();
+        let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
+        println!("{}", markdown(&rows(&jobs, &outcomes, &load_groups())));
+        if let Ok(name) = std::env::var("QUALITY_WORST") {
+            for ((c, s), o) in jobs.iter().zip(&outcomes) {
+                let bad = o.ratio().is_none_or(|r| r > 1.01) || o.overshoot > 0.0;
+                if c.name.contains(&name) && (bad || o.sign_changes > 3) {
+                    println!("{} | {} mass={} | {:?}", c.name, s.label(), s.mass, o);
                 }
             }
         }
@@ -436,9 +514,14 @@ fn main() {
         }
     }
     jobs.extend(servo_jobs());
+    jobs.extend(load_jobs());
     println!("{} manoeuvres", jobs.len());
     let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
-    let groups: Vec<&str> = GROUPS.into_iter().chain(servo_groups()).collect();
+    let groups: Vec<&str> = GROUPS
+        .into_iter()
+        .chain(servo_groups())
+        .chain(load_groups())
+        .collect();
     let rows = rows(&jobs, &outcomes, &groups);
     let md = markdown(&rows);
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/bench");
