@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{dd99ee54-4a2c-851c-a7bc-d9fe5699337c}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalController" guid="{dfaa42aa-21a0-8c31-b596-78b73595eb20}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TimeOptimalController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -320,6 +320,22 @@
     <ScalarVariable name="velocity_estimate" valueReference="57" description="The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop and with adaptation = posterior on noisy readings alone, whose fitted velocity is internal)." causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="mass_min" valueReference="58" description="Lightest mass the load may have (kg), 0 &lt; mass_min &lt;= mass: with mass_max the support of a load known only to a range (a payload, a gearbox); the rule then works over the mass and the level (minimax_no_overshoot brakes for the heaviest mass and the lowest level) and adaptation = posterior learns both. 0 = mass (the mass is known)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="mass_max" valueReference="59" description="Heaviest mass the load may have (kg), mass &lt;= mass_max &lt; inf (see mass_min); 0 = mass (the mass is known)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="mass_mean" valueReference="60" description="Posterior mean of the mass (kg): with mass_min &lt; mass_max and adaptation = posterior at a constant level, learnt from the velocity readings; otherwise the mean of the mass uniform on its support (mass itself when it is known)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="kg"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="mass_std" valueReference="61" description="Posterior standard deviation of the mass (kg), as mass_mean (0 when the mass is known)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="kg"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -333,6 +349,8 @@
       <Unknown index="51" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="57" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="58" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="61" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="62" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -345,6 +363,8 @@
       <Unknown index="51"/>
       <Unknown index="57"/>
       <Unknown index="58"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalControllerRotational" guid="{cc74d892-877c-8d99-9e24-5124da9a4800}" description="Random time-optimal control (Kulczycki) of a rotary axis with uncertain friction: a sampled feedback law with direct feedthrough from angle and angular velocity to the torque demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TimeOptimalControllerRotational" guid="{c04d3f09-92a5-85a8-a96f-7cadeb8c48f2}" description="Random time-optimal control (Kulczycki) of a rotary axis with uncertain friction: a sampled feedback law with direct feedthrough from angle and angular velocity to the torque demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TimeOptimalControllerRotational" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad">
@@ -320,6 +320,22 @@
     <ScalarVariable name="angular_velocity_estimate" valueReference="57" description="The angular velocity (rad/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the angular_velocity input itself in the ideal loop and with adaptation = posterior on noisy readings alone, whose fitted angular_velocity is internal)." causality="output" variability="continuous" initial="calculated">
       <Real unit="rad/s"/>
     </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable name="inertia_min" valueReference="58" description="Smallest moment of inertia the load may have (kg.m2), 0 &lt; inertia_min &lt;= inertia: with inertia_max the support of a load known only to a range (a payload, a gearbox); the rule then works over the inertia and the level (minimax_no_overshoot brakes for the largest inertia and the lowest level) and adaptation = posterior learns both. 0 = inertia (the inertia is known)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable name="inertia_max" valueReference="59" description="Largest moment of inertia the load may have (kg.m2), inertia &lt;= inertia_max &lt; inf (see inertia_min); 0 = inertia (the inertia is known)." causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" min="0.0" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable name="inertia_mean" valueReference="60" description="Posterior mean of the moment of inertia (kg.m2): with inertia_min &lt; inertia_max and adaptation = posterior at a constant level, learnt from the angular velocity readings; otherwise the mean of the inertia uniform on its support (inertia itself when it is known)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="kg.m2"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable name="inertia_std" valueReference="61" description="Posterior standard deviation of the moment of inertia (kg.m2), as inertia_mean (0 when the inertia is known)." causality="output" variability="continuous" initial="calculated">
+      <Real unit="kg.m2"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -333,6 +349,8 @@
       <Unknown index="51" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="57" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="58" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="61" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="62" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="5"/>
@@ -345,6 +363,8 @@
       <Unknown index="51"/>
       <Unknown index="57"/>
       <Unknown index="58"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

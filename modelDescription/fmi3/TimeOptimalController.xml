@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="TimeOptimalController" instantiationToken="{dd99ee54-4a2c-851c-a7bc-d9fe5699337c}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="TimeOptimalController" instantiationToken="{dfaa42aa-21a0-8c31-b596-78b73595eb20}" description="Random time-optimal control (Kulczycki) of a mass with uncertain friction: a sampled feedback law with direct feedthrough from position and velocity to the force demand, or an open-loop profile." version="0.1.0" generationTool="rtoc 0.1.0" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="TimeOptimalController" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -74,7 +74,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="5.0" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="58" description="Simulation time." causality="independent" variability="continuous" unit="s"/>
+    <Float64 name="time" valueReference="62" description="Simulation time." causality="independent" variability="continuous" unit="s"/>
     <Float64 name="position" valueReference="0" description="Measured position x1 of the body (m); connect the plant&apos;s position." causality="input" variability="continuous" unit="m" start="0.0"/>
     <Float64 name="velocity" valueReference="1" description="Measured velocity x2 of the body (m/s); connect the plant&apos;s velocity." causality="input" variability="continuous" unit="m/s" start="0.0"/>
     <Float64 name="target_position" valueReference="2" description="Target position p_f (m). Changing it starts a new manoeuvre." causality="input" variability="continuous" unit="m" start="1.0"/>
@@ -135,6 +135,10 @@
     <Boolean name="velocity_input" valueReference="55" description="True: the velocity input is a velocity reading. False: the axis has no velocity sensor, the velocity input is ignored and the velocity is estimated from the positions (needs position_noise &gt; 0)." causality="parameter" variability="fixed" initial="exact" start="true"/>
     <Float64 name="position_estimate" valueReference="56" description="The position (m) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the position input itself in the ideal loop and with adaptation = posterior on noisy readings alone)." causality="output" variability="continuous" initial="calculated" unit="m"/>
     <Float64 name="velocity_estimate" valueReference="57" description="The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop and with adaptation = posterior on noisy readings alone, whose fitted velocity is internal)." causality="output" variability="continuous" initial="calculated" unit="m/s"/>
+    <Float64 name="mass_min" valueReference="58" description="Lightest mass the load may have (kg), 0 &lt; mass_min &lt;= mass: with mass_max the support of a load known only to a range (a payload, a gearbox); the rule then works over the mass and the level (minimax_no_overshoot brakes for the heaviest mass and the lowest level) and adaptation = posterior learns both. 0 = mass (the mass is known)." causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.0" start="0.0"/>
+    <Float64 name="mass_max" valueReference="59" description="Heaviest mass the load may have (kg), mass &lt;= mass_max &lt; inf (see mass_min); 0 = mass (the mass is known)." causality="parameter" variability="fixed" initial="exact" unit="kg" min="0.0" start="0.0"/>
+    <Float64 name="mass_mean" valueReference="60" description="Posterior mean of the mass (kg): with mass_min &lt; mass_max and adaptation = posterior at a constant level, learnt from the velocity readings; otherwise the mean of the mass uniform on its support (mass itself when it is known)." causality="output" variability="continuous" initial="calculated" unit="kg"/>
+    <Float64 name="mass_std" valueReference="61" description="Posterior standard deviation of the mass (kg), as mass_mean (0 when the mass is known)." causality="output" variability="continuous" initial="calculated" unit="kg"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="4" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
@@ -147,6 +151,8 @@
     <Output valueReference="50" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
     <Output valueReference="56" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
     <Output valueReference="57" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="60" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="61" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
     <InitialUnknown valueReference="4"/>
     <InitialUnknown valueReference="5"/>
     <InitialUnknown valueReference="6"/>
@@ -157,5 +163,7 @@
     <InitialUnknown valueReference="50"/>
     <InitialUnknown valueReference="56"/>
     <InitialUnknown valueReference="57"/>
+    <InitialUnknown valueReference="60"/>
+    <InitialUnknown valueReference="61"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -76,8 +76,23 @@ impl MassSupport {
         if self.is_point() {
             return Ok((told, AccelRange::known(told)));
         }
-        let lo = crate::error::a_max(self.max, force_max).map_err(|e| rename(e, "mass_max"))?;
-        let hi = crate::error::a_max(self.min, force_max).map_err(|e| rename(e, "mass_min"))?;
+        let end = |name: &str, mass: f64| {
+            let a = force_max / mass;
+            crate::error::acceleration_limit(a).map_err(|_| {
+                ParamError::real(
+                    name,
+                    mass,
+                    format!(
+                        "force_max/{name} = a_max with {:e} <= a_max < inf (force_max = {} gives \
+                         a_max = {a:e})",
+                        f64::MIN_POSITIVE,
+                        crate::error::show(force_max)
+                    ),
+                )
+            })
+        };
+        let lo = end("mass_max", self.max)?;
+        let hi = end("mass_min", self.min)?;
         Ok((told, AccelRange { lo, hi }))
     }
 
@@ -91,19 +106,6 @@ impl MassSupport {
             0.5 * (self.min + self.max),
             (self.max - self.min) / 12f64.sqrt(),
         )
-    }
-}
-
-/// An `a_max` check that failed for an end of the support: the message
-/// names that end.
-fn rename(e: ParamError, name: &str) -> ParamError {
-    if e.name == "mass" {
-        ParamError {
-            name: name.to_string(),
-            ..e
-        }
-    } else {
-        e
     }
 }
 
@@ -179,12 +181,18 @@ mod tests {
         assert!(r.contains(told) && !r.is_point());
         let (told, r) = MassSupport::known(2.0).accel(4.0).unwrap();
         assert_eq!(r, AccelRange::known(told));
-        // a lightest mass whose a_max overflows is named
-        let e = MassSupport::from_parameters(1.0, 1e-310, 0.0)
+        // an end of the support whose a_max leaves f64 is named
+        let e = MassSupport::from_parameters(1.0, 1e-300, 0.0)
             .unwrap()
             .accel(1e10)
             .unwrap_err();
-        assert_eq!(e.name, "force_max", "{e}");
+        assert_eq!(e.name, "mass_min", "{e}");
+        assert!(e.allowed.contains("force_max/mass_min"), "{e}");
+        let e = MassSupport::from_parameters(1.0, 0.0, 1e300)
+            .unwrap()
+            .accel(1e-10)
+            .unwrap_err();
+        assert_eq!(e.name, "mass_max", "{e}");
         let (mean, std) = s.moments();
         assert!((mean - 2.05).abs() < 1e-15 && (std - 0.9 / 12f64.sqrt()).abs() < 1e-15);
     }

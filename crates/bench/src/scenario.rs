@@ -605,10 +605,15 @@ fn with_load(sc: Scenario, factor: f64) -> Scenario {
 }
 
 /// The servo axis with a load known to a range: the exact-readings
-/// groups of [`servo_axis`] (every chain), the plant's inertia 0.9, 1 and
-/// 1.1 of the told one, the support `inertia ± 10 %` told.
+/// groups of [`servo_axis`] (every chain, and the lag told wrong), the
+/// plant's inertia 0.9, 1 and 1.1 of the told one, the support
+/// `inertia ± 10 %` told.
 pub fn servo_load_range() -> Vec<Scenario> {
-    let exact: Vec<&str> = SERVO_GROUPS.iter().map(|g| g[0]).collect();
+    let exact: Vec<&str> = SERVO_GROUPS
+        .iter()
+        .map(|g| g[0])
+        .chain([SERVO_MISTOLD])
+        .collect();
     let mut v = Vec::new();
     for sc in servo_axis() {
         if let Some(i) = exact.iter().position(|g| *g == sc.group) {
@@ -624,9 +629,10 @@ pub fn servo_load_range() -> Vec<Scenario> {
 }
 
 /// The groups of [`servo_load_range`], one per chain.
-pub const SERVO_LOAD_GROUPS: [&str; 4] = [
+pub const SERVO_LOAD_GROUPS: [&str; 5] = [
     "servo, load known to +-10 %: lag 2 ms + dead time 2 ms, exact readings",
     "servo, load known to +-10 %: lag 5 ms + dead time 4 ms, exact readings",
     "servo, load known to +-10 %: lag 20 ms + dead time 10 ms, exact readings",
     "servo, load known to +-10 %: lag 50 ms + dead time 10 ms, exact readings",
+    "servo, load known to +-10 %: lag 50 ms told 35 ms + dead time 10 ms, exact readings",
 ];

@@ -398,6 +398,10 @@ mod tests {
         ("adaptation_noise", "parameter", "Real", Some("m/s")),
         ("nu_mean", "output", "Real", None),
         ("nu_std", "output", "Real", None),
+        ("mass_min", "parameter", "Real", Some("kg")),
+        ("mass_max", "parameter", "Real", Some("kg")),
+        ("mass_mean", "output", "Real", Some("kg")),
+        ("mass_std", "output", "Real", Some("kg")),
     ];
 
     /// docs/design.md section 6: (name, causality, type, unit).

@@ -154,6 +154,30 @@ pub const ROTARY: &[Rotary] = &[
         "Moment of inertia J of the rotating parts about the axis (kg.m2), 0 < inertia. With torque_max it sets the largest angular acceleration a_max = torque_max/inertia.",
     ),
     rotary(
+        "mass_min",
+        "inertia_min",
+        "kg.m2",
+        "Smallest moment of inertia the load may have (kg.m2), 0 < inertia_min <= inertia: with inertia_max the support of a load known only to a range (a payload, a gearbox); the rule then works over the inertia and the level (minimax_no_overshoot brakes for the largest inertia and the lowest level) and adaptation = posterior learns both. 0 = inertia (the inertia is known).",
+    ),
+    rotary(
+        "mass_max",
+        "inertia_max",
+        "kg.m2",
+        "Largest moment of inertia the load may have (kg.m2), inertia <= inertia_max < inf (see inertia_min); 0 = inertia (the inertia is known).",
+    ),
+    rotary(
+        "mass_mean",
+        "inertia_mean",
+        "kg.m2",
+        "Posterior mean of the moment of inertia (kg.m2): with inertia_min < inertia_max and adaptation = posterior at a constant level, learnt from the angular velocity readings; otherwise the mean of the inertia uniform on its support (inertia itself when it is known).",
+    ),
+    rotary(
+        "mass_std",
+        "inertia_std",
+        "kg.m2",
+        "Posterior standard deviation of the moment of inertia (kg.m2), as inertia_mean (0 when the inertia is known).",
+    ),
+    rotary(
         "force_max",
         "torque_max",
         "N.m",

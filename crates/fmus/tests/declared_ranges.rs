@@ -133,6 +133,9 @@ const CONTROLLER: &[Range] = &[
     ("actuator_time_constant", none, Incl(0.0), Incl(1.0)),
     ("position_noise", none, Incl(0.0), Free),
     ("velocity_noise", none, Incl(0.0), Free),
+    // a load known to a range: 0 = mass, else mass_min <= mass <= mass_max
+    ("mass_min", none, Incl(0.0), Joint),
+    ("mass_max", none, Incl(0.0), Free),
 ];
 
 const PLANT: &[Range] = &[

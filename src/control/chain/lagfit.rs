@@ -17,6 +17,14 @@
 //! For each lag it also keeps the largest force a body at rest withstood,
 //! so that the level a resting body proves can be taken again for the
 //! lag found.
+//!
+//! With a mass known only to a range (docs/design.md section 12) `a_max`
+//! is not known either, and a wrong `a_max` makes `z` drift with the force
+//! as a wrong lag does. Then each lag's fit is the regression of
+//! `y = sign(v)·Δv/(a·h)` on `x = sign(v)·∫F dt/h` with an intercept
+//! (`y = ρ·x − ρ·ν`, `ρ = a_max/a` for a fixed `a`), and its variance is
+//! the regression's residual one: for the right lag it vanishes whatever
+//! the mass.
 
 use serde::{Deserialize, Serialize};
 
@@ -47,6 +55,22 @@ pub struct LagFit {
     pub rest_peak: [f64; CANDIDATES],
     /// Sliding steps seen.
     steps: u32,
+    /// A mass known to a range: the regression's sums, per lag.
+    #[serde(default)]
+    regression: Option<Regression>,
+}
+
+/// The sums of the regression of `y` on `x` per lag (`y` is the same for
+/// every lag).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Regression {
+    /// The fixed `a` the velocity changes are divided by.
+    a: f64,
+    sx: [f64; CANDIDATES],
+    sxx: [f64; CANDIDATES],
+    sxy: [f64; CANDIDATES],
+    sy: f64,
+    syy: f64,
 }
 
 /// One step's evidence.
@@ -81,6 +105,23 @@ impl LagFit {
             sum_sq: [0.0; CANDIDATES],
             rest_peak: [0.0; CANDIDATES],
             steps: 0,
+            regression: None,
+        }
+    }
+
+    /// No readings yet, for a mass known only to a range: the velocity
+    /// changes are divided by the fixed `a` (any `a_max` of the range).
+    pub fn for_mass_range(f0: f64, a: f64) -> Self {
+        Self {
+            regression: Some(Regression {
+                a,
+                sx: [0.0; CANDIDATES],
+                sxx: [0.0; CANDIDATES],
+                sxy: [0.0; CANDIDATES],
+                sy: 0.0,
+                syy: 0.0,
+            }),
+            ..Self::new(f0)
         }
     }
 
@@ -100,25 +141,55 @@ impl LagFit {
         let mut next = *self;
         let slides = r.v0 != 0.0 && r.v1 != 0.0 && r.v0.signum() == r.v1.signum();
         let dir = r.v1.signum();
+        let y = next
+            .regression
+            .as_ref()
+            .map(|g| dir * (r.v1 - r.v0) / (g.a * r.h));
         for j in 0..CANDIDATES {
             let (i, f1, peak) = impulse(j, self.forces[j]);
             next.forces[j] = f1;
-            if slides {
-                let z = dir * (i - (r.v1 - r.v0) / a_max) / r.h;
-                next.sum[j] += z;
-                next.sum_sq[j] += z * z;
+            match (&mut next.regression, y) {
+                (Some(g), Some(y)) if slides => {
+                    let x = dir * i / r.h;
+                    g.sx[j] += x;
+                    g.sxx[j] += x * x;
+                    g.sxy[j] += x * y;
+                }
+                _ if slides => {
+                    let z = dir * (i - (r.v1 - r.v0) / a_max) / r.h;
+                    next.sum[j] += z;
+                    next.sum_sq[j] += z * z;
+                }
+                _ => {}
             }
             if r.at_rest {
                 next.rest_peak[j] = next.rest_peak[j].max(peak);
             }
         }
+        if let (Some(g), Some(y)) = (&mut next.regression, y)
+            && slides
+        {
+            g.sy += y;
+            g.syy += y * y;
+        }
         next.steps += u32::from(slides);
         next
     }
 
-    /// The variance of `z` per lag.
+    /// The variance of `z` per lag (with a mass known to a range, the
+    /// regression's residual variance).
     fn variance(&self, j: usize) -> f64 {
         let n = f64::from(self.steps);
+        if let Some(g) = &self.regression {
+            let vx = g.sxx[j] / n - (g.sx[j] / n).powi(2);
+            let vy = g.syy / n - (g.sy / n).powi(2);
+            let cxy = g.sxy[j] / n - g.sx[j] * g.sy / (n * n);
+            return if vx > 0.0 {
+                (vy - cxy * cxy / vx).max(0.0)
+            } else {
+                vy.max(0.0)
+            };
+        }
         (self.sum_sq[j] / n - (self.sum[j] / n).powi(2)).max(0.0)
     }
 
@@ -189,6 +260,80 @@ mod tests {
             (v, f) = (v1, f1);
         }
         fit.found()
+    }
+
+    /// As [`fit`], the plant's `a_max` `a` unknown to the fit (a mass
+    /// known to a range), the fit regressing on the impulse.
+    fn fit_range(t_told: f64, t_true: f64, a: f64) -> Option<(f64, f64)> {
+        let (nu, h) = (0.3, 1e-3);
+        let mut fit = LagFit::for_mass_range(0.5, 0.9);
+        let (mut v, mut f) = (0.1, 0.5);
+        for _ in 0..20 {
+            let e = -(-h / t_true).exp_m1();
+            let i = h - (f - 1.0) * t_true * (-h / t_true).exp_m1();
+            let v1 = v + a * (i - nu * h);
+            let f1 = 1.0 - (1.0 - f) * (1.0 - e);
+            let r = StepReadings {
+                v0: v,
+                v1,
+                at_rest: false,
+                h,
+            };
+            // the a_max passed is not used
+            fit = fit.update(f64::NAN, r, |j, f0| {
+                let t = t_told * ratio(j);
+                let i = h + (f0 - 1.0) * t * -(-h / t).exp_m1();
+                (i, 1.0 + (f0 - 1.0) * (-h / t).exp(), 0.0)
+            });
+            (v, f) = (v1, f1);
+        }
+        fit.found()
+    }
+
+    #[test]
+    fn with_a_mass_range_the_lag_is_found_whatever_the_mass() {
+        // a 10 % heavier or lighter load than the fit's `a` assumes: z
+        // drifts as under a wrong lag, the regression does not
+        for a in [1.0 / 1.1, 1.0, 1.0 / 0.9] {
+            assert_eq!(fit_range(0.035, 0.035, a), None, "a {a}");
+            let (r, _) = fit_range(0.035, 0.05, a).unwrap();
+            assert!(
+                (0.035 * r - 0.05).abs() < 0.05 * 0.05,
+                "a {a}: {}",
+                0.035 * r
+            );
+        }
+        // the fit of a known a_max, told the wrong one, finds a wrong lag
+        // or none: the regression is needed
+        let wrong = |t_told: f64, t_true: f64| {
+            let (a_true, a_told, nu, h) = (1.1, 1.0, 0.3, 1e-3);
+            let mut fit = LagFit::new(0.5);
+            let (mut v, mut f) = (0.1, 0.5);
+            for _ in 0..20 {
+                let e = -(-h / t_true).exp_m1();
+                let i = h - (f - 1.0) * t_true * (-h / t_true).exp_m1();
+                let v1 = v + a_true * (i - nu * h);
+                let f1 = 1.0 - (1.0 - f) * (1.0 - e);
+                let r = StepReadings {
+                    v0: v,
+                    v1,
+                    at_rest: false,
+                    h,
+                };
+                fit = fit.update(a_told, r, |j, f0| {
+                    let t = t_told * ratio(j);
+                    let i = h + (f0 - 1.0) * t * -(-h / t).exp_m1();
+                    (i, 1.0 + (f0 - 1.0) * (-h / t).exp(), 0.0)
+                });
+                (v, f) = (v1, f1);
+            }
+            fit.found()
+        };
+        assert!(
+            wrong(0.035, 0.05).is_none_or(|(r, _)| (0.035 * r - 0.05).abs() > 0.05 * 0.05),
+            "{:?}",
+            wrong(0.035, 0.05)
+        );
     }
 
     #[test]

@@ -293,7 +293,16 @@ impl Chain {
                     && params.actuator_time_constant > 0.0
                     && law.shape.is_coulomb()
                     && closed.actuator() == Actuator::Proportional)
-                    .then(|| Box::new(LagFit::new(0.0))),
+                    .then(|| {
+                        // a mass known to a range: the fit regresses on the
+                        // impulse (docs/design.md section 12)
+                        let range = closed.law().range();
+                        Box::new(if range.is_point() {
+                            LagFit::new(0.0)
+                        } else {
+                            LagFit::for_mass_range(0.0, range.lo)
+                        })
+                    }),
                 readings: None,
                 proved_level: 0.0,
             },
@@ -613,8 +622,11 @@ impl Chain {
                 (axis, axis, s)
             }
             (None, Some(p)) if stop_law.is_some() => (
+                // the prediction at the posterior's mean (with a mass
+                // known to a range, the mean pair: docs/design.md section 12)
                 Axis {
                     nu: p.mean.max(proved_level),
+                    a_max: p.a_mean,
                     ..self.axis(closed, 0.0, proved_level, lag)
                 },
                 self.axis(closed, 0.0, proved_level, lag),

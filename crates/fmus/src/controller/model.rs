@@ -28,6 +28,7 @@ use rtoc::control::controller::{
 };
 use rtoc::control::decision::Rule;
 use rtoc::control::law::{LawParams, Structure, VelocityLimit};
+use rtoc::control::load::{AccelRange, MassSupport};
 use rtoc::control::openloop::{OpenLoop, OpenLoopKind, OpenLoopParams};
 use rtoc::control::oracle::Mechanics;
 use rtoc::control::posterior::{self, AdaptationParams, Estimator, Memory as LevelMemory};
@@ -61,6 +62,9 @@ pub struct Controller {
     /// The prior's mean and standard deviation (`nu_mean`, `nu_std`
     /// without adaptation).
     prior_moments: (f64, f64),
+    /// The told mass and its support (`mass_mean`, `mass_std`: the
+    /// support's moments without what the adaptive estimate learns).
+    mass: MassSupport,
     /// The last decision and what it was made from, so that `fmi2DoStep`
     /// commits the decision the master read without evaluating the law a
     /// second time. Measured (`cargo xtask bench`, instructions per step):
@@ -147,7 +151,7 @@ fn adaptation(
     kind: &Kind,
     rule: Rule,
     prior: &rtoc::density::Density,
-    a_max: f64,
+    (a_max, range): (f64, AccelRange),
     shape: rtoc::friction::FrictionShape,
 ) -> Result<Option<Estimator>, ParamError> {
     let (credibility, noise) = (v.real(var::CREDIBILITY), v.real(var::ADAPTATION_NOISE));
@@ -184,6 +188,7 @@ fn adaptation(
         a_max,
         shape,
     })
+    .and_then(|e| e.with_mass_range(range))
     .map(Some)
 }
 
@@ -442,12 +447,34 @@ impl Model for Controller {
     fn initialize(v: &Values, experiment: &Experiment, log: &Logger) -> Result<Self, ModelError> {
         let s = var::SHARED;
         let force_max = v.real(s.force_max);
-        let a_max = rtoc::error::a_max(v.real(s.mass), force_max)?;
+        let mass = MassSupport::from_parameters(
+            v.real(s.mass),
+            v.real(var::MASS_MIN),
+            v.real(var::MASS_MAX),
+        )?;
+        let (a_max, range) = mass.accel(force_max)?;
         let shape = s.friction_shape(v)?;
         let density = s.density(v)?;
         let nu_hat = rule(v)?.estimate(&density)?;
         let kind = structure(v)?;
-        let estimator = adaptation(v, &kind, rule(v)?, &density, a_max, shape)?;
+        if matches!(kind, Kind::Open(_)) && !mass.is_point() {
+            let (name, value) = if mass.min != mass.mass {
+                ("mass_min", v.real(var::MASS_MIN))
+            } else {
+                ("mass_max", v.real(var::MASS_MAX))
+            };
+            return Err(ParamError::real(
+                name,
+                value,
+                format!(
+                    "0 or mass = {} with an open-loop structure (a known mass: its plan draws \
+                     realisations of the level for the told mass)",
+                    mass.mass
+                ),
+            )
+            .into());
+        }
+        let estimator = adaptation(v, &kind, rule(v)?, &density, (a_max, range), shape)?;
         let actuator = Actuator::from(params::item(v, var::ACTUATOR)?);
         let sample_period = non_negative("sample_period", v.real(var::SAMPLE_PERIOD))?;
         // checked whatever the structure: a bad value is an error even where unused
@@ -461,7 +488,8 @@ impl Model for Controller {
             law: LawParams {
                 structure: law_structure,
                 shape,
-                a_max,
+                // the told mass's, or the one the rule picks from its support
+                a_max: rule(v)?.acceleration(a_max, range),
                 support: density.support(),
                 nu_hat,
                 nu_tilde_offset: v.real(var::NU_TILDE_OFFSET),
@@ -477,7 +505,8 @@ impl Model for Controller {
             },
             position_tolerance: v.real(var::POSITION_TOLERANCE),
             velocity_tolerance: v.real(var::VELOCITY_TOLERANCE),
-        })?;
+        })?
+        .with_mass_range(range)?;
         let mut closed = match estimator {
             None => closed,
             Some(e) => {
@@ -510,6 +539,7 @@ impl Model for Controller {
             sample_period: (sample_period > 0.0).then_some(sample_period),
             last_step: None,
             prior_moments: posterior::moments(&density),
+            mass,
             memo: None,
             estimate_shown: false,
             chain_step: None,
@@ -544,10 +574,19 @@ impl Model for Controller {
                 (None, Some(s)) => (s.mean, s.std),
                 (None, None) => self.prior_moments,
             };
+            // the posterior's relative moments of the mass, or the support's
+            let (mass_mean, mass_std) = match self.closed.posterior() {
+                Some(s) if !self.mass.is_point() => {
+                    (self.mass.mass * s.mass.0, self.mass.mass * s.mass.1)
+                }
+                _ => self.mass.moments(),
+            };
             v.set_reals([
                 (var::NU_HAT, step.map_or(self.closed.nu_hat(), |s| s.level)),
                 (var::NU_MEAN, mean),
                 (var::NU_STD, std),
+                (var::MASS_MEAN, mass_mean),
+                (var::MASS_STD, mass_std),
             ]);
             self.estimate_shown = self.closed.posterior().is_none() && self.chain.is_none();
         }

@@ -252,6 +252,31 @@ pub const VARIABLES: &[Variable] = &[
         "m/s",
         "The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop and with adaptation = posterior on noisy readings alone, whose fitted velocity is internal).",
     ),
+    // A load known only to a range (docs/design.md section 12).
+    Variable::parameter_real(
+        "mass_min",
+        0.0,
+        "kg",
+        "Lightest mass the load may have (kg), 0 < mass_min <= mass: with mass_max the support of a load known only to a range (a payload, a gearbox); the rule then works over the mass and the level (minimax_no_overshoot brakes for the heaviest mass and the lowest level) and adaptation = posterior learns both. 0 = mass (the mass is known).",
+    )
+    .min(0.0),
+    Variable::parameter_real(
+        "mass_max",
+        0.0,
+        "kg",
+        "Heaviest mass the load may have (kg), mass <= mass_max < inf (see mass_min); 0 = mass (the mass is known).",
+    )
+    .min(0.0),
+    Variable::output_real(
+        "mass_mean",
+        "kg",
+        "Posterior mean of the mass (kg): with mass_min < mass_max and adaptation = posterior at a constant level, learnt from the velocity readings; otherwise the mean of the mass uniform on its support (mass itself when it is known).",
+    ),
+    Variable::output_real(
+        "mass_std",
+        "kg",
+        "Posterior standard deviation of the mass (kg), as mass_mean (0 when the mass is known).",
+    ),
 ];
 
 /// The model description of `TimeOptimalController`.
@@ -355,6 +380,14 @@ pub mod var {
     pub const POSITION_ESTIMATE: RealVar = RealVar::named(T, "position_estimate");
     /// `velocity_estimate`.
     pub const VELOCITY_ESTIMATE: RealVar = RealVar::named(T, "velocity_estimate");
+    /// `mass_min`.
+    pub const MASS_MIN: RealVar = RealVar::named(T, "mass_min");
+    /// `mass_max`.
+    pub const MASS_MAX: RealVar = RealVar::named(T, "mass_max");
+    /// `mass_mean`.
+    pub const MASS_MEAN: RealVar = RealVar::named(T, "mass_mean");
+    /// `mass_std`.
+    pub const MASS_STD: RealVar = RealVar::named(T, "mass_std");
     /// The parameters shared with the plant.
     pub const SHARED: Shared = Shared::of(T);
 }
