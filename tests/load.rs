@@ -229,14 +229,15 @@ fn the_switching_step_identifies_the_pair() {
             let dec = c.evaluate(t, &inputs, Some(H)).unwrap();
             c.commit(t, &inputs, &dec);
             let s = *c.posterior().unwrap();
+            let l = *c.load().unwrap();
             if switched.is_none() && k > 10 {
                 // the ridge's heaviest end: ρ(1 − ν) = a(1 − ν_true)
                 let drive = a * (1.0 - nu);
                 let heaviest = (1.0f64 / 1.1).max(drive / (1.0 - 0.2));
                 assert!(
-                    (s.a_hat - heaviest).abs() <= 1e-3 * heaviest,
+                    (l.a_hat - heaviest).abs() <= 1e-3 * heaviest,
                     "mass {mass}: a_hat {} before the switch, the ridge's end {heaviest}",
-                    s.a_hat
+                    l.a_hat
                 );
             }
             if let Some(at) = switched
@@ -244,15 +245,15 @@ fn the_switching_step_identifies_the_pair() {
             {
                 // the switching step's reading is in: the pair
                 assert!(
-                    (s.a_hat - a).abs() <= 1e-3 * a && (s.nu_hat - nu).abs() <= 1e-3,
+                    (l.a_hat - a).abs() <= 1e-3 * a && (s.nu_hat - nu).abs() <= 1e-3,
                     "mass {mass}, level {nu}: ({}, {})",
-                    s.a_hat,
+                    l.a_hat,
                     s.nu_hat
                 );
                 assert!(
-                    (s.mass.0 - mass).abs() <= 1e-3 * mass,
+                    (l.mass.0 - mass).abs() <= 1e-3 * mass,
                     "mass {mass}: {:?}",
-                    s.mass
+                    l.mass
                 );
                 assert!((s.mean - nu).abs() <= 1e-3, "level {nu}: {}", s.mean);
                 break;

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use super::controller::Inputs;
 use super::family::LevelFamily;
 use super::model::Model;
-use super::posterior::{Estimator, Evidence, Summary, time_to_go};
+use super::posterior::{Estimator, Evidence, LoadSummary, Summary, time_to_go};
 
 /// The adaptive estimate's settings and memory.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -33,9 +33,16 @@ pub struct Adaptive {
     family: LevelFamily,
     evidence: Evidence,
     summary: Summary,
+    /// What the posterior says of the mass (docs/design.md section 12).
+    load: LoadSummary,
     /// The direction of motion (±1, target frame) in which braking began,
     /// while the body has not stopped or reversed since; 0 otherwise.
     braking: f64,
+    /// A mass known to a range: the pair's information the summary was
+    /// made from, so that a step that added none (at rest, holding) does
+    /// not make it again. Derived, not part of the memory.
+    #[serde(skip)]
+    summarised: Option<[f64; 5]>,
 }
 
 /// What an [`Adaptive`] learned ([`Adaptive::memory`]): the evidence, its
@@ -45,6 +52,7 @@ pub struct Adaptive {
 pub struct AdaptiveMemory {
     evidence: Evidence,
     summary: Summary,
+    load: LoadSummary,
     braking: f64,
 }
 
@@ -54,6 +62,7 @@ impl Adaptive {
         AdaptiveMemory {
             evidence: self.evidence,
             summary: self.summary,
+            load: self.load,
             braking: self.braking,
         }
     }
@@ -63,7 +72,9 @@ impl Adaptive {
     pub fn restore(&mut self, memory: AdaptiveMemory) {
         self.evidence = memory.evidence;
         self.summary = memory.summary;
+        self.load = memory.load;
         self.braking = memory.braking;
+        self.summarised = None;
     }
 
     /// The estimate before any reading: the rule on the prior; `family`
@@ -71,12 +82,15 @@ impl Adaptive {
     pub fn new(estimator: Estimator, family: LevelFamily) -> Self {
         let evidence = Evidence::default();
         let summary = estimator.summary(&evidence, 0.0);
+        let load = estimator.prior_load();
         Self {
             estimator,
             family,
             evidence,
             summary,
+            load,
             braking: 0.0,
+            summarised: None,
         }
     }
 
@@ -85,12 +99,19 @@ impl Adaptive {
     pub fn forget(&mut self) {
         self.evidence = Evidence::default();
         self.summary = self.estimator.summary(&self.evidence, 0.0);
+        self.load = self.estimator.prior_load();
         self.braking = 0.0;
+        self.summarised = None;
     }
 
     /// The estimate, the posterior moments and the credible bounds.
     pub fn summary(&self) -> &Summary {
         &self.summary
+    }
+
+    /// What the posterior says of the mass.
+    pub fn load(&self) -> &LoadSummary {
+        &self.load
     }
 
     /// The curves of the levels the estimate can take.
@@ -148,7 +169,15 @@ impl Adaptive {
             }
             super::posterior::Memory::Position { .. } => x1.abs(),
         };
-        self.summary = est.summary(&self.evidence, horizon);
+        if est.learns_the_mass() {
+            let key = est.pair_information(&self.evidence);
+            if key != self.summarised {
+                (self.summary, self.load) = Self::pair_summary(est, &self.evidence);
+                self.summarised = key;
+            }
+        } else {
+            self.summary = est.summary(&self.evidence, horizon);
+        }
         est.applied(&mut self.evidence, time, y, x, u);
         // u and x2 in the frame: the sign of the frame is that of w's mirror
         let m = if inputs.target_velocity < 0.0 {
@@ -168,13 +197,24 @@ impl Adaptive {
         } else if m * u * dir < 0.0 && x1 * dir < 0.0 {
             self.braking = dir;
         }
-        (self.summary.nu_hat, self.summary.a_hat)
+        (self.summary.nu_hat, self.load.a_hat)
+    }
+
+    /// The summaries of the pair (a mass known to a range), made again
+    /// only when its information changed (it is all they depend on); out
+    /// of line: the loop of a known mass keeps nothing for it.
+    #[inline(never)]
+    fn pair_summary(est: &Estimator, evidence: &Evidence) -> (Summary, LoadSummary) {
+        est.pair_summary(evidence)
     }
 
     /// The control `u` of the law (target frame state `(x1, x2)`, target
     /// velocity `w`, fit standard error `se`, step `h`) with the guards near
     /// the stop, while the body moves toward a rest target; `model` is the
-    /// controller's model with the estimate.
+    /// controller's model with the estimate. Inlined into the closed
+    /// loop's step: out of line the adaptive steps cost about 20
+    /// instructions more (`cargo xtask bench steps`).
+    #[inline]
     pub fn guard(&self, model: &Model, x: (f64, f64), w: f64, se: f64, h: f64, u: f64) -> f64 {
         let (x1, x2) = x;
         // along the motion: speed and control in the direction of x2
@@ -191,13 +231,10 @@ impl Adaptive {
             let v = x2.abs() - 3.0 * se;
             if v > 0.0 {
                 // the highest braking the posterior allows (with a mass
-                // known to a range, the lightest mass's point)
-                let upper = Model {
-                    levels: [self.summary.upper; 3],
-                    a_max: [self.summary.a_upper; 3],
-                    ..*model
-                };
-                let floor = dir * upper.velocity_control(dir * v, 0.0, h);
+                // known to a range, the lightest mass's point; else the
+                // model's own a_max)
+                let (nu, a) = (self.summary.upper, self.load.a_upper);
+                let floor = dir * model.velocity_control_at(nu, a, dir * v, 0.0, h);
                 if along < floor {
                     along = floor.min(1.0);
                 }

@@ -45,7 +45,7 @@ use super::geometry::Part;
 use super::law::{Law, LawParams, LawValue, Structure};
 use super::load::AccelRange;
 use super::model::Model;
-use super::posterior::{Estimator, Summary};
+use super::posterior::{Estimator, LoadSummary, Summary};
 use super::region::Region;
 use crate::error::{ParamError, ParamResult, positive};
 use crate::numerics::root::brent_with;
@@ -257,12 +257,8 @@ impl ClosedLoop {
         let s = p.support;
         let family = LevelFamily::new(&p.shape, p.a_max, s.nu_min - off, s.nu_max);
         let adaptive = Adaptive::new(estimator, family);
-        let summary = adaptive.summary();
-        if !Arc::make_mut(&mut self.law).set_estimate(
-            adaptive.family(),
-            summary.nu_hat,
-            summary.a_hat,
-        ) {
+        let (nu_hat, a_hat) = (adaptive.summary().nu_hat, adaptive.load().a_hat);
+        if !Arc::make_mut(&mut self.law).set_estimate(adaptive.family(), nu_hat, a_hat) {
             return Err(ParamError::new(
                 "adaptation",
                 "posterior",
@@ -287,14 +283,20 @@ impl ClosedLoop {
     pub(crate) fn forget_evidence(&mut self) {
         if let Some(a) = self.adaptive.as_deref_mut() {
             a.forget();
-            let s = a.summary();
-            Arc::make_mut(&mut self.law).set_estimate(a.family(), s.nu_hat, s.a_hat);
+            let (nu_hat, a_hat) = (a.summary().nu_hat, a.load().a_hat);
+            Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat, a_hat);
         }
     }
 
     /// The adaptive estimate's posterior summary, if adapting.
     pub fn posterior(&self) -> Option<&Summary> {
         self.adaptive.as_deref().map(Adaptive::summary)
+    }
+
+    /// What the adaptive estimate says of the mass, if adapting
+    /// (docs/design.md section 12).
+    pub fn load(&self) -> Option<&LoadSummary> {
+        self.adaptive.as_deref().map(Adaptive::load)
     }
 
     /// The law.
@@ -342,8 +344,8 @@ impl ClosedLoop {
         self.switch_count = memory.switch_count;
         if let (Some(a), Some(m)) = (self.adaptive.as_deref_mut(), memory.adaptive) {
             a.restore(m);
-            let s = a.summary();
-            Arc::make_mut(&mut self.law).set_estimate(a.family(), s.nu_hat, s.a_hat);
+            let (nu_hat, a_hat) = (a.summary().nu_hat, a.load().a_hat);
+            Arc::make_mut(&mut self.law).set_estimate(a.family(), nu_hat, a_hat);
         }
     }
 
@@ -443,14 +445,12 @@ impl ClosedLoop {
         let p = self.law.params();
         let inner = self.law.inner(w);
         Model {
-            // the a_max and levels of the inner curve's parts
-            // (Law::model_a_max, Law::model_level)
-            a_max: [
-                inner.reverse.a_max(),
-                inner.below.a_max(),
-                inner.above.a_max(),
-            ],
+            a_max: p.a_max,
+            // a moving target's parts above and below w_f: their curves'
+            // a_max (Law::model_a_max)
+            a_moving: self.law.moving_a_max(),
             shape: p.shape,
+            // the levels of the inner curve's parts (Law::model_level)
             levels: [inner.reverse.nu(), inner.below.nu(), inner.above.nu()],
             w,
         }
@@ -680,7 +680,7 @@ impl ClosedLoop {
         // make the velocity correction alternate every step.
         let model = || Model {
             levels: [self.nu_hat(); 3],
-            a_max: [self.law.params().a_max; 3],
+            a_moving: self.law.params().a_max,
             ..self.model(f.w)
         };
         let mode = if f.w == 0.0 { Mode::Hold } else { Mode::Cruise };
@@ -808,8 +808,7 @@ impl ClosedLoop {
         }
         let model = self.model(f.w);
         let nu_max = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
-        let a_min = model.a_max[0].min(model.a_max[1]).min(model.a_max[2]);
-        if Self::no_switch_within(f, &v0, (a_min, a_max), nu_max, h) {
+        if Self::no_switch_within(f, &v0, (model.a_smallest(), a_max), nu_max, h) {
             return (u0, Mode::Law);
         }
         self.switch_within(f, &model, h, &v0)
@@ -1070,7 +1069,7 @@ mod tests {
             let model = cl.model(w);
             let v0 = cl.law.bang(x1, x2, w);
             let nu = model.levels.iter().fold(0.0f64, |m, l| m.max(l.abs()));
-            let a = (model.a_max[0], model.a_largest());
+            let a = (model.a_smallest(), model.a_largest());
             if v0.u != 0.0 && ClosedLoop::no_switch_within(&f, &v0, a, nu, h) {
                 for u in [u, v0.u, -1.0, 1.0] {
                     let e = model.advance((x1, x2), u, h);

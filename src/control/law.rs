@@ -146,12 +146,11 @@ pub struct Law {
     /// The support's extremes, for the region output.
     lowest: Level,
     highest: Level,
-    /// The `(ν̂, a_max)` whose curves from a family
-    /// [`set_estimate`](Self::set_estimate) put in `estimate` (`None`: the
-    /// curves built with the law): an estimate that did not move needs no
-    /// new curves.
+    /// The `ν̂` whose curves from a family [`set_estimate`](Self::set_estimate)
+    /// put in `estimate` (`None`: the curves built with the law), at the
+    /// law's `a_max`: an estimate that did not move needs no new curves.
     #[serde(default)]
-    followed: Option<(f64, f64)>,
+    followed: Option<f64>,
     /// The range of `a_max` over the mass support ([`with_range`](Self::with_range)).
     range: AccelRange,
 }
@@ -270,16 +269,21 @@ impl Law {
 
     /// Moves the estimate `ν̂` (rest targets, and `ν̂3` of moving targets)
     /// and its band's outer level to `nu_hat`, and their curves' `a_max`
-    /// to `a_max`, with the curves of `family` (the adaptive estimate,
-    /// docs/design.md sections 9 and 12). Returns `false`, changing
-    /// nothing, where the family does not cover the levels, `nu_hat` is
-    /// out of `(−1, 1)` with its band or `a_max` out of the range.
+    /// to `a_max` (in the law's range), with the curves of `family` (the
+    /// adaptive estimate, docs/design.md sections 9 and 12). Returns
+    /// `false`, changing nothing, where the family does not cover the
+    /// levels or `nu_hat` is out of `(−1, 1)` with its band.
     pub fn set_estimate(&mut self, family: &LevelFamily, nu_hat: f64, a_max: f64) -> bool {
+        debug_assert!(
+            self.range.contains(a_max),
+            "{a_max} outside {:?}",
+            self.range
+        );
         let off = self.band_offset();
-        if !(nu_hat.abs() < 1.0 && (nu_hat - off) > -1.0 && self.range.contains(a_max)) {
+        if !(nu_hat.abs() < 1.0 && (nu_hat - off) > -1.0) {
             return false;
         }
-        if self.followed == Some((nu_hat, a_max)) {
+        if self.followed == Some(nu_hat) && self.params.a_max == a_max {
             return true;
         }
         let Band { inner, outer } = &mut self.estimate;
@@ -288,7 +292,7 @@ impl Law {
         }
         self.params.nu_hat = nu_hat;
         self.params.a_max = a_max;
-        self.followed = Some((nu_hat, a_max));
+        self.followed = Some(nu_hat);
         true
     }
 
@@ -344,6 +348,13 @@ impl Law {
             Part::Below => c.below.a_max(),
             Part::Reverse => c.reverse.a_max(),
         }
+    }
+
+    /// The `a_max` of a moving target's parts above and below `w_f` (the
+    /// estimate's own but for a mass known to a range: the heaviest mass).
+    #[inline]
+    pub fn moving_a_max(&self) -> f64 {
+        self.above.inner.a_max()
     }
 
     /// The band offset `|ν̂ − ν̃|` on every part (the same on all).

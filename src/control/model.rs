@@ -21,10 +21,13 @@ pub type State = (f64, f64);
 /// The controller's prediction model for one target velocity `w >= 0`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Model {
-    /// `a_max` (m/s²) on `x2 < 0`, `0 <= x2 <= w`, `x2 > w` (the same on
-    /// all but for a moving target with a mass known to a range,
-    /// docs/design.md section 12).
-    pub a_max: [f64; 3],
+    /// `a_max` (m/s²): of a rest target, and of a moving target's part
+    /// `x2 < 0`.
+    pub a_max: f64,
+    /// `a_max` (m/s²) of a moving target's parts `0 <= x2 <= w` and
+    /// `x2 > w`: `a_max` itself but for a mass known to a range
+    /// (docs/design.md section 12), where they take the heaviest mass.
+    pub a_moving: f64,
     /// The assumed friction shape.
     pub shape: FrictionShape,
     /// Levels on `x2 < 0`, `0 <= x2 <= w`, `x2 > w`.
@@ -59,33 +62,36 @@ fn substeps(y: f64) -> usize {
 }
 
 impl Model {
-    /// The index of part `p` in [`levels`](Self::levels) and
-    /// [`a_max`](Self::a_max).
-    #[inline]
-    fn index(p: Part) -> usize {
-        match p {
-            Part::Reverse => 0,
-            Part::Below => 1,
-            Part::Above => 2,
-        }
-    }
-
     /// The level on part `p`.
     #[inline]
     fn level(&self, p: Part) -> f64 {
-        self.levels[Self::index(p)]
+        match p {
+            Part::Reverse => self.levels[0],
+            Part::Below => self.levels[1],
+            Part::Above => self.levels[2],
+        }
     }
 
     /// `a_max` on part `p`.
     #[inline]
     fn a(&self, p: Part) -> f64 {
-        self.a_max[Self::index(p)]
+        if p == Part::Reverse || self.w == 0.0 {
+            self.a_max
+        } else {
+            self.a_moving
+        }
     }
 
     /// The largest `a_max` of the parts.
     #[inline]
     pub fn a_largest(&self) -> f64 {
-        self.a_max[0].max(self.a_max[1]).max(self.a_max[2])
+        self.a_max.max(self.a_moving)
+    }
+
+    /// The smallest `a_max` of the parts.
+    #[inline]
+    pub fn a_smallest(&self) -> f64 {
+        self.a_max.min(self.a_moving)
     }
 
     /// Coulomb friction's acceleration while moving with velocity `x2 != 0`
@@ -290,6 +296,21 @@ impl Model {
     /// velocity ramp (Simpson; exact for Coulomb). May lie outside `[−1, 1]`.
     pub fn velocity_control(&self, x2: f64, v: f64, dt: f64) -> f64 {
         let dir = if x2 != 0.0 { x2.signum() } else { v.signum() };
+        let part = Part::of(
+            if x2 != 0.0 {
+                x2
+            } else {
+                dir * f64::MIN_POSITIVE
+            },
+            self.w,
+        );
+        self.velocity_control_at(self.level(part), self.a(part), x2, v, dt)
+    }
+
+    /// [`velocity_control`](Self::velocity_control) at the level `nu` and
+    /// `a_max` `a` whatever the part (a bound of the posterior).
+    pub fn velocity_control_at(&self, nu: f64, a: f64, x2: f64, v: f64, dt: f64) -> f64 {
+        let dir = if x2 != 0.0 { x2.signum() } else { v.signum() };
         if dir == 0.0 {
             return 0.0;
         }
@@ -300,17 +321,8 @@ impl Model {
                 self.shape.f(z)
             }
         };
-        let part = Part::of(
-            if x2 != 0.0 {
-                x2
-            } else {
-                dir * f64::MIN_POSITIVE
-            },
-            self.w,
-        );
-        let nu = self.level(part);
         let mean_f = (f(x2) + 4.0 * f(0.5 * (x2 + v)) + f(v)) / 6.0;
-        (v - x2) / (self.a(part) * dt) + nu * mean_f
+        (v - x2) / (a * dt) + nu * mean_f
     }
 }
 
@@ -335,7 +347,7 @@ mod tests {
                 FrictionShape::stribeck(0.5, 0.05, 2.0).unwrap(),
                 FrictionShape::coulomb_viscous(0.3, 2.0).unwrap(),
             ][s];
-            let m = Model { a_max: [2.0; 3], shape, levels: [nu, 0.5 * nu, nu.abs()], w };
+            let m = Model { a_max: 2.0, a_moving: 2.0, shape, levels: [nu, 0.5 * nu, nu.abs()], w };
             let mid = m.midpoint((x1, x2), u, dt);
             let exact = m.advance((x1, x2), u, dt);
             if shape.is_coulomb() {
@@ -354,7 +366,8 @@ mod tests {
 
     fn coulomb(nu: f64) -> Model {
         Model {
-            a_max: [2.0; 3],
+            a_max: 2.0,
+            a_moving: 2.0,
             shape: FrictionShape::Coulomb,
             levels: [nu; 3],
             w: 0.0,

@@ -44,7 +44,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::density::Density;
+use crate::density::{Density, std_normal_cdf, std_normal_pdf, std_normal_sf};
 
 /// Nodes of the 10-point Gauss–Legendre rule on `[−1, 1]`.
 const GL_X: [f64; 10] = [
@@ -74,6 +74,9 @@ const GL_W: [f64; 10] = [
 ];
 /// The moments' window: this many standard deviations each side.
 const WINDOW: f64 = 4.0;
+/// A direction whose window is at most this share of the box's extent is
+/// narrow: the prior is constant across it.
+const NARROW: f64 = 0.05;
 /// A direction whose information is below this share of the largest is
 /// rounding, not evidence.
 const ROUNDING: f64 = 1e-12;
@@ -375,45 +378,51 @@ impl Credible {
     /// The lowest (`sign = 1`: smallest `ρ`, then smallest `τ`) or the
     /// highest (`sign = −1`) point of `C`.
     pub fn extreme(&self, sign: f64) -> Point {
-        let better = |a: Point, b: Point| {
-            if sign > 0.0 {
-                lex_less(a, b)
-            } else {
-                lex_less(b, a)
-            }
-        };
-        let pick = |candidates: &mut dyn Iterator<Item = Point>| {
-            candidates.fold(None, |best: Option<Point>, p| match best {
-                Some(b) if !better(p, b) => Some(b),
-                _ => Some(p),
-            })
+        let (lo, hi) = self.extremes();
+        if sign > 0.0 { lo } else { hi }
+    }
+
+    /// The lowest and the highest point of `C` (see
+    /// [`extreme`](Self::extreme)), from one pass over the candidates.
+    pub fn extremes(&self) -> (Point, Point) {
+        let mut found: Option<(Point, Point)> = None;
+        let mut take = |p: Point| {
+            found = Some(match found {
+                None => (p, p),
+                Some((lo, hi)) => (
+                    if lex_less(p, lo) { p } else { lo },
+                    if lex_less(hi, p) { p } else { hi },
+                ),
+            });
         };
         let q = &self.q;
-        let found = match q.rank {
-            0 => pick(&mut self.poly.vertices().iter().copied()),
-            1 => {
-                let clipped = self.strip(&self.poly, 0);
-                pick(&mut clipped.vertices().iter().copied())
-            }
+        match q.rank {
+            0 => self.poly.vertices().iter().for_each(|&p| take(p)),
+            1 => self
+                .strip(&self.poly, 0)
+                .vertices()
+                .iter()
+                .for_each(|&p| take(p)),
             _ => {
-                let own = self
-                    .ellipse_extreme(sign)
-                    .filter(|&p| self.poly.contains(p));
-                let inside = self
-                    .poly
-                    .vertices()
-                    .iter()
-                    .copied()
-                    .filter(|&p| q.at(p) <= self.level);
-                let cuts = self
-                    .poly
-                    .edges()
-                    .flat_map(|(a, b)| q.crossings(a, b, self.level))
-                    .flatten();
-                pick(&mut own.into_iter().chain(inside).chain(cuts))
+                for sign in [1.0, -1.0] {
+                    if let Some(p) = self
+                        .ellipse_extreme(sign)
+                        .filter(|&p| self.poly.contains(p))
+                    {
+                        take(p);
+                    }
+                }
+                for (a, b) in self.poly.edges() {
+                    if q.at(a) <= self.level {
+                        take(a);
+                    }
+                    for p in q.crossings(a, b, self.level).into_iter().flatten() {
+                        take(p);
+                    }
+                }
             }
-        };
-        found.unwrap_or(self.fit)
+        }
+        found.unwrap_or((self.fit, self.fit))
     }
 
     /// `poly` clipped to the strip where the term `k` alone keeps `Q`
@@ -455,6 +464,16 @@ impl Credible {
                 (lo, hi)
             }
         };
+        // a direction narrow against the box: the prior is constant across
+        // it, which is integrated in closed form
+        let narrow_along = |l: f64, e: Point| {
+            let (lo, hi) = self.poly.range(e);
+            2.0 * WINDOW / l.sqrt() <= NARROW * (hi - lo)
+        };
+        let narrow = q.rank >= 1 && narrow_along(l1, e1);
+        if narrow && q.rank == 2 && narrow_along(l2, e2) && self.inside(WINDOW) {
+            return self.gaussian();
+        }
         let (a1, b1) = window(0, l1, e1, m1, &self.poly);
         // the box within the first direction's window: its range along the
         // second direction
@@ -469,21 +488,36 @@ impl Credible {
                 let Some((lo, hi)) = chord(&band, e1, e2, s2) else {
                     continue;
                 };
+                // the second direction's factor (constant on the chord)
+                let outer = if q.rank == 2 {
+                    let d = s2 - m2;
+                    (-0.5 * l2 * d * d).exp()
+                } else {
+                    1.0
+                };
+                if narrow {
+                    acc.add_chord(self, prior, (lo, hi), s2, w2 * h2 * outer);
+                    continue;
+                }
                 let (c1, h1) = (0.5 * (lo + hi), 0.5 * (hi - lo));
                 for (&x1, &w1) in GL_X.iter().zip(&GL_W) {
                     let s1 = c1 + h1 * x1;
-                    let p = (s1 * e1.0 + s2 * e2.0, s1 * e1.1 + s2 * e2.1);
-                    let (rho, tau) = p;
+                    let (rho, tau) = (s1 * e1.0 + s2 * e2.0, s1 * e1.1 + s2 * e2.1);
                     if rho.is_nan() || rho <= 0.0 {
                         continue;
                     }
                     let nu = tau / rho;
                     // the mass uniform (density ∝ 1/ρ² in ρ), dτ = ρ dν
                     let density = prior.pdf(nu) / (rho * rho * rho);
-                    let like = (-(q.at(p) - self.q_min) * 0.5).exp();
-                    let weight = w2 * h2 * w1 * h1 * density * like;
+                    let d = s1 - m1;
+                    let first = if q.rank >= 1 {
+                        (-0.5 * l1 * d * d).exp()
+                    } else {
+                        1.0
+                    };
+                    let weight = w2 * h2 * w1 * h1 * density * first * outer;
                     if weight > 0.0 && weight.is_finite() {
-                        acc.add(weight, nu, 1.0 / rho, rho);
+                        acc.add(weight, (nu, 0.0), (1.0 / rho, 0.0), rho);
                     }
                 }
             }
@@ -500,6 +534,39 @@ impl Credible {
         })
     }
 
+    /// `true` when the ellipse of `k` standard deviations lies inside the box.
+    fn inside(&self, k: f64) -> bool {
+        let [(l1, e1, m1), (l2, e2, m2)] = self.q.terms;
+        let c = (m1 * e1.0 + m2 * e2.0, m1 * e1.1 + m2 * e2.1);
+        self.poly.edges().all(|(a, b)| {
+            // the outward normal of a counter-clockwise edge
+            let n = (b.1 - a.1, a.0 - b.0);
+            let (p1, p2) = (n.0 * e1.0 + n.1 * e1.1, n.0 * e2.0 + n.1 * e2.1);
+            let reach = k * (p1 * p1 / l1 + p2 * p2 / l2).sqrt();
+            n.0 * (c.0 - a.0) + n.1 * (c.1 - a.1) + reach <= 0.0
+        })
+    }
+
+    /// The moments of the likelihood's Gaussian, well inside the box and
+    /// narrow against it (the prior constant across it): its centre and
+    /// covariance, the level `τ/ρ` and the mass `1/ρ` to second order.
+    fn gaussian(&self) -> Moments {
+        let [(l1, e1, m1), (l2, e2, m2)] = self.q.terms;
+        let (rho, tau) = (m1 * e1.0 + m2 * e2.0, m1 * e1.1 + m2 * e2.1);
+        let (srr, srt, stt) = (
+            e1.0 * e1.0 / l1 + e2.0 * e2.0 / l2,
+            e1.0 * e1.1 / l1 + e2.0 * e2.1 / l2,
+            e1.1 * e1.1 / l1 + e2.1 * e2.1 / l2,
+        );
+        let (nu, nu_var) = ratio_moments(rho, tau, (srr, srt, stt));
+        Moments {
+            nu_mean: nu,
+            nu_std: nu_var.sqrt(),
+            mass_mean: 1.0 / rho + srr / (rho * rho * rho),
+            mass_std: srr.sqrt() / (rho * rho),
+            rho_mean: rho,
+        }
+    }
     /// The conditional likelihood of `ν` at `ρ` as a Gaussian's precision
     /// and precision·mean (the level's posterior at that mass, for the
     /// Bayes rule).
@@ -546,6 +613,16 @@ pub struct Moments {
     pub rho_mean: f64,
 }
 
+/// `τ/ρ` to second order for `(ρ, τ)` of mean `(rho, tau)` and covariance
+/// `(Σ_ρρ, Σ_ρτ, Σ_ττ)`: its mean and variance.
+fn ratio_moments(rho: f64, tau: f64, (srr, srt, stt): (f64, f64, f64)) -> (f64, f64) {
+    let nu = tau / rho;
+    let mean = nu + (nu * srr - srt) / (rho * rho);
+    let (g1, g2) = (-nu / rho, 1.0 / rho);
+    let var = g1 * g1 * srr + 2.0 * g1 * g2 * srt + g2 * g2 * stt;
+    (mean, var.max(0.0))
+}
+
 /// Weighted sums for the moments.
 #[derive(Default)]
 struct Accumulator {
@@ -558,13 +635,59 @@ struct Accumulator {
 }
 
 impl Accumulator {
-    fn add(&mut self, w: f64, nu: f64, mass: f64, rho: f64) {
+    /// A node of weight `w` with the level's and the mass's (mean,
+    /// variance) there, and `ρ`.
+    fn add(&mut self, w: f64, nu: (f64, f64), mass: (f64, f64), rho: f64) {
         self.w += w;
-        self.nu += w * nu;
-        self.nu2 += w * nu * nu;
-        self.mass += w * mass;
-        self.mass2 += w * mass * mass;
+        self.nu += w * nu.0;
+        self.nu2 += w * (nu.0 * nu.0 + nu.1);
+        self.mass += w * mass.0;
+        self.mass2 += w * (mass.0 * mass.0 + mass.1);
         self.rho += w * rho;
+    }
+
+    /// The chord `[lo, hi]` of the first (narrow) direction at `s2`, of
+    /// weight `w` before the first direction's factor: that factor is a
+    /// normal truncated to the chord, the prior taken at its mean.
+    fn add_chord(
+        &mut self,
+        set: &Credible,
+        prior: &Density,
+        (lo, hi): (f64, f64),
+        s2: f64,
+        w: f64,
+    ) {
+        let [(l1, e1, m1), (_, e2, _)] = set.q.terms;
+        let sd = 1.0 / l1.sqrt();
+        let (alpha, beta) = ((lo - m1) / sd, (hi - m1) / sd);
+        let z = if alpha > 0.0 {
+            std_normal_sf(alpha) - std_normal_sf(beta)
+        } else {
+            std_normal_cdf(beta) - std_normal_cdf(alpha)
+        };
+        if z.is_nan() || z <= 0.0 {
+            return;
+        }
+        let (pa, pb) = (std_normal_pdf(alpha), std_normal_pdf(beta));
+        let shift = (pa - pb) / z;
+        let mean = m1 + sd * shift;
+        let var = (sd * sd * (1.0 + (alpha * pa - beta * pb) / z - shift * shift)).max(0.0);
+        // (ρ, τ) along the chord: linear in s1
+        let (rho, tau) = (mean * e1.0 + s2 * e2.0, mean * e1.1 + s2 * e2.1);
+        if rho.is_nan() || rho <= 0.0 {
+            return;
+        }
+        let cov = (var * e1.0 * e1.0, var * e1.0 * e1.1, var * e1.1 * e1.1);
+        let nu = ratio_moments(rho, tau, cov);
+        let mass = (
+            1.0 / rho + cov.0 / (rho * rho * rho),
+            cov.0 / (rho * rho * rho * rho),
+        );
+        let density = prior.pdf(nu.0) / (rho * rho * rho);
+        let weight = w * z * sd * density;
+        if weight > 0.0 && weight.is_finite() {
+            self.add(weight, nu, mass, rho);
+        }
     }
 
     fn moments(&self) -> Option<Moments> {
@@ -727,48 +850,79 @@ mod tests {
         }
     }
 
+    /// The moments by a midpoint rule over the box in `(ρ, ν)`, the cells
+    /// refined to the likelihood's width: `n × n` cells on the range of
+    /// `ρ` and of `ν` where the likelihood is above `e^{−32}` (a scan).
+    fn reference(q: &Quadratic, b: &PairBox, prior: &Density, q_min: f64) -> Moments {
+        let n = 800;
+        let like = |rho: f64, nu: f64| (-(q.at((rho, rho * nu)) - q_min) * 0.5).exp();
+        // the window: a coarse scan, one coarse cell of margin
+        let m = 400;
+        let (mut r0, mut r1, mut n0, mut n1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        let (dr, dn) = ((b.rho.1 - b.rho.0) / m as f64, (b.nu.1 - b.nu.0) / m as f64);
+        for i in 0..=m {
+            for j in 0..=m {
+                let (rho, nu) = (b.rho.0 + dr * i as f64, b.nu.0 + dn * j as f64);
+                if like(rho, nu) > (-32.0f64).exp() {
+                    (r0, r1, n0, n1) = (r0.min(rho), r1.max(rho), n0.min(nu), n1.max(nu));
+                }
+            }
+        }
+        let (r0, r1) = ((r0 - dr).max(b.rho.0), (r1 + dr).min(b.rho.1));
+        let (n0, n1) = ((n0 - dn).max(b.nu.0), (n1 + dn).min(b.nu.1));
+        let mut acc = Accumulator::default();
+        for i in 0..n {
+            let rho = r0 + (r1 - r0) * (i as f64 + 0.5) / n as f64;
+            for j in 0..n {
+                let nu = n0 + (n1 - n0) * (j as f64 + 0.5) / n as f64;
+                // uniform mass: density ∝ 1/ρ² in ρ
+                let w = prior.pdf(nu) / (rho * rho) * like(rho, nu);
+                acc.add(w, (nu, 0.0), (1.0 / rho, 0.0), rho);
+            }
+        }
+        acc.moments().unwrap()
+    }
+
     #[test]
     fn the_moments_are_those_of_a_quadrature() {
         let b = the_box();
+        // the ridge of one command (u = +1: A = B), σ = 1e-3
+        let a: Vec<f64> = (0..100).map(|j| 1e-3 * j as f64).collect();
+        let (rr, rt, tt, lr) = information(&a, &a, (1.0, 0.3));
+        let ridge = [rr * 1e6, rt * 1e6, tt * 1e6];
+        let ridge_l = (lr.0 * 1e6, lr.1 * 1e6);
         for kind in [DensityKind::Uniform, DensityKind::Beta { a: 2.0, b: 3.0 }] {
             let prior = Density::new(Support::new(0.2, 0.4).unwrap(), kind).unwrap();
-            for (m, rho0, nu0) in [
-                ([4e3, -3e3, 5e3], 1.0, 0.3),
-                ([1e6, 9.99e5, 1e6], 1.0, 0.3),
-                ([3e2, 0.0, 1e2], 1.05, 0.3),
-            ] {
-                let c = (rho0, rho0 * nu0);
-                let l = (m[0] * c.0 + m[1] * c.1, m[1] * c.0 + m[2] * c.1);
-                let q = Quadratic::new(m[0], m[1], m[2], l, &b);
+            let cases: Vec<([f64; 3], Point)> = vec![
+                // wide: the product rule
+                ([4e3, -3e3, 5e3], (1.0, 0.3)),
+                ([3e2, 0.0, 1e2], (1.05, 0.3)),
+                // narrow along one direction, cut by the box
+                ([1e6, 9.99e5, 1e6], (1.0, 0.3)),
+                ([1e7, 0.0, 1e2], (1.1, 0.35)),
+                // narrow and inside: the Gaussian
+                ([1e8, 5e7, 1e8], (1.0, 0.3)),
+            ];
+            let mut quadratics: Vec<Quadratic> = cases
+                .iter()
+                .map(|&(m, (rho0, nu0))| {
+                    let c = (rho0, rho0 * nu0);
+                    let l = (m[0] * c.0 + m[1] * c.1, m[1] * c.0 + m[2] * c.1);
+                    Quadratic::new(m[0], m[1], m[2], l, &b)
+                })
+                .collect();
+            quadratics.push(Quadratic::new(ridge[0], ridge[1], ridge[2], ridge_l, &b));
+            for q in quadratics {
                 let cr = Credible::new(q, &b, 3.0);
                 let got = cr.moments(&prior);
-                // a dense midpoint rule in (ρ, ν)
-                let n = 3000;
-                let mut acc = Accumulator::default();
-                for i in 0..n {
-                    let rho = b.rho.0 + (b.rho.1 - b.rho.0) * (i as f64 + 0.5) / n as f64;
-                    for j in 0..n {
-                        let nu = b.nu.0 + (b.nu.1 - b.nu.0) * (j as f64 + 0.5) / n as f64;
-                        let p = (rho, rho * nu);
-                        // uniform mass: density ∝ 1/ρ² in ρ
-                        let w = prior.pdf(nu) / (rho * rho) * (-(q.at(p) - cr.q_min) * 0.5).exp();
-                        acc.add(w, nu, 1.0 / rho, rho);
-                    }
-                }
-                let want = acc.moments().unwrap();
-                let tol = |s: f64| 0.01 * s + 1e-9;
+                let want = reference(&q, &b, &prior, cr.q_min);
+                let close = |g: f64, w: f64, s: f64| (g - w).abs() <= 0.01 * s + 1e-12;
                 assert!(
-                    (got.nu_mean - want.nu_mean).abs() <= tol(want.nu_std),
-                    "{m:?}: {got:?} vs {want:?}"
-                );
-                assert!(
-                    (got.mass_mean - want.mass_mean).abs() <= tol(want.mass_std),
-                    "{m:?}: {got:?} vs {want:?}"
-                );
-                assert!(
-                    (got.nu_std - want.nu_std).abs() <= 0.01 * want.nu_std + 1e-9
-                        && (got.mass_std - want.mass_std).abs() <= 0.01 * want.mass_std + 1e-9,
-                    "{m:?}: {got:?} vs {want:?}"
+                    close(got.nu_mean, want.nu_mean, want.nu_std)
+                        && close(got.mass_mean, want.mass_mean, want.mass_std)
+                        && close(got.nu_std, want.nu_std, want.nu_std)
+                        && close(got.mass_std, want.mass_std, want.mass_std),
+                    "{q:?}: {got:?} vs {want:?}"
                 );
             }
         }

@@ -287,9 +287,14 @@ pub struct Summary {
     pub lower: f64,
     /// The upper credible bound.
     pub upper: f64,
+}
+
+/// What the posterior says of the mass (docs/design.md section 12), for
+/// the law and the outputs: with a known mass, its `a_max` throughout.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LoadSummary {
     /// `a_max` of the estimate (m/s²): the told mass's, or for a mass
-    /// known to a range the rule's point of the pair (docs/design.md
-    /// section 12).
+    /// known to a range the rule's point of the pair.
     pub a_hat: f64,
     /// `a_max` at the upper credible bound (the pair's highest point).
     pub a_upper: f64,
@@ -298,6 +303,19 @@ pub struct Summary {
     /// The posterior mean and standard deviation of the mass, relative to
     /// the told mass (`(1, 0)` for a known mass).
     pub mass: (f64, f64),
+}
+
+impl LoadSummary {
+    /// A known mass of `a_max` `a`, or a mass the estimate does not learn,
+    /// at `a` with the relative moments `mass`.
+    fn fixed(a: f64, mass: (f64, f64)) -> Self {
+        Self {
+            a_hat: a,
+            a_upper: a,
+            a_mean: a,
+            mass,
+        }
+    }
 }
 
 /// The model-fitted velocity of the last reading and its standard error.
@@ -317,6 +335,9 @@ pub struct Estimator {
     prior_std: f64,
     /// The summary of the prior alone (constant levels, no evidence yet).
     prior_summary: Summary,
+    /// The mass's summary before any evidence (and throughout, where the
+    /// estimate does not learn the mass).
+    prior_load: LoadSummary,
     /// The prior's Gaussian factor `(mean, precision)` for the uniform
     /// (precision 0) and truncated-normal priors.
     gaussian: Option<(f64, f64)>,
@@ -369,11 +390,8 @@ impl Estimator {
                 std: prior_std,
                 lower,
                 upper,
-                a_hat: a_model,
-                a_upper: a_model,
-                a_mean: a_model,
-                mass: (1.0, 0.0),
             },
+            prior_load: LoadSummary::fixed(a_model, (1.0, 0.0)),
             a_model,
             accel: AccelRange::known(a_model),
             pair: None,
@@ -406,9 +424,7 @@ impl Estimator {
         self.accel = range;
         if self.params.memory.varies() {
             self.a_model = range.lo;
-            let s = &mut self.prior_summary;
-            (s.a_hat, s.a_upper, s.a_mean) = (range.lo, range.lo, range.lo);
-            s.mass = Self::mass_prior(told, range);
+            self.prior_load = LoadSummary::fixed(range.lo, Self::mass_prior(told, range));
             return Ok(self);
         }
         let s = self.params.prior.support();
@@ -416,7 +432,7 @@ impl Estimator {
             rho: (range.lo / told, range.hi / told),
             nu: (s.nu_min, s.nu_max),
         });
-        self.prior_summary = self.pair_summary(&Evidence::default());
+        (self.prior_summary, self.prior_load) = self.pair_summary(&Evidence::default());
         Ok(self)
     }
 
@@ -498,8 +514,15 @@ impl Estimator {
         seg.b += self.a_model * dt * mean_f;
         seg.add(y - seg.a, seg.b);
         if self.pair.is_some() {
-            seg.add_pair(y - seg.a, seg.a, seg.b);
+            Self::add_pair(seg, y);
         }
+    }
+
+    /// The pair's sums of the reading `y` just added to `seg` (a mass known
+    /// to a range; out of line, as the loop of a known mass needs none).
+    #[inline(never)]
+    fn add_pair(seg: &mut Segment, y: f64) {
+        seg.add_pair(y - seg.a, seg.a, seg.b);
     }
 
     /// The filter's step for time-varying levels (`keep`: the level's
@@ -619,7 +642,10 @@ impl Estimator {
     }
 
     /// The posterior for a Gaussian likelihood of precision `p` and
-    /// precision·mean `l`.
+    /// precision·mean `l` (inlined: out of the summary's line, where its
+    /// second caller, the Bayes rule of a mass known to a range, would
+    /// leave it, the adaptive steps cost 18 instructions more).
+    #[inline(always)]
     fn posterior_of(&self, p: f64, l: f64) -> Posterior<'_> {
         let s = self.support();
         if s.is_point() || p.is_nan() || p <= 0.0 || !p.is_finite() {
@@ -649,10 +675,11 @@ impl Estimator {
     /// `horizon`: for time-varying levels, the time (`ou`, s) or distance
     /// (`position`, m) left to stop, over which the braking level is
     /// predicted.
+    ///
+    /// With a mass known to a range the summaries are
+    /// [`pair_summary`](Self::pair_summary)'s (without evidence both are
+    /// the prior's).
     pub fn summary(&self, e: &Evidence, horizon: f64) -> Summary {
-        if self.pair.is_some() {
-            return self.pair_summary(e);
-        }
         let post = self.posterior(e);
         let (mean, std) = match post {
             Posterior::Prior(_) if !self.params.memory.varies() => return self.prior_summary,
@@ -677,13 +704,27 @@ impl Estimator {
             std,
             lower,
             upper,
-            ..self.prior_summary
         }
     }
 
-    /// The pair's quadratic form (a mass known to a range): the closed
-    /// segments' information and the open one's, in `1/σ²`.
-    fn pair_quadratic(&self, e: &Evidence, b: &PairBox) -> Quadratic {
+    /// The mass's summary before any evidence (throughout, where the
+    /// estimate does not learn the mass: a known mass, a time-varying level).
+    pub fn prior_load(&self) -> LoadSummary {
+        self.prior_load
+    }
+
+    /// `true` when the estimate learns the pair `(a_max, ν)` (a mass known
+    /// to a range, a constant level).
+    #[inline]
+    pub fn learns_the_mass(&self) -> bool {
+        self.pair.is_some()
+    }
+
+    /// The pair's information (a mass known to a range): the closed
+    /// segments' and the open one's, in `1/σ²`, as `[M_ρρ, M_ρτ, M_ττ,
+    /// l_ρ, l_τ]` (`None` for a known mass): all the summary depends on.
+    pub fn pair_information(&self, e: &Evidence) -> Option<[f64; 5]> {
+        self.pair?;
         let (p, l) = e.segment.information();
         let (aa, ab, ra) = if p > 0.0 {
             e.segment.pair_information()
@@ -693,23 +734,23 @@ impl Estimator {
         let s2 = self.params.noise * self.params.noise;
         let (p, l) = (e.p + p, e.l + l);
         let (aa, ab, ra) = (e.pair[0] + aa, e.pair[1] + ab, e.pair[2] + ra);
-        Quadratic::new(
-            aa / s2,
-            -ab / s2,
-            p / s2,
-            ((ra + aa) / s2, (l - ab) / s2),
-            b,
-        )
+        Some([aa / s2, -ab / s2, p / s2, (ra + aa) / s2, (l - ab) / s2])
     }
 
-    /// The summary for a mass known to a range: the rule's point of the
+    /// The pair's quadratic form (a mass known to a range).
+    fn pair_quadratic(&self, e: &Evidence, b: &PairBox) -> Quadratic {
+        let [rr, rt, tt, lr, lt] = self.pair_information(e).unwrap_or_default();
+        Quadratic::new(rr, rt, tt, (lr, lt), b)
+    }
+
+    /// The summaries for a mass known to a range: the rule's point of the
     /// pair (docs/design.md section 12).
-    fn pair_summary(&self, e: &Evidence) -> Summary {
+    pub fn pair_summary(&self, e: &Evidence) -> (Summary, LoadSummary) {
         let b = self.pair.expect("a pair box");
         let c = self.params.credibility;
         let z = std_normal_quantile(c);
         let set = Credible::new(self.pair_quadratic(e, &b), &b, z);
-        let (lo, hi) = (set.extreme(1.0), set.extreme(-1.0));
+        let (lo, hi) = set.extremes();
         let moments = set.moments(&self.params.prior);
         let nu = |p: (f64, f64)| (p.1 / p.0).clamp(b.nu.0, b.nu.1);
         let (rho, nu_hat) = match self.params.rule {
@@ -729,17 +770,20 @@ impl Estimator {
         };
         let told = self.params.a_max;
         let a = |rho: f64| (told * rho).clamp(self.accel.lo, self.accel.hi);
-        Summary {
+        let summary = Summary {
             nu_hat,
             mean: moments.nu_mean,
             std: moments.nu_std,
             lower: nu(lo),
             upper: nu(hi),
+        };
+        let load = LoadSummary {
             a_hat: a(rho),
             a_upper: a(hi.0),
             a_mean: a(moments.rho_mean),
             mass: (moments.mass_mean, moments.mass_std),
-        }
+        };
+        (summary, load)
     }
 
     fn rule(&self, quantile: impl Fn(f64) -> f64, lower: f64, upper: f64) -> f64 {

@@ -7,7 +7,7 @@ use std::process::Command;
 use crate::util::{Result, cargo, output, root, run, target_dir};
 
 /// The cases of the per-step cost, with their targets (instructions).
-const CASES: [(&str, &str, u64); 9] = [
+const CASES: [(&str, &str, u64); 11] = [
     (
         "controller_coulomb_bang_bang",
         "controller, Coulomb, bang-bang",
@@ -41,6 +41,16 @@ const CASES: [(&str, &str, u64); 9] = [
     (
         "controller_coulomb_bang_bang_adaptive_drive_chain",
         "controller, Coulomb, bang-bang, adaptive, drive chain (10 ms dead time, 20 ms lag, filter)",
+        8000,
+    ),
+    (
+        "controller_coulomb_bang_bang_load",
+        "controller, Coulomb, bang-bang, minimax over a load known to +-10 %",
+        1000,
+    ),
+    (
+        "controller_coulomb_bang_bang_adaptive_load",
+        "controller, Coulomb, bang-bang, adaptive over a load known to +-10 %",
         8000,
     ),
     (

@@ -342,7 +342,10 @@ impl Contender {
                 rule,
                 offset,
             } => {
-                let closed = Self::closed("", structure, Actuator::Proportional, rule, offset);
+                let closed = Self {
+                    told_load: self.told_load,
+                    ..Self::closed("", structure, Actuator::Proportional, rule, offset)
+                };
                 let Policy::Closed(c) = closed.policy_ideal(sc) else {
                     unreachable!("a closed loop")
                 };

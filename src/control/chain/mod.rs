@@ -613,6 +613,7 @@ impl Chain {
         // level, from the model's state at that level.
         let membership = self.membership(closed, time, &inputs, &estimate);
         let tracked = membership.and_then(|(m, s)| s.map(|s| (m, s)));
+        let mean_a = closed.load().map(|l| l.a_mean);
         let (axis, law_axis, state) = match (tracked, closed.posterior()) {
             (Some((m, s)), _) => {
                 let axis = Axis {
@@ -626,7 +627,7 @@ impl Chain {
                 // known to a range, the mean pair: docs/design.md section 12)
                 Axis {
                     nu: p.mean.max(proved_level),
-                    a_max: p.a_mean,
+                    a_max: mean_a.unwrap_or(law.a_max),
                     ..self.axis(closed, 0.0, proved_level, lag)
                 },
                 self.axis(closed, 0.0, proved_level, lag),

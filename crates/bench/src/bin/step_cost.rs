@@ -285,7 +285,9 @@ fn main() {
         | "controller_stribeck_boundary_layer_adaptive"
         | "controller_coulomb_bang_bang_drive_chain"
         | "controller_coulomb_boundary_layer_drive_chain"
-        | "controller_coulomb_bang_bang_adaptive_drive_chain" => {
+        | "controller_coulomb_bang_bang_adaptive_drive_chain"
+        | "controller_coulomb_bang_bang_load"
+        | "controller_coulomb_bang_bang_adaptive_load" => {
             let lib = format!("{dir}/libfmu_controller.so");
             let stribeck = case.contains("stribeck");
             let structure = if stribeck || case.contains("boundary_layer") {
@@ -300,7 +302,9 @@ fn main() {
                     FrictionModel::Stribeck.value(),
                 ));
             }
-            if stribeck || case.contains("adaptive") {
+            // a load known to +-10 % (docs/design.md section 12)
+            let load = case.ends_with("_load");
+            if stribeck || case.contains("adaptive") || load {
                 enums.push((cv::RULE.vr(), Rule::MinimaxNoOvershoot.value()));
             }
             if case.contains("adaptive") {
@@ -311,6 +315,9 @@ fn main() {
                 enums.push((cv::RULE.vr(), Rule::MinimaxNoOvershoot.value()));
             }
             let mut reals = vec![(cv::SAMPLE_PERIOD, h), (cv::TARGET_POSITION, 1.0)];
+            if load {
+                reals.extend([(cv::MASS_MIN, 0.9), (cv::MASS_MAX, 1.1)]);
+            }
             if chain {
                 // 10 ms dead time, 20 ms lag, noisy readings: every part on
                 reals.extend([

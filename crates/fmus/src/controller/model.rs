@@ -76,6 +76,9 @@ pub struct Controller {
     /// `true` once the constant outputs of a loop without adaptation
     /// (`nu_hat`, `nu_mean`, `nu_std`) are written.
     estimate_shown: bool,
+    /// `true` once the constant outputs of a mass the estimate does not
+    /// learn (`mass_mean`, `mass_std`) are written.
+    mass_shown: bool,
     /// The drive chain's evaluation behind the memo's decision, if there
     /// is a chain (what `fmi2DoStep` commits, and the estimates shown).
     chain_step: Option<Box<Step>>,
@@ -542,6 +545,7 @@ impl Model for Controller {
             mass,
             memo: None,
             estimate_shown: false,
+            mass_shown: false,
             chain_step: None,
         })
     }
@@ -574,21 +578,24 @@ impl Model for Controller {
                 (None, Some(s)) => (s.mean, s.std),
                 (None, None) => self.prior_moments,
             };
-            // the posterior's relative moments of the mass, or the support's
-            let (mass_mean, mass_std) = match self.closed.posterior() {
-                Some(s) if !self.mass.is_point() => {
-                    (self.mass.mass * s.mass.0, self.mass.mass * s.mass.1)
-                }
-                _ => self.mass.moments(),
-            };
             v.set_reals([
                 (var::NU_HAT, step.map_or(self.closed.nu_hat(), |s| s.level)),
                 (var::NU_MEAN, mean),
                 (var::NU_STD, std),
-                (var::MASS_MEAN, mass_mean),
-                (var::MASS_STD, mass_std),
             ]);
             self.estimate_shown = self.closed.posterior().is_none() && self.chain.is_none();
+        }
+        // the mass's outputs change only while the adaptive estimate learns
+        // it (a support): else they are written once
+        if !self.mass_shown {
+            let (mean, std) = match self.closed.load() {
+                Some(l) if !self.mass.is_point() => {
+                    (self.mass.mass * l.mass.0, self.mass.mass * l.mass.1)
+                }
+                _ => self.mass.moments(),
+            };
+            v.set_reals([(var::MASS_MEAN, mean), (var::MASS_STD, std)]);
+            self.mass_shown = self.mass.is_point() || self.closed.load().is_none();
         }
         v.set_integer(var::REGION, d.region.code());
         v.set_boolean(var::REACHED, d.reached);
