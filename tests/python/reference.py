@@ -52,6 +52,70 @@ def rest_to_rest_time(d, a, nu):
     return 2.0 * math.sqrt(d / (a * (1.0 - nu * nu)))
 
 
+def _lagged_arc(x, v, f, u, t, a, nu, lag):
+    """(x, v, F) after t of a forward slide under u held, the force through
+    the lag T_a F' = u - F (Coulomb friction nu, no stop checked)."""
+    if lag == 0.0:
+        return x + v * t + 0.5 * a * (u - nu) * t * t, v + a * (u - nu) * t, u
+    e = math.exp(-t / lag)
+    v1 = v + a * ((u - nu) * t + (f - u) * lag * (1.0 - e))
+    x1 = x + v * t + a * (0.5 * (u - nu) * t * t + (f - u) * lag * (t - lag * (1.0 - e)))
+    return x1, v1, u + (f - u) * e
+
+
+def _bisect(g, lo, hi, n=200):
+    """A root of g on [lo, hi] with g(lo) > 0 >= g(hi), by bisection."""
+    for _ in range(n):
+        mid = 0.5 * (lo + hi)
+        if g(mid) > 0.0:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def chain_bound_time(d, a, nu, lag, dead_time=0.0):
+    """T_bound: the least time of a rest-to-rest move over |d| behind a dead
+    time and a first-order lag, at a level nu known in advance (stiction 1):
+    the force rises under +1 until it breaks the body away, the first switch
+    to -1 at tau1, the release to +1 at tau2 after it, timed so that the force
+    is at -nu when the body stops on the target. Found by bisection on the
+    two switch times (the release: the end velocity falls with the braking
+    time; the first switch: the distance rises with it) over the arcs in
+    closed form, independently of the core's oracle."""
+    d = abs(d)
+    t_break = lag * math.log(1.0 / (1.0 - nu)) if lag > 0.0 else 0.0
+
+    def stop(x, v, f):
+        """(distance at the stop, time to it) of braking then releasing."""
+        if lag == 0.0:
+            t = v / (a * (1.0 + nu))
+            return x + 0.5 * v * t, t
+        def release(tau):
+            x1, v1, f1 = _lagged_arc(x, v, f, -1.0, tau, a, nu, lag)
+            sigma = lag * math.log((1.0 - f1) / (1.0 + nu)) if f1 < -nu else 0.0
+            x2, v2, _ = _lagged_arc(x1, v1, f1, 1.0, sigma, a, nu, lag)
+            return x2, v2, tau + sigma
+        # the shortest braking that brings the force down to -nu
+        tau_min = lag * math.log((f + 1.0) / (1.0 - nu)) if f > -nu else 0.0
+        hi = tau_min + 1.0
+        while release(hi)[1] > 0.0:
+            hi *= 2.0
+        tau = _bisect(lambda t: release(t)[1], tau_min, hi)
+        x2, _, t = release(tau)
+        return x2, t
+
+    def reach(tau1):
+        x1, v1, f1 = _lagged_arc(0.0, 0.0, nu, 1.0, tau1, a, nu, lag)
+        return stop(x1, v1, f1)
+
+    hi = 1e-3
+    while reach(hi)[0] < d:
+        hi *= 2.0
+    tau1 = _bisect(lambda t: d - reach(t)[0], 0.0, hi)
+    return dead_time + t_break + tau1 + reach(tau1)[1]
+
+
 def curve(x2, w, a, nu_above, nu_below=None, nu_reverse=None):
     """The switching curve X(x2) through the target (0, w), w >= 0, target frame.
 

@@ -332,8 +332,10 @@ def test_the_adaptive_estimate_on_noisy_readings(controller, plant, structure, l
 
 
 # Behind a dead time and a lag the adaptive estimate models the force that
-# reaches the body (delayed and lagged), and learns from the readings.
-ADAPTIVE_CHAIN = {"lag_50ms": dict(ratio=1.12, sign_changes=1),
+# reaches the body (delayed and lagged), and learns from the readings. With
+# exact readings the chain's law is within a step or two of the physical
+# bound T_bound, with the two sign changes of its arcs (+1, -1, +1).
+ADAPTIVE_CHAIN = {"lag_50ms": dict(ratio=1.12, sign_changes=2, bound=1.01),
                   "combined": dict(ratio=1.07, sign_changes=6)}
 ADAPTIVE_CASES = [pytest.param(c, s, nu, d, id=f"{c.name}-{s}-nu{nu}-{d}m")
                   for c in CONDITIONS if c.name in ADAPTIVE_CHAIN for s, nu, d in RUNS]
@@ -342,11 +344,14 @@ ADAPTIVE_CASES = [pytest.param(c, s, nu, d, id=f"{c.name}-{s}-nu{nu}-{d}m")
 @pytest.mark.parametrize("condition,structure,level,distance", ADAPTIVE_CASES)
 def test_the_adaptive_estimate_behind_the_chain(runs, controller, plant, condition, structure,
                                                 level, distance):
-    """The benchmark's bounds for each run (lag 50 ms: 1.12 of T*; the
-    combined chain: 1.07, at most 6 sign changes), no overshoot beyond the
-    tolerance; the posterior mean ends at the true level and nu_hat (the
-    lower credible bound) at or below it; no slower than the non-adaptive
-    minimax told the same chain, and clearly faster at the upper level."""
+    """The benchmark's bounds for each run (lag 50 ms: 1.12 of T* and 1.01
+    of the physical bound; the combined chain: 1.07, at most 6 sign
+    changes), no overshoot beyond the tolerance; the posterior mean ends at
+    the true level and nu_hat (the lower credible bound) at or below it; no
+    slower than the non-adaptive minimax told the same chain, and under
+    noise clearly faster at the upper level (with exact readings a body at
+    rest under the rising force proves the level to the non-adaptive law
+    too, and both reach the bound)."""
     bounds = ADAPTIVE_CHAIN[condition.name]
     ctrl = dict(rule="minimax_no_overshoot", target_position=distance, adaptation="posterior",
                 **SUPPORT, **STRUCTURES[structure], **condition.told)
@@ -356,6 +361,10 @@ def test_the_adaptive_estimate_behind_the_chain(runs, controller, plant, conditi
     settled = settling_time(tr, distance)
     ratio = settled / t_star(level, distance)
     assert ratio <= bounds["ratio"]
+    if "bound" in bounds:
+        lag, dead = condition.plant.get("actuator_time_constant", 0.0), condition.dead_time
+        t_bound = ref.chain_bound_time(distance, A_MAX, level, lag, dead)
+        assert t_bound - 2 * H <= settled <= bounds["bound"] * t_bound + 2 * H, (settled, t_bound)
     assert tr.sign_changes(until=settled) <= bounds["sign_changes"]
     assert np.max((tr.x1 - distance) * np.sign(distance)) <= BOX
     assert abs(tr.outputs["nu_mean"][-1] - level) <= 0.005
@@ -363,6 +372,6 @@ def test_the_adaptive_estimate_behind_the_chain(runs, controller, plant, conditi
     fixed = runs(condition, structure, level, distance)
     fixed_ratio = settling_time(fixed, distance) / t_star(level, distance)
     assert ratio <= fixed_ratio + 1e-3
-    if level == 0.4:
+    if level == 0.4 and "bound" not in bounds:
         assert ratio <= fixed_ratio - 0.005, (ratio, fixed_ratio)
 

@@ -44,7 +44,7 @@ pub struct LagFit {
     /// `Σz²` per lag.
     sum_sq: [f64; CANDIDATES],
     /// The largest force a body at rest withstood, per lag.
-    pub rest_peak: [f64; CANDIDATES],
+    pub withstood: [f64; CANDIDATES],
     /// Sliding steps seen.
     steps: u32,
 }
@@ -79,7 +79,7 @@ impl LagFit {
             forces: [f0; CANDIDATES],
             sum: [0.0; CANDIDATES],
             sum_sq: [0.0; CANDIDATES],
-            rest_peak: [0.0; CANDIDATES],
+            withstood: [0.0; CANDIDATES],
             steps: 0,
         }
     }
@@ -90,7 +90,7 @@ impl LagFit {
     }
 
     /// The fit after a step: `impulse(j)` gives `(∫F dt, the force at the
-    /// end, max |F|)` of the step under candidate `j` from its force.
+    /// end, the force a body at rest withstood)` of the step under candidate `j` from its force.
     pub fn update(
         &self,
         a_max: f64,
@@ -101,7 +101,7 @@ impl LagFit {
         let slides = r.v0 != 0.0 && r.v1 != 0.0 && r.v0.signum() == r.v1.signum();
         let dir = r.v1.signum();
         for j in 0..CANDIDATES {
-            let (i, f1, peak) = impulse(j, self.forces[j]);
+            let (i, f1, withstood) = impulse(j, self.forces[j]);
             next.forces[j] = f1;
             if slides {
                 let z = dir * (i - (r.v1 - r.v0) / a_max) / r.h;
@@ -109,7 +109,7 @@ impl LagFit {
                 next.sum_sq[j] += z * z;
             }
             if r.at_rest {
-                next.rest_peak[j] = next.rest_peak[j].max(peak);
+                next.withstood[j] = next.withstood[j].max(withstood);
             }
         }
         next.steps += u32::from(slides);

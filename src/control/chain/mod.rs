@@ -380,18 +380,31 @@ impl Chain {
         s
     }
 
-    /// `(∫F dt, F(t1), max |F|)` from `t0` to `t1` of the force that
-    /// reaches the body, from the force `f0` at `t0` (the force is
-    /// monotone within a piece).
+    /// `(∫F dt, F(t1), withstood)` from `t0` to `t1` of the force that
+    /// reaches the body, from the force `f0` at `t0`. `withstood`: the
+    /// force a body at rest over the interval has proved it withstood,
+    /// `|F|` less what its exposure leaves unproved: a body held by less
+    /// would have gained the speed `a_max·∫(|F| − hold)⁺ dt`, and rest
+    /// (to `REST_SPEED` at both ends) allows `ε = 2·REST_SPEED/a_max` of
+    /// that integral. Without a lag a piece of length `δ` at `|u|` proves
+    /// `|u| − ε/δ`; with one the force is continuous with `|F'| <= 2/T_a`,
+    /// so its peak proves `peak − √(4ε/T_a)`.
     fn impulse(&self, axis: &Axis, mut f0: f64, t0: f64, t1: f64) -> (f64, f64, f64) {
-        let (mut total, mut peak) = (0.0, f0.abs());
+        let eps = 2.0 * REST_SPEED / axis.a_max;
+        let (mut total, mut peak, mut withstood) = (0.0, f0.abs(), 0.0f64);
         for (u, dt) in self.pieces(t0, t1) {
             let (piece, f1) = axis.impulse(f0, u, dt);
             total += piece;
             peak = peak.max(f1.abs());
+            if axis.lag == 0.0 {
+                withstood = withstood.max(u.abs() - eps / dt);
+            }
             f0 = f1;
         }
-        (total, f0, peak)
+        if axis.lag > 0.0 {
+            withstood = peak - (4.0 * eps / axis.lag).sqrt();
+        }
+        (total, f0, withstood.max(0.0))
     }
 
     /// The estimate at `time` from the readings `inputs`, the model at the
@@ -517,9 +530,8 @@ impl Chain {
         }
         let last = self.memory.estimate.filter(|e| e.time <= time);
         // exact readings at rest at both ends of the step (to REST_SPEED,
-        // and a position that moved no more): the friction held the largest
-        // force of the step, but for what a change of the velocity by up to
-        // twice REST_SPEED would have taken
+        // and a position that moved no more): the friction held what the
+        // step's force proves (`impulse`)
         let at_rest = last.is_some_and(|l| l.time < time)
             && self.memory.readings.is_some_and(|(t, x, v)| {
                 !self.params.needs_filter()
@@ -563,7 +575,7 @@ impl Chain {
             (Some(fit), Some((_, index))) if switched => LagFit::at(&fit.forces, index),
             _ => last.map_or(0.0, |l| l.state.force),
         };
-        let (impulse, _, peak) = match last {
+        let (impulse, _, withstood) = match last {
             Some(l) => self.impulse(&self.axis(closed, 0.0, 0.0, lag), f_last, l.time, time),
             None => (0.0, 0.0, 0.0),
         };
@@ -571,16 +583,13 @@ impl Chain {
         // which learns the level itself; and never beyond the support,
         // which a mis-told chain could give): while the lag is fitted, the
         // largest force withstood under the lag found.
-        let slack = |h: f64| 2.0 * REST_SPEED / (law.a_max * h);
-        let proof =
-            |peak: f64, h: f64| ((peak - slack(h)) / self.hold_ratio).min(law.support.nu_max);
+        let proof = |withstood: f64| (withstood / self.hold_ratio).min(law.support.nu_max);
         let proved_level = match (lag_fit, last) {
             _ if closed.posterior().is_some() => 0.0,
-            (Some(fit), Some(l)) if !fit.done() => {
-                let index = lagfit::index(lag / told);
-                proof(LagFit::at(&fit.rest_peak, index), time - l.time).max(0.0)
+            (Some(fit), Some(_)) if !fit.done() => {
+                proof(LagFit::at(&fit.withstood, lagfit::index(lag / told)))
             }
-            (_, Some(l)) if at_rest => self.memory.proved_level.max(proof(peak, time - l.time)),
+            (_, Some(_)) if at_rest => self.memory.proved_level.max(proof(withstood)),
             _ => self.memory.proved_level,
         };
         let mut estimate = self.estimate(closed, time, &inputs, proved_level);
