@@ -75,6 +75,8 @@ pub struct StopLaw {
     pub target: f64,
     /// `position_tolerance` (m).
     pub tolerance: f64,
+    /// `velocity_tolerance` (m/s).
+    pub velocity_tolerance: f64,
     /// The step (s).
     pub h: f64,
     /// The last command issued.
@@ -135,10 +137,9 @@ impl StopLaw {
 
     /// The command for the predicted state `s`.
     pub fn command(&self, s: &AxisState) -> Command {
-        let at_rest = s.v == 0.0 && s.force.abs() <= self.band();
-        if at_rest && (s.x - self.target).abs() <= self.tolerance {
+        if (s.x - self.target).abs() <= self.tolerance && s.v.abs() <= self.velocity_tolerance {
             return Command {
-                u: 0.0,
+                u: self.hold(s),
                 mode: Mode::Hold,
                 reached: true,
                 phase: (Phase::Free, 0.0),
@@ -193,6 +194,22 @@ impl StopLaw {
             reached: false,
             phase: (phase, dir),
         }
+    }
+
+    /// The hold of a body inside the tolerances: no command while the force
+    /// is inside the holding band (it decays there); else the command that
+    /// brings it inside by the margin of the arrival within the step, or as
+    /// near as the step allows (a body nearly at rest with the force a
+    /// little beyond the band the law believes, which the true level may
+    /// well hold: a push of the root either way would only move it).
+    fn hold(&self, s: &AxisState) -> f64 {
+        let band = self.band();
+        if s.force.abs() <= band || self.axis.lag == 0.0 {
+            return 0.0;
+        }
+        let e = (-self.h / self.axis.lag).exp();
+        let inside = (band - ARRIVAL_MARGIN).max(0.0).copysign(s.force);
+        ((inside - s.force * e) / (1.0 - e)).clamp(-1.0, 1.0)
     }
 
     /// The root in `[−1, 1]` of "stop point after the step = target", or
@@ -353,6 +370,7 @@ mod tests {
             },
             target,
             tolerance: 1e-3,
+            velocity_tolerance: 1e-3,
             h: 1e-3,
             last: 0.0,
             phase: (Phase::Free, 0.0),

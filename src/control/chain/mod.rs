@@ -274,7 +274,13 @@ impl Chain {
             acceleration: (0.01 * a).powi(2) * 1e-2,
             level: (0.02 * width.max(0.01)).powi(2),
         };
-        let membership = Self::learns_from_positions(&params, closed)
+        // the positions' set of levels: the adaptive estimate learns the
+        // level from it; without adaptation it proves what a body at rest
+        // withstood
+        let membership = (params.position_noise > 0.0
+            && params.actuator_time_constant > 0.0
+            && law.shape.is_coulomb()
+            && closed.actuator() == Actuator::Proportional)
             .then(|| Membership::new(law.support.nu_min, law.support.nu_max));
         Ok(Self {
             params,
@@ -472,6 +478,7 @@ impl Chain {
             force: anchor.force,
         };
         let at = |nu: f64| self.run(&Axis { nu, ..base }, start, anchor.time, time);
+        let window = 2.0 * READING_BOUND * self.params.position_noise;
         // the direction of the motion: the lowest level moves first
         let first = at(m.levels.lo);
         let dir = if first.x != anchor.position {
@@ -479,7 +486,23 @@ impl Chain {
         } else {
             (inputs.position - anchor.position).signum()
         };
-        let window = 2.0 * READING_BOUND * self.params.position_noise;
+        if closed.posterior().is_none() {
+            // without adaptation only a rest proves a level: while the
+            // readings stay at the anchor's
+            if (inputs.position - anchor.position).abs() > window {
+                if estimate.state.v == 0.0 {
+                    m.anchor = Some(Anchor {
+                        time,
+                        position: inputs.position,
+                        force: estimate.state.force,
+                    });
+                }
+            } else if dir != 0.0 {
+                m.levels = narrow(m.levels, dir * inputs.position, window, |nu| dir * at(nu).x)
+                    .unwrap_or(m.levels);
+            }
+            return Some((m, None));
+        }
         let kept = if dir == 0.0 {
             Some(m.levels)
         } else {
@@ -610,8 +633,16 @@ impl Chain {
         // level of the rule (a lower credible bound with the adaptive
         // estimate), at least the level proved.
         // With the position readings' set of levels, both run on its lowest
-        // level, from the model's state at that level.
+        // level, from the model's state at that level (the adaptive
+        // estimate); without adaptation a rest in the readings proves a
+        // level as a rest in exact readings does.
         let membership = self.membership(closed, time, &inputs, &estimate);
+        let proved_level = match membership {
+            Some((m, None)) if closed.posterior().is_none() => {
+                proved_level.max(m.braking_level().min(law.support.nu_max))
+            }
+            _ => proved_level,
+        };
         let tracked = membership.and_then(|(m, s)| s.map(|s| (m, s)));
         let (axis, law_axis, state) = match (tracked, closed.posterior()) {
             (Some((m, s)), _) => {
@@ -648,11 +679,12 @@ impl Chain {
         let mut phase = (Phase::Free, 0.0);
         let (fed, decision) = if let Some(h) = stop_law {
             // the chain's own law on the predicted state
-            let (tolerance, _) = closed.tolerances();
+            let (tolerance, velocity_tolerance) = closed.tolerances();
             let law = StopLaw {
                 axis: law_axis,
                 target,
                 tolerance,
+                velocity_tolerance,
                 h,
                 last: self.memory.issued.back().map_or(0.0, |&(_, u)| u),
                 phase: self.memory.phase,
