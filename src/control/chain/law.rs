@@ -20,14 +20,16 @@
 //!   the end of the step; instead the command is the one of a grid over
 //!   `[−1, 1]` that leaves the body at rest with the force inside the
 //!   holding band by a margin, nearest the target.
-//! * **The hold.** At rest within the position tolerance with the force
-//!   inside the band, `u = 0`: the force decays into the band and stays.
+//! * **The hold.** Inside the tolerances (twice them once held), `u = 0`
+//!   with the force inside the band: it decays there and stays; a force a
+//!   little beyond it is brought inside.
 //! * **The phases** ([`Phase`]). Noisy estimates make the root flip sign
 //!   near a switch. Once braking has begun, the command does not push
 //!   again until the stop is within two steps of braking (the release);
 //!   once released, it does not brake again before the body has stopped
-//!   (but for the arrival step). With exact readings the root never
-//!   flips, and the phases change nothing.
+//!   (but for the arrival step, or past the target by more than the
+//!   tolerance). With exact readings the root never flips, and the phases
+//!   change nothing.
 //! * **A velocity limit** `b`: the command is capped so that the speed
 //!   would not pass `b` if the drive were then set to hold the speed
 //!   (`u = ν`): after the step, `|v| + a·T_a·(|F| − ν) <= b`.
@@ -77,6 +79,10 @@ pub struct StopLaw {
     pub tolerance: f64,
     /// `velocity_tolerance` (m/s).
     pub velocity_tolerance: f64,
+    /// `true` when the last step held the reached target: the hold lasts
+    /// within twice the tolerances (noisy estimates leave no chatter at
+    /// the box's edge).
+    pub held: bool,
     /// The step (s).
     pub h: f64,
     /// The last command issued.
@@ -137,7 +143,10 @@ impl StopLaw {
 
     /// The command for the predicted state `s`.
     pub fn command(&self, s: &AxisState) -> Command {
-        if (s.x - self.target).abs() <= self.tolerance && s.v.abs() <= self.velocity_tolerance {
+        let widen = if self.held { 2.0 } else { 1.0 };
+        if (s.x - self.target).abs() <= widen * self.tolerance
+            && s.v.abs() <= widen * self.velocity_tolerance
+        {
             return Command {
                 u: self.hold(s),
                 mode: Mode::Hold,
@@ -146,17 +155,20 @@ impl StopLaw {
             };
         }
         let (mut u, mut mode) = self.root(s);
+        // the phase lasts while the body moves on the same way; braking
+        // begins towards the target, and a released body is braked again
+        // only once it is past the target by more than the tolerance
         let dir = s.v.signum();
-        let toward = s.v != 0.0 && (self.target - s.x) * dir > 0.0;
+        let ahead = (self.target - s.x) * dir;
         let mut phase = match self.phase {
-            (p, d) if toward && d == dir => p,
+            (p, d) if s.v != 0.0 && d == dir => p,
             _ => Phase::Free,
         };
-        if toward {
+        if s.v != 0.0 {
             let along = u * dir;
             let latched = match phase {
                 Phase::Braking if along > 0.0 && !self.may_release(s) => Some(0.0),
-                Phase::Released if along < 0.0 => Some(0.0),
+                Phase::Released if along < 0.0 && ahead > -self.tolerance => Some(0.0),
                 _ => None,
             };
             if let Some(along) = latched {
@@ -164,7 +176,7 @@ impl StopLaw {
                 mode = Mode::Law;
             }
             phase = match phase {
-                Phase::Free if u * dir < 0.0 => Phase::Braking,
+                Phase::Free if u * dir < 0.0 && ahead > 0.0 => Phase::Braking,
                 Phase::Braking if u * dir > 0.0 => Phase::Released,
                 p => p,
             };
@@ -371,6 +383,7 @@ mod tests {
             target,
             tolerance: 1e-3,
             velocity_tolerance: 1e-3,
+            held: false,
             h: 1e-3,
             last: 0.0,
             phase: (Phase::Free, 0.0),
@@ -407,6 +420,7 @@ mod tests {
             s = l.axis.advance(s, c.u, l.h);
             l.last = c.u;
             l.phase = c.phase;
+            l.held = c.reached;
         }
         (settled.expect("settles"), changes, past)
     }

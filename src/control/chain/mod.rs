@@ -69,6 +69,8 @@ const RELEASE_HOLD: f64 = 0.8;
 /// plant's velocity creeps to zero when the force is a hair below the
 /// level).
 const REST_SPEED: f64 = 4e-9;
+/// How much lower a level the chain's law brakes on with noisy readings.
+const NOISE_MARGIN: f64 = 0.01;
 /// The most communication steps a dead time may span.
 pub const DEAD_TIME_STEPS_MAX: f64 = 1000.0;
 
@@ -680,11 +682,24 @@ impl Chain {
         let (fed, decision) = if let Some(h) = stop_law {
             // the chain's own law on the predicted state
             let (tolerance, velocity_tolerance) = closed.tolerances();
+            // noisy readings through the filter: the law brakes on a level
+            // a little lower, so that the estimate's errors do not end the
+            // move past the target or with the force still braking (the
+            // positions' model state is no estimate of that kind)
+            let margin = if self.params.needs_filter() && tracked.is_none() {
+                NOISE_MARGIN
+            } else {
+                0.0
+            };
             let law = StopLaw {
-                axis: law_axis,
+                axis: Axis {
+                    nu: (law_axis.nu - margin).max(0.0),
+                    ..law_axis
+                },
                 target,
                 tolerance,
                 velocity_tolerance,
+                held: closed.has_reached(),
                 h,
                 last: self.memory.issued.back().map_or(0.0, |&(_, u)| u),
                 phase: self.memory.phase,
