@@ -382,6 +382,7 @@ fn the_lead_state_is_a_double_integrator_under_the_command() {
         shape: FrictionShape::Coulomb,
         nu: 0.3,
         lag: 0.04,
+        stick: 0.0,
     };
     let lead = |s: AxisState| {
         let acc = axis.a_max * (s.force - axis.nu);
@@ -419,6 +420,7 @@ fn the_prediction_over_the_dead_time_is_the_plant_later() {
         shape: FrictionShape::Coulomb,
         nu,
         lag,
+        stick: 0.0,
     };
     // commands on a 1 ms grid, delayed by 10 steps; the model from the
     // plant's state at t (force tracked) with the commands in flight
@@ -731,7 +733,18 @@ fn the_adaptive_estimate_behind_the_chain() {
                 assert!(r <= ratio_max && a.sign_changes <= signs_max, "{case}");
                 if drive.position_noise == 0.0 {
                     let bound = a.bound.unwrap();
-                    assert!(r >= bound - 1e-3 && r <= 1.01 * bound + 2.0 * H, "{case}");
+                    // the box is entered before the stop: at most the time
+                    // friction takes to stop the velocity tolerance, and a step
+                    let mech = Mechanics {
+                        a_max: 1.0,
+                        shape: FrictionShape::Coulomb,
+                        stiction: 1.0,
+                    };
+                    let t_star = coulomb_constant(&mech, nu, (0.0, 0.0), (distance, 0.0))
+                        .unwrap()
+                        .t_arrival;
+                    let early = (TOL / (2.0 * nu) + H) / t_star;
+                    assert!(r >= bound - early && r <= 1.01 * bound + 2.0 * H, "{case}");
                 }
                 assert!(a.kicks == 0 && a.after <= TOL, "{case}");
                 assert!(r <= r_fixed + 1e-3, "{case}: the non-adaptive {fixed:?}");

@@ -98,6 +98,12 @@ impl Lagged {
     /// ends with the force at `−hold` or inside `(−hold, ν)`: the module
     /// doc's policy. `0 <= hold < 1`.
     pub fn held_stop(&self, v0: f64, f0: f64, hold: f64) -> HeldStop {
+        self.held_stop_from(v0, f0, hold, None)
+    }
+
+    /// [`held_stop`](Self::held_stop) with Newton's method started at the
+    /// braking time `guess` (that of a nearby state), if given.
+    pub fn held_stop_from(&self, v0: f64, f0: f64, hold: f64, guess: Option<f64>) -> HeldStop {
         let a = self.a_max;
         let start = Motion {
             x: 0.0,
@@ -139,8 +145,10 @@ impl Lagged {
         // the release, the release's loss of speed in closed form): for a
         // braking much longer than the lag it is all but the root
         let sigma_inf = tl * (2.0 / (1.0 + hold)).ln();
-        let guess = (v0 + a * ((f0 + 1.0) * tl + (1.0 - self.nu) * sigma_inf + (hold - 1.0) * tl))
-            / (a * (1.0 + self.nu));
+        let guess = guess.unwrap_or_else(|| {
+            (v0 + a * ((f0 + 1.0) * tl + (1.0 - self.nu) * sigma_inf + (hold - 1.0) * tl))
+                / (a * (1.0 + self.nu))
+        });
         let (mut lo, mut hi) = (tau_min, f64::INFINITY);
         let mut tau = guess.max(tau_min);
         for _ in 0..NEWTON_MAX {

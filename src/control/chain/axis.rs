@@ -38,6 +38,11 @@ pub struct Axis {
     pub nu: f64,
     /// The lag `T_a` (s), `0` = none.
     pub lag: f64,
+    /// How far above `ν` the level is that holds a body at rest, `>= 0`: a
+    /// law that brakes on a level a margin below the one it believes still
+    /// holds the body at rest as that level does (else it would believe a
+    /// force short of it breaks the body away, and park there).
+    pub stick: f64,
 }
 
 /// `f(0+)` of a shape, out of line (see [`Axis::hold`]).
@@ -94,7 +99,7 @@ impl Axis {
         } else {
             limit_at_zero(&self.shape)
         };
-        (self.nu * g0).max(0.0)
+        ((self.nu + self.stick) * g0).max(0.0)
     }
 
     /// The acceleration `v'` at velocity `v != 0` under the force `f`.
@@ -292,6 +297,7 @@ mod tests {
             shape,
             nu: 0.3,
             lag,
+            stick: 0.0,
         }
     }
 

@@ -212,6 +212,7 @@ mod tests {
             shape: FrictionShape::Coulomb,
             nu: 0.3,
             lag: 0.0,
+            stick: 0.0,
         };
         let model = Axis { nu: 0.25, ..truth };
         for velocity_sensor in [true, false] {
@@ -281,6 +282,7 @@ mod tests {
             shape: FrictionShape::Coulomb,
             nu: 0.3,
             lag: 0.0,
+            stick: 0.0,
         };
         let nz = noise(Some(1e-6));
         let (v, dt) = (0.4, 0.01);
@@ -318,6 +320,7 @@ mod tests {
             shape: FrictionShape::Coulomb,
             nu: 0.3,
             lag: 0.0,
+            stick: 0.0,
         };
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let mut est = Estimate::first(

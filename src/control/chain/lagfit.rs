@@ -24,10 +24,12 @@ use serde::{Deserialize, Serialize};
 pub const CANDIDATES: usize = 25;
 /// The told lag's index.
 const TOLD: usize = 12;
+/// Candidates per octave.
+const PER_OCTAVE: f64 = 12.0;
 /// Sliding steps before a lag may replace the told one.
 const STEPS_MIN: u32 = 5;
 /// Sliding steps after which the fit stops.
-pub const STEPS: u32 = 40;
+pub const STEPS: u32 = 20;
 /// A lag replaces the told one when its variance of `z` is at most this
 /// share of the told lag's.
 const RATIO: f64 = 0.01;
@@ -64,12 +66,12 @@ pub struct StepReadings {
 
 /// The fractional index of a lag `ratio` times the told one.
 pub fn index(ratio: f64) -> f64 {
-    (TOLD as f64 + 12.0 * ratio.log2()).clamp(0.0, (CANDIDATES - 1) as f64)
+    (TOLD as f64 + PER_OCTAVE * ratio.log2()).clamp(0.0, (CANDIDATES - 1) as f64)
 }
 
 /// The ratio of candidate `j` to the told lag.
 pub fn ratio(j: usize) -> f64 {
-    2f64.powf((j as f64 - TOLD as f64) / 12.0)
+    2f64.powf((j as f64 - TOLD as f64) / PER_OCTAVE)
 }
 
 impl LagFit {
@@ -147,7 +149,7 @@ impl LagFit {
             0.0
         };
         let index = best as f64 + offset;
-        Some((2f64.powf((index - TOLD as f64) / 12.0), index))
+        Some((2f64.powf((index - TOLD as f64) / PER_OCTAVE), index))
     }
 
     /// A per-lag quantity at a fractional index, linearly interpolated.

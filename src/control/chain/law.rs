@@ -49,8 +49,10 @@ use crate::numerics::root::brent_with;
 pub const STOP_MARGIN: f64 = 0.01;
 /// The margin by which the arrival step leaves the force inside the band.
 pub const ARRIVAL_MARGIN: f64 = 0.005;
-/// Candidates of the arrival step: `−1, −1 + 2/N, …, 1`.
-const ARRIVAL_GRID: usize = 40;
+/// The arrival step's grid: `−1, −1 + 2/N, …, 1`, then `2·ARRIVAL_REFINE`
+/// points a quarter of its spacing apart around the best.
+const ARRIVAL_GRID: usize = 20;
+const ARRIVAL_REFINE: i32 = 3;
 /// The release may begin once the fastest held stop brakes for at most
 /// this many steps.
 const RELEASE_WINDOW: f64 = 2.0;
@@ -69,7 +71,7 @@ pub enum Phase {
 }
 
 /// One step's law.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct StopLaw {
     /// The model at the believed level.
     pub axis: Axis,
@@ -91,6 +93,9 @@ pub struct StopLaw {
     pub phase: (Phase, f64),
     /// The velocity limit `b` (m/s), if any.
     pub speed_limit: Option<f64>,
+    /// The braking time of the last stop point evaluated (a start for the
+    /// next one's Newton iterations within this step).
+    pub guess: std::cell::Cell<Option<f64>>,
 }
 
 /// The law's command for one step.
@@ -109,7 +114,7 @@ pub struct Command {
 impl StopLaw {
     /// The level that holds the body at rest in the model.
     fn band(&self) -> f64 {
-        self.axis.nu.max(0.0)
+        (self.axis.nu + self.axis.stick).max(0.0)
     }
 
     /// The closed forms at the model's level.
@@ -132,7 +137,12 @@ impl StopLaw {
             (s.force.signum(), f64::MIN_POSITIVE)
         };
         let hold = (self.band() - STOP_MARGIN).max(0.5 * self.band());
-        let stop = self.lagged().held_stop(speed, dir * s.force, hold);
+        // Newton from the last braking time of this step's search: the
+        // states after the step differ little from one command to the next
+        let stop = self
+            .lagged()
+            .held_stop_from(speed, dir * s.force, hold, self.guess.get());
+        self.guess.set(Some(stop.brake));
         s.x + dir * stop.distance
     }
 
@@ -243,17 +253,28 @@ impl StopLaw {
             let u = brent_with(&mut g, lo, hi, glo, ghi, 1e-10, 100).unwrap_or(0.5 * (lo + hi));
             (u, Mode::Switch)
         };
-        let start = if self.last.abs() < 1.0 && self.last != 0.0 {
-            self.last
-        } else if self.last < 0.0 {
-            -1.0
-        } else {
-            1.0
-        };
-        if start.abs() == 1.0 && self.surely_short(&self.axis.advance(*s, start, self.h), start) {
-            return (start, Mode::Law);
+        let full = if self.last < 0.0 { -1.0 } else { 1.0 };
+        if self.surely_short(&self.axis.advance(*s, full, self.h), full) {
+            return (full, Mode::Law);
         }
-        let g0 = g(start);
+        let gf = g(full);
+        // Full braking is kept while the stop stays short of the target by
+        // less than a quarter of the tolerance, until the release is near:
+        // a body that brakes harder than the level the law brakes on (a
+        // margin below the one it believes) would otherwise take a
+        // fractional command every step; a later step makes up for it.
+        let toward_target = (self.target - s.x).signum();
+        if full * toward_target < 0.0
+            && gf * toward_target >= -0.25 * self.tolerance
+            && !self.may_release(s)
+        {
+            return (full, Mode::Law);
+        }
+        let (start, g0) = if self.last.abs() < 1.0 && self.last != 0.0 {
+            (self.last, g(self.last))
+        } else {
+            (full, gf)
+        };
         if g0 == 0.0 {
             return (start, Mode::Switch);
         }
@@ -270,7 +291,24 @@ impl StopLaw {
             }
             return solve(&mut g, start, -start, g0, gb);
         }
-        let (mut a, mut ga) = (start, g0);
+        // sliding: a secant over a thousandth of the command lands within a
+        // thousandth of the tolerance (the stop point is smooth in u)
+        let probe = (start + 1e-3 * toward).clamp(-1.0, 1.0);
+        let gp = g(probe);
+        if gp * g0 <= 0.0 {
+            return solve(&mut g, start, probe, g0, gp);
+        }
+        if gp != g0 {
+            let secant = (start - g0 * (probe - start) / (gp - g0)).clamp(-1.0, 1.0);
+            let gs = g(secant);
+            if gs.abs() <= 1e-3 * self.tolerance {
+                return (secant, Mode::Switch);
+            }
+            if gs * gp <= 0.0 {
+                return solve(&mut g, probe, secant, gp, gs);
+            }
+        }
+        let (mut a, mut ga) = (probe, gp);
         let mut width = 0.02;
         loop {
             let b = (start + toward * width).clamp(-1.0, 1.0);
@@ -344,26 +382,38 @@ impl StopLaw {
         dir * along
     }
 
-    /// The arrival step: the command of the grid that leaves the body at
+    /// The arrival step: the command of a grid that leaves the body at
     /// rest with the force inside the band by [`ARRIVAL_MARGIN`], nearest
     /// the target, if any does; of those within a quarter of the position
     /// tolerance of the nearest, one that keeps the sign of the last
-    /// command (no sign change for a few µm).
+    /// command (no sign change for a few µm). The grid: steps of a tenth
+    /// over `[−1, 1]`, then of a fortieth around the best.
     fn arrival(&self, s: &AxisState) -> Option<f64> {
         let limit = self.band() - ARRIVAL_MARGIN;
-        let candidates = (0..=ARRIVAL_GRID)
+        let miss = |u: f64| {
+            let end = self.axis.advance(*s, u, self.h);
+            (end.v == 0.0 && end.force.abs() <= limit).then(|| (end.x - self.target).abs())
+        };
+        let coarse: Vec<(f64, f64)> = (0..=ARRIVAL_GRID)
             .map(|i| -1.0 + 2.0 * i as f64 / ARRIVAL_GRID as f64)
-            .filter_map(|u| {
-                let end = self.axis.advance(*s, u, self.h);
-                (end.v == 0.0 && end.force.abs() <= limit).then(|| (u, (end.x - self.target).abs()))
-            });
-        let nearest = |a: &(f64, f64), b: &(f64, f64)| a.1.total_cmp(&b.1);
-        let best = candidates.clone().min_by(nearest)?;
+            .filter_map(|u| miss(u).map(|m| (u, m)))
+            .collect();
+        let nearest = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
+        let &(centre, _) = coarse.iter().min_by(nearest)?;
+        let step = 1.0 / (2.0 * ARRIVAL_GRID as f64);
+        let fine: Vec<(f64, f64)> = (-ARRIVAL_REFINE..=ARRIVAL_REFINE)
+            .filter(|&k| k != 0)
+            .map(|k| (centre + k as f64 * step).clamp(-1.0, 1.0))
+            .filter_map(|u| miss(u).map(|m| (u, m)))
+            .chain(coarse)
+            .collect();
+        let &best = fine.iter().min_by(nearest)?;
         let keeps_sign = |u: f64| u * self.last >= 0.0;
-        let kept = candidates
-            .filter(|&(u, miss)| keeps_sign(u) && miss <= best.1 + 0.25 * self.tolerance)
+        let kept = fine
+            .iter()
+            .filter(|&&(u, m)| keeps_sign(u) && m <= best.1 + 0.25 * self.tolerance)
             .min_by(nearest);
-        Some(kept.unwrap_or(best).0)
+        Some(kept.copied().unwrap_or(best).0)
     }
 }
 
@@ -379,6 +429,7 @@ mod tests {
                 shape: FrictionShape::Coulomb,
                 nu,
                 lag,
+                stick: 0.0,
             },
             target,
             tolerance: 1e-3,
@@ -388,13 +439,14 @@ mod tests {
             last: 0.0,
             phase: (Phase::Free, 0.0),
             speed_limit: None,
+            guess: Default::default(),
         }
     }
 
     /// The law run on its own model from rest: `(settle time, sign changes,
     /// largest excursion past the target)`.
     fn run(l: &StopLaw) -> (f64, u32, f64) {
-        let mut l = *l;
+        let mut l = l.clone();
         let mut s = AxisState {
             x: 0.0,
             v: 0.0,

@@ -24,6 +24,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::axis::AxisState;
 use crate::numerics::root::brent;
 
 /// How many standard deviations of a position reading bound its error.
@@ -51,6 +52,19 @@ pub struct Anchor {
     pub force: f64,
 }
 
+/// The model's states at the two ends of the interval at the last
+/// readings (from the anchor; carried on step by step, and run again from
+/// the anchor only when an end moves).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Ends {
+    /// The instant of the states (s).
+    pub time: f64,
+    /// The state at the lowest level.
+    pub lo: AxisState,
+    /// The state at the highest level.
+    pub hi: AxisState,
+}
+
 /// What the readings of the motions so far leave of the level.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Membership {
@@ -58,6 +72,8 @@ pub struct Membership {
     pub levels: Interval,
     /// The rest the current motion started from, if any.
     pub anchor: Option<Anchor>,
+    /// The model's states at the interval's ends, if anchored.
+    pub ends: Option<Ends>,
     /// `true` once a reading contradicted every level (a chain or noise
     /// the model does not describe): the filter's estimate is used again.
     pub failed: bool,
@@ -69,6 +85,7 @@ impl Membership {
         Self {
             levels: Interval { lo, hi },
             anchor: None,
+            ends: None,
             failed: false,
         }
     }
@@ -80,14 +97,21 @@ impl Membership {
 }
 
 /// `levels` narrowed to those whose model position `x(ν)`, falling in
-/// `ν`, is within `window` of the reading `r`; `None` when none is.
-pub fn narrow(levels: Interval, r: f64, window: f64, x: impl Fn(f64) -> f64) -> Option<Interval> {
+/// `ν`, is within `window` of the reading `r`; `None` when none is. `ends`:
+/// `x` at the interval's ends, already known.
+pub fn narrow(
+    levels: Interval,
+    r: f64,
+    window: f64,
+    ends: (f64, f64),
+    x: impl Fn(f64) -> f64,
+) -> Option<Interval> {
     let Interval { mut lo, mut hi } = levels;
     let tol = 1e-9;
     // the lowest level: the model at it must not be past the reading
     let past = |nu: f64| x(nu) - (r + window);
-    if past(lo) > 0.0 {
-        if past(hi) > 0.0 {
+    if ends.0 - (r + window) > 0.0 {
+        if ends.1 - (r + window) > 0.0 {
             return None;
         }
         lo = brent(past, lo, hi, tol, 200).ok()?;
@@ -98,7 +122,7 @@ pub fn narrow(levels: Interval, r: f64, window: f64, x: impl Fn(f64) -> f64) -> 
     }
     // the highest level: the model at it must not be short of the reading
     let short = |nu: f64| (r - window) - x(nu);
-    if short(hi) > 0.0 {
+    if (r - window) - ends.1 > 0.0 {
         if short(lo) > 0.0 {
             return None;
         }
@@ -118,15 +142,16 @@ mod tests {
     fn a_reading_keeps_the_levels_that_explain_it() {
         // x(ν) = 1 − ν: the reading 0.7 ± 0.01 keeps [0.29, 0.31]
         let all = Interval { lo: 0.2, hi: 0.4 };
-        let kept = narrow(all, 0.7, 0.01, |nu| 1.0 - nu).unwrap();
+        let x = |nu: f64| 1.0 - nu;
+        let kept = narrow(all, 0.7, 0.01, (x(0.2), x(0.4)), x).unwrap();
         assert!(
             (kept.lo - 0.29).abs() < 1e-8 && (kept.hi - 0.31).abs() < 1e-8,
             "{kept:?}"
         );
         assert!(1.0 - kept.lo <= 0.71 && 1.0 - kept.hi >= 0.69);
         // a reading no level explains
-        assert!(narrow(all, 0.1, 0.01, |nu| 1.0 - nu).is_none());
+        assert!(narrow(all, 0.1, 0.01, (x(0.2), x(0.4)), x).is_none());
         // a reading every level explains changes nothing
-        assert_eq!(narrow(all, 0.7, 0.5, |nu| 1.0 - nu), Some(all));
+        assert_eq!(narrow(all, 0.7, 0.5, (x(0.2), x(0.4)), x), Some(all));
     }
 }

@@ -354,6 +354,7 @@ impl Chain {
             shape: law.shape,
             nu: (closed.nu_hat() + correction).max(proved),
             lag,
+            stick: 0.0,
         }
     }
 
@@ -481,55 +482,85 @@ impl Chain {
         };
         let at = |nu: f64| self.run(&Axis { nu, ..base }, start, anchor.time, time);
         let window = 2.0 * READING_BOUND * self.params.position_noise;
+        // the model at the ends of the interval: carried on from the last
+        // readings, or from the anchor
+        let (lo_state, hi_state) = match m.ends.filter(|e| e.time <= time) {
+            Some(e) => {
+                let carried = |nu: f64, s| self.run(&Axis { nu, ..base }, s, e.time, time);
+                (carried(m.levels.lo, e.lo), carried(m.levels.hi, e.hi))
+            }
+            None => (at(m.levels.lo), at(m.levels.hi)),
+        };
         // the direction of the motion: the lowest level moves first
-        let first = at(m.levels.lo);
-        let dir = if first.x != anchor.position {
-            (first.x - anchor.position).signum()
+        let dir = if lo_state.x != anchor.position {
+            (lo_state.x - anchor.position).signum()
         } else {
             (inputs.position - anchor.position).signum()
         };
-        if closed.posterior().is_none() {
-            // without adaptation only a rest proves a level: while the
-            // readings stay at the anchor's
-            if (inputs.position - anchor.position).abs() > window {
-                if estimate.state.v == 0.0 {
-                    m.anchor = Some(Anchor {
-                        time,
-                        position: inputs.position,
-                        force: estimate.state.force,
-                    });
-                }
-            } else if dir != 0.0 {
-                m.levels = narrow(m.levels, dir * inputs.position, window, |nu| dir * at(nu).x)
-                    .unwrap_or(m.levels);
-            }
-            return Some((m, None));
-        }
-        let kept = if dir == 0.0 {
+        // without adaptation only a rest proves a level: while the readings
+        // stay at the anchor's
+        let proves_only = closed.posterior().is_none();
+        let resting = (inputs.position - anchor.position).abs() <= window;
+        let levels = if dir == 0.0 || (proves_only && !resting) {
             Some(m.levels)
         } else {
-            narrow(m.levels, dir * inputs.position, window, |nu| dir * at(nu).x)
+            let ends = (dir * lo_state.x, dir * hi_state.x);
+            narrow(m.levels, dir * inputs.position, window, ends, |nu| {
+                dir * at(nu).x
+            })
         };
-        let Some(levels) = kept else {
-            m.failed = true;
+        let Some(levels) = levels else {
+            // (without adaptation the levels are only a lower bound: kept)
+            m.failed = !proves_only;
             return Some((m, None));
         };
-        m.levels = levels;
-        let tracked = if levels.lo == self.memory.membership?.levels.lo {
-            first
+        let lo_state = if levels.lo == m.levels.lo {
+            lo_state
         } else {
             at(levels.lo)
         };
-        if tracked.v == 0.0 {
-            // at rest (and every higher level with it): the next motion
-            // starts here
+        let hi_state = if levels.hi == m.levels.hi {
+            hi_state
+        } else {
+            at(levels.hi)
+        };
+        m.levels = levels;
+        m.ends = Some(membership::Ends {
+            time,
+            lo: lo_state,
+            hi: hi_state,
+        });
+        // at rest (and every higher level with it): the next motion starts
+        // here; without adaptation a rest in the filter's estimate after a
+        // motion
+        let rests = if proves_only {
+            !resting && estimate.state.v == 0.0
+        } else {
+            lo_state.v == 0.0
+        };
+        if rests {
+            let force = if proves_only {
+                estimate.state.force
+            } else {
+                lo_state.force
+            };
             m.anchor = Some(Anchor {
                 time,
                 position: inputs.position,
-                force: tracked.force,
+                force,
+            });
+            let rest = AxisState {
+                x: inputs.position,
+                v: 0.0,
+                force,
+            };
+            m.ends = Some(membership::Ends {
+                time,
+                lo: rest,
+                hi: rest,
             });
         }
-        Some((m, Some(tracked)))
+        Some((m, (!proves_only).then_some(lo_state)))
     }
 
     /// The decision at `time` for the readings `inputs` (pure).
@@ -652,7 +683,12 @@ impl Chain {
                     nu: m.braking_level(),
                     ..self.axis(closed, 0.0, 0.0, lag)
                 };
-                (axis, axis, s)
+                // a body at rest is held as the lowest level holds it
+                let law = Axis {
+                    stick: m.levels.lo - axis.nu,
+                    ..axis
+                };
+                (axis, law, s)
             }
             (None, Some(p)) if stop_law.is_some() => (
                 Axis {
@@ -694,6 +730,7 @@ impl Chain {
             let law = StopLaw {
                 axis: Axis {
                     nu: (law_axis.nu - margin).max(0.0),
+                    stick: margin.min(law_axis.nu.max(0.0)),
                     ..law_axis
                 },
                 target,
@@ -704,6 +741,7 @@ impl Chain {
                 last: self.memory.issued.back().map_or(0.0, |&(_, u)| u),
                 phase: self.memory.phase,
                 speed_limit: closed.law().params().velocity_limit.map(|l| l.b),
+                guess: Default::default(),
             };
             let c = law.command(&predicted);
             phase = c.phase;

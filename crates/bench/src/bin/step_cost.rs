@@ -19,6 +19,7 @@ use std::hint::black_box;
 
 use fmi_runtime::RealVar;
 use fmi_schema::{Enumeration, ModelInfo};
+use rtoc::control::chain::axis::{Axis, AxisState};
 use rtoc_fmus::controller::variables::var as cv;
 use rtoc_fmus::plant::variables::var as pv;
 use rtoc_fmus::types::{Adaptation, FrictionModel, Process, Rule, Structure};
@@ -193,16 +194,27 @@ fn drive<const CHAIN: bool>(
 
 /// Drives the controller `fmu` through the servo axis of the benchmark
 /// (inertia 3.8e-4 kg·m², torque 1.2 N·m, Coulomb level 0.3, stiction 1,
-/// the command through a 10 ms dead time and a 20 ms lag, exact over a
-/// step): moves of 15.7 rad back and forth, the next one started as soon
-/// as the body rests within 1 mrad of the target, so that every step is
-/// part of a move. `readings`: `0` exact, `1` a 17-bit encoder alone, `2`
-/// the encoder and a speed sensor (noise 0.01 rad/s, a fixed sequence).
+/// the command through a 10 ms dead time and a 20 ms lag, integrated
+/// exactly): moves of 15.7 rad back and forth, the next one started as
+/// soon as the body rests within 1 mrad of the target, so that every step
+/// is part of a move. `readings`: `0` exact, `1` a 17-bit encoder alone,
+/// `2` the encoder and a speed sensor (noise 0.01 rad/s, a fixed
+/// sequence).
 fn drive_servo(fmu: Option<&Fmu>, ins: &[u32; 3], outs: &[u32; 1], steps: usize, readings: u8) {
-    let (h, a, nu, lag): (f64, f64, f64, f64) = (1e-3, 1.2 / 3.8e-4, 0.3, 0.02);
+    let h = 1e-3;
+    let plant = Axis {
+        a_max: 1.2 / 3.8e-4,
+        shape: rtoc::friction::FrictionShape::Coulomb,
+        nu: 0.3,
+        lag: 0.02,
+        stick: 0.0,
+    };
     let encoder = 2.0 * std::f64::consts::PI / 131_072.0;
-    let decay = (-h / lag).exp();
-    let (mut x, mut v, mut applied) = (0.0f64, 0.0f64, 0.0f64);
+    let mut s = AxisState {
+        x: 0.0,
+        v: 0.0,
+        force: 0.0,
+    };
     let mut line = [0.0f64; 10];
     let mut target = 15.7;
     // a fixed sequence of the sensor's noise (a linear congruential
@@ -216,13 +228,13 @@ fn drive_servo(fmu: Option<&Fmu>, ins: &[u32; 3], outs: &[u32; 1], steps: usize,
     };
     for k in 0..steps {
         let t = k as f64 * h;
-        if v == 0.0 && (x - target).abs() <= 1e-3 {
+        if s.v == 0.0 && (s.x - target).abs() <= 1e-3 {
             target = if target == 0.0 { 15.7 } else { 0.0 };
         }
         let measured = match readings {
-            0 => (x, v),
-            1 => ((x / encoder).round() * encoder, 0.0),
-            _ => ((x / encoder).round() * encoder, v + noise()),
+            0 => (s.x, s.v),
+            1 => ((s.x / encoder).round() * encoder, 0.0),
+            _ => ((s.x / encoder).round() * encoder, s.v + noise()),
         };
         let u = match fmu {
             Some(f) => {
@@ -241,28 +253,16 @@ fn drive_servo(fmu: Option<&Fmu>, ins: &[u32; 3], outs: &[u32; 1], steps: usize,
                 }
                 out[0] / 1.2
             }
-            None => black_box(if x < target { 1.0 } else { -1.0 }),
+            None => black_box(if s.x < target { 1.0 } else { -1.0 }),
         };
-        // the dead time (ten steps) and the lag, the force averaged over the step
-        let command = std::mem::replace(&mut line[k % 10], u);
-        let start = applied;
-        applied = command + (applied - command) * decay;
-        let force = 0.5 * (start + applied);
-        if v != 0.0 || force.abs() > nu {
-            let dir = if v != 0.0 { v.signum() } else { force.signum() };
-            let acc = a * (force - nu * dir);
-            let v1 = v + acc * h;
-            if v1 * dir < 0.0 {
-                let tau = -v / acc;
-                x += v * tau + 0.5 * acc * tau * tau;
-                v = 0.0;
-            } else {
-                x += v * h + 0.5 * acc * h * h;
-                v = v1;
-            }
+        if std::env::var_os("STEP_COST_TRACE").is_some() {
+            println!("{k} {:.6} {:.5} {u:.5} {target}", s.x, s.v);
         }
+        // the dead time: ten steps
+        let command = std::mem::replace(&mut line[k % 10], u);
+        s = plant.advance(s, command, h);
     }
-    black_box(x);
+    black_box(s.x);
 }
 
 fn main() {
