@@ -106,7 +106,8 @@ struct Run {
     arrival: Option<f64>,
     /// The largest position error after the arrival (m).
     after: f64,
-    /// The adaptive estimate's posterior mean and `ν̂` at the end.
+    /// The adaptive estimate's mean and `ν̂` at the end (the posterior's,
+    /// or the middle of the positions' set of levels and the law's level).
     posterior: Option<(f64, f64)>,
     /// The physical bound `T_bound` of the chain over `T*` (rest targets,
     /// Coulomb friction).
@@ -205,6 +206,9 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
     let (mut settled_at, mut arrived, mut signs, mut last, mut kicks) = (None, false, 0, 0.0, 0);
     let mut top_speed: f64 = 0.0;
     let (mut first, mut after) = (None, 0.0f64);
+    // the chain's estimate of the level at the end: the positions' set of
+    // levels where it steers the law, and the law's level
+    let mut levels = None;
     for k in 0..=n {
         let t = k as f64 * H;
         let (x, v) = (plant.position(), plant.velocity());
@@ -237,6 +241,7 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         let u = match chain.as_mut() {
             Some(chain) => {
                 let step = chain.evaluate(&closed, t, &inputs, Some(H)).unwrap();
+                levels = step.levels().map(|l| (0.5 * (l.lo + l.hi), step.level));
                 if std::env::var("CHAIN_TRACE").is_ok() && k % 10 == 0 {
                     eprintln!(
                         "t {t:.3} x-p {:.5} v {:.4} u {:.3} {:?} pred v {:.4} F {:.3}",
@@ -277,7 +282,7 @@ fn run_move(m: Move, drive: Drive, told: Option<ChainParams>) -> (Run, f64) {
         kicks,
         arrival: first.map(|t| t / t_star),
         after,
-        posterior: closed.posterior().map(|s| (s.mean, s.nu_hat)),
+        posterior: levels.or(closed.posterior().map(|s| (s.mean, s.nu_hat))),
         bound: (w == 0.0 && shape.is_coulomb()).then(|| {
             chain_bound(&mech, nu, drive.lag, drive.dead_time, distance)
                 .unwrap()

@@ -264,9 +264,15 @@ impl StopLaw {
         // margin below the one it believes) would otherwise take a
         // fractional command every step; a later step makes up for it.
         let toward_target = (self.target - s.x).signum();
+        // (the release is near when the stop after the full step brakes for
+        // at most one more step: its braking time is the last evaluated)
+        let release_near = self
+            .guess
+            .get()
+            .is_none_or(|brake| brake <= (RELEASE_WINDOW - 1.0) * self.h);
         if full * toward_target < 0.0
             && gf * toward_target >= -0.25 * self.tolerance
-            && !self.may_release(s)
+            && !release_near
         {
             return (full, Mode::Law);
         }

@@ -908,8 +908,12 @@ impl Chain {
             closed.forget_evidence();
         }
         let before = closed.nu_hat();
-        // the adaptive estimate's likelihood is of the velocity readings
-        let readings = self.params.velocity_input.then_some(&step.readings);
+        // the adaptive estimate's likelihood is of the velocity readings;
+        // while the positions' set of levels steers the law, it is the
+        // estimate (the posterior would learn only for its own outputs,
+        // and a failing set falls back to the prior: the cautious rule)
+        let readings =
+            (self.params.velocity_input && step.levels().is_none()).then_some(&step.readings);
         closed.commit_behind_chain(
             step.fed_time,
             &step.fed,

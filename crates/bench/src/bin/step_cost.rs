@@ -217,6 +217,8 @@ fn drive_servo(fmu: Option<&Fmu>, ins: &[u32; 3], outs: &[u32; 1], steps: usize,
     };
     let mut line = [0.0f64; 10];
     let mut target = 15.7;
+    // `STEP_COST_TRACE`: print the true state and the command every step
+    let trace = std::env::var_os("STEP_COST_TRACE").is_some();
     // a fixed sequence of the sensor's noise (a linear congruential
     // generator, uniform with the standard deviation 0.01 rad/s)
     let mut seed = 12345u64;
@@ -255,7 +257,7 @@ fn drive_servo(fmu: Option<&Fmu>, ins: &[u32; 3], outs: &[u32; 1], steps: usize,
             }
             None => black_box(if s.x < target { 1.0 } else { -1.0 }),
         };
-        if std::env::var_os("STEP_COST_TRACE").is_some() {
+        if trace {
             println!("{k} {:.6} {:.5} {u:.5} {target}", s.x, s.v);
         }
         // the dead time: ten steps
