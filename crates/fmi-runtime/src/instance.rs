@@ -365,17 +365,34 @@ impl<M: Model> FmuState<M> {
     /// or corrupt ones with a message, and rebuilds the model from the
     /// values and its memory ([`Model::restore`], logging to `log`).
     pub fn from_bytes(bytes: &[u8], log: &Logger) -> Result<Self, String> {
+        Self::read(bytes, None, log)
+    }
+
+    /// [`from_bytes`](Self::from_bytes), the model taken from `donor` (an
+    /// instance's) where its parameters and experiment are the state's
+    /// ([`Model::reuse`]); rebuilt otherwise.
+    fn read(bytes: &[u8], donor: Option<&Core<M>>, log: &Logger) -> Result<Self, String> {
         let payload = super::state::decode(M::info().guid(), bytes)?;
         let repr: CoreOwned<M::Memory> =
             postcard::from_bytes(payload).map_err(|e| format!("corrupt FMU state: {e}"))?;
         let values = Values::from_slots(M::info(), repr.values)
             .map_err(|e| format!("corrupt FMU state: {e}"))?;
+        let built = donor
+            .filter(|d| d.experiment == repr.experiment && d.values.same_parameters(&values))
+            .and_then(|d| d.model.as_ref());
         let model = match repr.memory {
             None => None,
-            Some(memory) => Some(
-                M::restore(&values, &repr.experiment, memory, log)
-                    .map_err(|e| format!("cannot rebuild the model of the FMU state: {e}"))?,
-            ),
+            Some(memory) => {
+                let reused = match built {
+                    Some(m) => m.reuse(&values, memory),
+                    None => Err(memory),
+                };
+                Some(match reused {
+                    Ok(model) => model,
+                    Err(memory) => M::restore(&values, &repr.experiment, memory, log)
+                        .map_err(|e| format!("cannot rebuild the model of the FMU state: {e}"))?,
+                })
+            }
         };
         let core = Core {
             state: repr.state,
@@ -1087,11 +1104,14 @@ impl<M: Model, F: Front> Instance<M, F> {
         }
     }
 
-    /// `fmi2DeSerializeFMUstate`.
+    /// `fmi2DeSerializeFMUstate`: a state of this instance's parameters and
+    /// experiment takes a copy of its model, the memory put back
+    /// ([`Model::reuse`], no table rebuilt); a state of other parameters is
+    /// rebuilt ([`Model::restore`]).
     pub fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState<M>, Status> {
         let call = F::call(Op::DeserializeFmuState);
         self.enter(call)?;
-        FmuState::from_bytes(bytes, &self.log).map_err(|e| self.fail(call, &e))
+        FmuState::read(bytes, Some(&self.core), &self.log).map_err(|e| self.fail(call, &e))
     }
 
     /// Fails `call` with `message` (for argument errors found by the C layer).

@@ -22,11 +22,13 @@ use super::values::Values;
 /// An FMU state saved in memory (`fmi2GetFMUstate`) is a clone of the
 /// values and the model, so the model must be `Clone`; derived tables that
 /// never change are best shared (`Arc`) so that the clone is cheap. A
-/// *serialized* FMU state holds the values and [`Model::Memory`] only:
-/// [`Model::restore`] rebuilds the model from them, and must give a model
-/// that continues bit for bit as the one that was saved. Reading a
-/// serialized state back therefore costs about an initialisation; the
-/// states a master keeps in memory for a rollback cost a clone.
+/// *serialized* FMU state holds the values and [`Model::Memory`] only.
+/// Reading one back into an instance whose model was built from the same
+/// parameters and experiment takes that model's copy and puts the memory
+/// back ([`Model::reuse`]: the cost of a clone, the tables shared); only a
+/// state of other parameters is rebuilt ([`Model::restore`]: the cost of an
+/// initialisation). Either way the model must continue bit for bit as the
+/// one that was saved.
 pub trait Model: Clone + Send + 'static {
     /// The model's memory: everything [`initialize`](Model::initialize)
     /// cannot derive from the values and the experiment (serialized with
@@ -63,6 +65,21 @@ pub trait Model: Clone + Send + 'static {
         memory: Self::Memory,
         log: &Logger,
     ) -> Result<Self, ModelError>;
+
+    /// The model of a serialized FMU state read into an instance that holds
+    /// `self`, when the state's parameters (`causality="parameter"`, bit for
+    /// bit) and experiment are those `self` was built from: the layer checks
+    /// that, [`Values::same_parameters`]. A copy of `self` with `memory` put
+    /// back, and every cache of what came before cleared, so that it
+    /// continues bit for bit as [`restore`](Model::restore)'s model would;
+    /// nothing derived from the parameters is built again. `Err(memory)`
+    /// where `self` cannot serve (a table that depends on more than the
+    /// parameters and differs): the layer then calls `restore`. The default
+    /// always rebuilds.
+    fn reuse(&self, values: &Values, memory: Self::Memory) -> Result<Self, Self::Memory> {
+        let _ = values;
+        Err(memory)
+    }
 
     /// Computes the outputs (and other calculated variables) at `time` from
     /// the current inputs, parameters and internal state: direct feedthrough.

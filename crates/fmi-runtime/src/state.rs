@@ -16,9 +16,11 @@
 //! variables, by value reference; the model's memory ([`crate::Model::Memory`],
 //! absent before the model is built); the time; the experiment
 //! (`fmi2SetupExperiment`); whether the outputs are stale. It holds no table
-//! derived from the parameters: deserializing rebuilds the model from the
-//! values ([`crate::Model::restore`]), so a state's size does not grow with
-//! the model's tables.
+//! derived from the parameters, so a state's size does not grow with the
+//! model's tables: deserialized into an instance of the same parameters and
+//! experiment, the state takes a copy of that instance's model, its memory
+//! put back ([`crate::Model::reuse`]); of other parameters, the model is
+//! rebuilt from the values ([`crate::Model::restore`]).
 //!
 //! Bytes of another FMU, another build of the interface (GUID), another format
 //! version, truncated or altered bytes are all rejected with a message.

@@ -193,6 +193,31 @@ impl Values {
         Ok(Self::from_values(info, slots))
     }
 
+    /// Whether the parameters (`causality="parameter"`) of `self` and
+    /// `other`, of the same table, are equal bit for bit (Reals by their
+    /// bits, so `-0.0` differs from `0.0`): what a model is built from,
+    /// with the experiment (the test of [`crate::Model::reuse`]).
+    pub fn same_parameters(&self, other: &Values) -> bool {
+        std::ptr::eq(self.info, other.info)
+            && self.slots.len() == other.slots.len()
+            && self
+                .info
+                .variables
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.causality == fmi_schema::Causality::Parameter)
+                .all(|(i, _)| {
+                    let (a, b) = (self.slots[i], other.slots[i]);
+                    a.kind == b.kind
+                        && match a.kind {
+                            Kind::String => {
+                                self.strings[a.bits as usize] == other.strings[b.bits as usize]
+                            }
+                            _ => a.bits == b.bits,
+                        }
+                })
+    }
+
     /// One value per variable, by value reference (the serialized form).
     pub(crate) fn to_slots(&self) -> Vec<Value> {
         (0..self.slots.len()).map(|i| self.value(i)).collect()

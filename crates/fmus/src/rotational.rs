@@ -536,6 +536,10 @@ impl<M: Twin> Model for Rotational<M> {
             .map_err(translated)
     }
 
+    fn reuse(&self, values: &Values, memory: Self::Memory) -> Result<Self, Self::Memory> {
+        self.0.reuse(values, memory).map(Self)
+    }
+
     #[inline]
     fn calculate_outputs(
         &mut self,

@@ -1,9 +1,15 @@
 //! Serialized FMU states hold the values and the models' memory, never the
 //! tables derived from the parameters: at most 16 kB for every controller
 //! structure and plant process, with Coulomb and Stribeck friction, and a
-//! deserialized state continues bit for bit as the saved instance.
+//! deserialized state continues bit for bit as the saved instance, read
+//! three ways: into a fresh instance (the model rebuilt), back into the
+//! instance it came from (its model reused: no initialisation runs), and
+//! into an instance of other parameters (rebuilt, then of the state's).
 
-use fmi_runtime::{FmuState, Instance, Logger, Model, Status};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use fmi_runtime::{FmuState, Instance, LogTarget, Logger, Model, Status};
 use fmi_schema::VarType;
 use rtoc_fmus::controller::Controller;
 use rtoc_fmus::plant::Plant;
@@ -37,10 +43,26 @@ fn set_real<M: Model>(inst: &mut Instance<M>, name: &str, x: f64) {
     assert_eq!(inst.set_real(&[vr::<M>(name)], &[x]), Status::OK, "{name}");
 }
 
+/// A logger that counts the models' initialisations: each logs one event
+/// that only `initialize` logs (the controller's estimate, the plant's
+/// readiness).
+fn counting(builds: &Arc<AtomicUsize>) -> Logger {
+    let builds = Arc::clone(builds);
+    let target = LogTarget::Rust(Box::new(move |_, _, message: &str| {
+        if message.starts_with("nu_hat = ") || message.starts_with("plant ready") {
+            builds.fetch_add(1, Ordering::SeqCst);
+        }
+    }));
+    Logger::new(target, "counted", true)
+}
+
 /// An instance after `fmi2ExitInitializationMode` with `configure` applied
-/// before it.
-fn initialised<M: Model>(configure: impl FnOnce(&mut Instance<M>)) -> Instance<M> {
-    let mut inst = Instance::<M>::new(M::info().guid(), Logger::silent()).unwrap();
+/// before it, logging to `log`.
+fn initialised_with<M: Model>(
+    log: Logger,
+    configure: impl FnOnce(&mut Instance<M>),
+) -> Instance<M> {
+    let mut inst = Instance::<M>::new(M::info().guid(), log).unwrap();
     assert_eq!(inst.setup_experiment(None, 0.0, Some(5.0)), Status::OK);
     configure(&mut inst);
     assert_eq!(inst.enter_initialization_mode(), Status::OK);
@@ -63,14 +85,26 @@ fn run<M: Model>(
 
 /// Saves the state after `before` steps, checks its size, deserializes it
 /// into a fresh instance and runs both for `after` more steps: the two must
-/// agree bit for bit (the serialized states compared).
+/// agree bit for bit (the serialized states compared). Then reads it back
+/// into the saved instance itself, and into one of other parameters
+/// (`other`, a parameter changed before its initialisation), each of which
+/// must continue as the saved one did: the first without an
+/// initialisation, the second with one.
 fn check<M: Model>(
     label: &str,
-    mut inst: Instance<M>,
+    configure: impl Fn(&mut Instance<M>),
+    other: impl Fn(&mut Instance<M>),
     before: u32,
     after: u32,
     input: impl Fn(&mut Instance<M>, u32),
 ) -> usize {
+    let builds = Arc::new(AtomicUsize::new(0));
+    let mut inst = initialised_with::<M>(counting(&builds), &configure);
+    assert_eq!(
+        builds.load(Ordering::SeqCst),
+        1,
+        "{label}: one initialisation"
+    );
     run(&mut inst, 0, before, &input);
     let bytes = inst.get_fmu_state().unwrap().to_bytes();
     assert!(
@@ -88,12 +122,59 @@ fn check<M: Model>(
     );
     run(&mut inst, before, after, &input);
     run(&mut restored, before, after, &input);
+    let end = inst.get_fmu_state().unwrap().to_bytes();
     assert_eq!(
         restored.get_fmu_state().unwrap().to_bytes(),
-        inst.get_fmu_state().unwrap().to_bytes(),
+        end,
         "{label}: the restored instance continues bit for bit"
     );
+    // back into the instance it came from, now `after` steps further: its
+    // model is reused, nothing is initialised
+    let built = builds.load(Ordering::SeqCst);
+    let own = inst.deserialize_fmu_state(&bytes).unwrap();
+    assert_eq!(inst.set_fmu_state(&own), Status::OK);
+    assert_eq!(
+        builds.load(Ordering::SeqCst),
+        built,
+        "{label}: its own state read back initialises nothing"
+    );
+    assert_eq!(inst.get_fmu_state().unwrap().to_bytes(), bytes, "{label}");
+    run(&mut inst, before, after, &input);
+    assert_eq!(
+        inst.get_fmu_state().unwrap().to_bytes(),
+        end,
+        "{label}: its own state read back continues bit for bit"
+    );
+    // into an instance of other parameters: rebuilt, once
+    let mut foreign = initialised_with::<M>(counting(&builds), |i| {
+        configure(i);
+        other(i);
+    });
+    let built = builds.load(Ordering::SeqCst);
+    let state = foreign.deserialize_fmu_state(&bytes).unwrap();
+    assert_eq!(foreign.set_fmu_state(&state), Status::OK);
+    assert_eq!(
+        builds.load(Ordering::SeqCst),
+        built + 1,
+        "{label}: a state of other parameters is rebuilt"
+    );
+    run(&mut foreign, before, after, &input);
+    assert_eq!(
+        foreign.get_fmu_state().unwrap().to_bytes(),
+        end,
+        "{label}: a state read into other parameters continues as saved"
+    );
     bytes.len()
+}
+
+/// Other parameters for a controller: a wider prior.
+fn other_controller(i: &mut Instance<Controller>) {
+    set_real(i, "nu_max", 0.45);
+}
+
+/// Other parameters for a plant: a heavier body.
+fn other_plant(i: &mut Instance<Plant>) {
+    set_real(i, "mass", 1.5);
 }
 
 const STRUCTURES: [&str; 5] = [
@@ -109,17 +190,17 @@ fn controller_states_hold_memory_only() {
     for structure in STRUCTURES {
         for friction in ["coulomb", "stribeck"] {
             let label = format!("controller {structure}, {friction}");
-            let inst = initialised::<Controller>(|i| {
+            let configure = |i: &mut Instance<Controller>| {
                 set_item(i, "structure", structure);
                 set_item(i, "friction_model", friction);
                 assert_eq!(
                     i.set_integer(&[vr::<Controller>("mc_samples")], &[16]),
                     Status::OK
                 );
-            });
+            };
             // A body moving towards the target, which moves after the
             // start (the open loops keep the target they planned for).
-            let size = check(&label, inst, 300, 300, |i, k| {
+            let size = check(&label, configure, other_controller, 300, 300, |i, k| {
                 let t = f64::from(k) * H;
                 set_real(i, "position", 0.5 * t * t);
                 set_real(i, "velocity", t);
@@ -143,16 +224,16 @@ fn adaptive_controller_states_hold_memory_only() {
             ("coulomb", "ou"),
         ] {
             let label = format!("adaptive controller {structure}, {friction}, {process}");
-            let inst = initialised::<Controller>(|i| {
+            let configure = |i: &mut Instance<Controller>| {
                 set_item(i, "structure", structure);
                 set_item(i, "friction_model", friction);
                 set_item(i, "process", process);
                 set_item(i, "rule", "minimax_no_overshoot");
                 set_item(i, "adaptation", "posterior");
-            });
+            };
             // a body accelerating with friction of level 0.3 under u = +1:
             // the evidence grows every step
-            let size = check(&label, inst, 300, 300, |i, k| {
+            let size = check(&label, configure, other_controller, 300, 300, |i, k| {
                 let t = f64::from(k) * H;
                 set_real(i, "position", 0.35 * t * t);
                 set_real(i, "velocity", 0.7 * t);
@@ -170,7 +251,7 @@ fn drive_chain_controller_states_hold_memory_only() {
     for structure in ["closed_loop_bang_bang", "closed_loop_boundary_layer"] {
         for friction in ["coulomb", "stribeck"] {
             let label = format!("drive-chain controller {structure}, {friction}");
-            let inst = initialised::<Controller>(|i| {
+            let configure = |i: &mut Instance<Controller>| {
                 set_item(i, "structure", structure);
                 set_item(i, "friction_model", friction);
                 set_real(i, "dead_time", 0.01);
@@ -178,8 +259,8 @@ fn drive_chain_controller_states_hold_memory_only() {
                 set_real(i, "position_noise", 1e-6);
                 set_real(i, "velocity_noise", 1e-3);
                 set_real(i, "target_position", 1.0);
-            });
-            let size = check(&label, inst, 300, 300, |i, k| {
+            };
+            let size = check(&label, configure, other_controller, 300, 300, |i, k| {
                 let t = f64::from(k) * H;
                 // readings with a deterministic ripple as noise
                 set_real(i, "position", 0.35 * t * t + 1e-6 * (7.0 * t).sin());
@@ -195,13 +276,13 @@ fn plant_states_hold_memory_only() {
     for process in ["constant", "ou", "position"] {
         for friction in ["coulomb", "stribeck"] {
             let label = format!("plant {process}, {friction}");
-            let inst = initialised::<Plant>(|i| {
+            let configure = |i: &mut Instance<Plant>| {
                 set_item(i, "process", process);
                 set_item(i, "friction_model", friction);
                 set_real(i, "tau", 0.01);
                 set_real(i, "ell", 0.05);
-            });
-            let size = check(&label, inst, 300, 300, |i, k| {
+            };
+            let size = check(&label, configure, other_plant, 300, 300, |i, k| {
                 // Pushes that move the body, stop it and move it back.
                 let u = if (k / 150) % 2 == 0 { 1.0 } else { -1.0 };
                 set_real(i, "force", u);
@@ -218,15 +299,15 @@ fn plant_states_hold_memory_only() {
 fn plant_states_with_a_dead_time_stay_small() {
     for friction in ["coulomb", "stribeck"] {
         let label = format!("plant with a dead time of 10 ms, {friction}");
-        let inst = initialised::<Plant>(|i| {
+        let configure = |i: &mut Instance<Plant>| {
             set_item(i, "friction_model", friction);
             set_real(i, "dead_time", 0.01);
             set_real(i, "actuator_time_constant", 0.005);
             set_real(i, "encoder_resolution", 1e-5);
             set_real(i, "position_noise", 1e-5);
             set_real(i, "velocity_noise", 1e-4);
-        });
-        let size = check(&label, inst, 300, 300, |i, k| {
+        };
+        let size = check(&label, configure, other_plant, 300, 300, |i, k| {
             // a force that changes at every step, and moves the body back and forth
             let u = if (k / 150) % 2 == 0 { 1.0 } else { -1.0 };
             set_real(i, "force", u * (1.0 + 1e-3 * f64::from(k % 7)));

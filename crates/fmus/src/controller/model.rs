@@ -431,11 +431,28 @@ impl Model for Controller {
             planned.set_real(var::TARGET_VELOCITY, velocity);
         }
         let mut controller = Self::initialize(&planned, experiment, log)?;
-        controller.closed.restore(memory.closed);
-        if let (Some(chain), Some(m)) = (controller.chain.as_mut(), memory.chain) {
-            chain.restore(m);
+        controller.put_back(memory);
+        Ok(controller)
+    }
+
+    /// The same parameters: the curves, the chain's tables and an open
+    /// loop's profile are this model's (shared); an open loop planned for
+    /// another target is planned again (`restore`).
+    fn reuse(&self, _v: &Values, memory: ControllerMemory) -> Result<Self, ControllerMemory> {
+        let planned = |p: &Plan| {
+            let (a, b) = (
+                p.target,
+                memory.planned_target.unwrap_or((f64::NAN, f64::NAN)),
+            );
+            a.0.to_bits() == b.0.to_bits() && a.1.to_bits() == b.1.to_bits()
+        };
+        if self.plan.as_ref().is_some_and(|p| !planned(p))
+            || self.plan.is_none() != memory.planned_target.is_none()
+        {
+            return Err(memory);
         }
-        controller.last_step = memory.last_step;
+        let mut controller = self.clone();
+        controller.put_back(memory);
         Ok(controller)
     }
 
@@ -579,6 +596,21 @@ impl Model for Controller {
 }
 
 impl Controller {
+    /// Puts back the memory of a saved state, into a model of the saved
+    /// one's parameters, and clears what was derived from the steps before
+    /// (the memo, the chain's kept step, whether the estimate is shown): as
+    /// after `initialize`.
+    fn put_back(&mut self, memory: ControllerMemory) {
+        self.closed.restore(memory.closed);
+        if let (Some(chain), Some(m)) = (self.chain.as_mut(), memory.chain) {
+            chain.restore(m);
+        }
+        self.last_step = memory.last_step;
+        self.memo = None;
+        self.estimate_shown = false;
+        self.chain_step = None;
+    }
+
     /// Makes `d`, the decision for the step from `time`, the closed loop's
     /// memory (the latch and the sign-change count).
     fn commit(&mut self, inputs: &Inputs, time: f64, step: f64, d: &Decision, log: &Logger) {

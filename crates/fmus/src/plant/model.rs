@@ -60,6 +60,15 @@ impl Model for Plant {
         Ok(plant)
     }
 
+    /// The same parameters: the friction process (its realisation's
+    /// tables) is this plant's; its caches hold the same values.
+    fn reuse(&self, _v: &Values, memory: PlantMemory) -> Result<Self, PlantMemory> {
+        let mut plant = self.clone();
+        plant.core.restore(memory.core);
+        plant.stops = memory.stops;
+        Ok(plant)
+    }
+
     fn initialize(v: &Values, experiment: &Experiment, log: &Logger) -> Result<Self, ModelError> {
         // The variables to the core's parameters, which `Core::new` validates.
         let s = var::SHARED;
