@@ -8,6 +8,7 @@
 //! cargo xtask bench   the control-quality benchmark and the instructions per co-simulation step
 //! cargo xtask valgrind the C-API reliability tests, small, under valgrind memcheck (part of test)
 //! cargo xtask campaign CONFIG  a Monte Carlo campaign of the closed loop on dask.distributed (docs/campaigns.md)
+//! cargo xtask build-native     the campaigns' native loop, target/native/_native.abi3.so
 //! ```
 
 mod bench;
@@ -21,7 +22,8 @@ mod valgrind;
 
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | valgrind | campaign>
+const USAGE: &str =
+    "usage: cargo xtask <gen | build | test | demo | bench | valgrind | campaign | build-native>
 
   gen    regenerate modelDescription/*.xml and docs/parameters.md from the variable tables
   build  gen, cargo build --release of the FMUs, symbol check, write target/fmu/*.fmu
@@ -37,7 +39,9 @@ const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | val
   campaign CONFIG [--out DIR] [--scheduler tcp://host:8786] [--workers N] [--fresh] [--check]
          build, then a Monte Carlo campaign of the closed loop on dask.distributed
          (a LocalCluster on all cores by default): rows in OUT/runs.parquet, report
-         in OUT/report.md; `campaign --bench [RUNS [REPEAT]]` its throughput (docs/campaigns.md)";
+         in OUT/report.md; `campaign --bench [RUNS [REPEAT]]` its throughput (docs/campaigns.md)
+  build-native  the campaigns' native loop (the extension module rtoc_campaign._native),
+         target/native/_native.abi3.so (part of campaign and test)";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -50,6 +54,7 @@ fn main() -> ExitCode {
         Some("bench") => bench::run_all(),
         Some("valgrind") => valgrind::run_all(),
         Some("campaign") => campaign::run_cli(&args[1..]),
+        Some("build-native") => campaign::build_native(),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");
             Ok(())

@@ -19,6 +19,8 @@ pub fn all() -> Result<()> {
     crate::valgrind::run_all()?;
     // the native master's command line, for the fmpy comparison
     run(cargo().args(["build", "--release", "-p", "cosim", "--bin", "cosim"]))?;
+    // the campaigns' native loop
+    crate::campaign::build_native()?;
     let python = venv()?;
     let mut pytest = Command::new(&python);
     pytest

@@ -22,8 +22,10 @@
 /// The model-description reader (the FMI layer's: one reader for the
 /// master and the tests).
 pub use fmi_schema::description;
+pub mod campaign;
 mod error;
 pub mod master;
+pub mod messages;
 pub mod scenario;
 pub mod slave;
 pub mod trajectory;
@@ -34,7 +36,7 @@ use std::path::PathBuf;
 pub use error::{Error, Result};
 pub use master::{Axis, ClosedLoop, Fmus, simulate};
 pub use scenario::Scenario;
-pub use slave::{Fmu, Slave};
+pub use slave::{Fmu, Slave, State};
 pub use trajectory::{Sample, Trajectory};
 pub use value::Value;
 

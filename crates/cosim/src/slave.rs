@@ -10,9 +10,9 @@ use std::ffi::CString;
 use std::path::{Path, PathBuf};
 
 use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::instance::{CoSimulation, Common, FmuState, InstanceCS};
 use fmi::fmi2::{Fmi2Error, Fmi2Res};
-use fmi::traits::FmiImport;
+use fmi::traits::{FmiImport, FmiStatus};
 
 use crate::description::{Kind, Variable, Variables};
 use crate::error::{Error, Result};
@@ -108,6 +108,16 @@ impl Fmu {
     }
 }
 
+/// An FMU state saved by one [`Slave`] (`fmi2GetFMUstate`), valid for
+/// that instance only; freed with it.
+pub struct State(FmuState);
+
+impl std::fmt::Debug for State {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("State")
+    }
+}
+
 /// A co-simulation instance of an [`Fmu`].
 #[derive(Debug)]
 pub struct Slave<'a> {
@@ -124,11 +134,7 @@ impl Slave<'_> {
     ) -> Result<()> {
         match r {
             Ok(_) => Ok(()),
-            Err(e) => Err(Error::Call {
-                instance: self.name.clone(),
-                function,
-                status: format!("fmi2{e:?}"),
-            }),
+            Err(e) => Err(self.call_error(function, &e)),
         }
     }
 
@@ -166,6 +172,50 @@ impl Slave<'_> {
     pub fn reset(&mut self) -> Result<()> {
         let r = Common::reset(&mut self.instance);
         self.check("fmi2Reset", r)
+    }
+
+    /// `fmi2GetFMUstate`: the whole instance now, into `slot` (a state
+    /// this instance saved before, reused, or a new one).
+    pub fn save_state(&mut self, slot: &mut Option<State>) -> Result<()> {
+        match slot {
+            Some(State(state)) => {
+                let r = self.instance.update_fmu_state(state).ok();
+                self.check("fmi2GetFMUstate", r)
+            }
+            None => {
+                let r = self.instance.get_fmu_state();
+                let state = r.map_err(|e| self.call_error("fmi2GetFMUstate", &e))?;
+                *slot = Some(State(state));
+                Ok(())
+            }
+        }
+    }
+
+    /// `fmi2SetFMUstate` of a state this instance saved.
+    pub fn restore_state(&mut self, state: &State) -> Result<()> {
+        let r = self.instance.set_fmu_state(&state.0).ok();
+        self.check("fmi2SetFMUstate", r)
+    }
+
+    /// `fmi2SerializeFMUstate` of a state this instance saved.
+    pub fn serialize_state(&mut self, state: &State) -> Result<Vec<u8>> {
+        let r = self.instance.serialize_fmu_state(&state.0);
+        r.map_err(|e| self.call_error("fmi2SerializeFMUstate", &e))
+    }
+
+    /// `fmi2DeSerializeFMUstate`: a new state of this instance from bytes.
+    pub fn deserialize_state(&mut self, bytes: &[u8]) -> Result<State> {
+        let r = self.instance.deserialize_fmu_state(bytes);
+        r.map(State)
+            .map_err(|e| self.call_error("fmi2DeSerializeFMUstate", &e))
+    }
+
+    fn call_error(&self, function: &'static str, e: &Fmi2Error) -> Error {
+        Error::Call {
+            instance: self.name.clone(),
+            function,
+            status: format!("fmi2{e:?}"),
+        }
     }
 
     /// `fmi2DoStep` from `t` by `h`.

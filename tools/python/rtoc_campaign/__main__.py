@@ -25,6 +25,8 @@ def main(argv=None):
     ap.add_argument("--fresh", action="store_true", help="discard the results in --out and start over")
     ap.add_argument("--check", action="store_true", help="check the file and print the plan; run nothing")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+    ap.add_argument("--engine", choices=("native", "fmpy"),
+                    help="the loop: native (Rust, the default) or fmpy (the reference); the same rows")
     a = ap.parse_args(argv)
     out = None
     try:
@@ -36,7 +38,7 @@ def main(argv=None):
         root = pathlib.Path(__file__).resolve().parents[3]
         out = pathlib.Path(a.out) if a.out else root / "target" / "campaign" / campaign.name
         result = run_campaign(campaign, out, scheduler=a.scheduler, workers=a.workers,
-                              progress=not a.no_progress, fresh=a.fresh)
+                              progress=not a.no_progress, fresh=a.fresh, engine=a.engine)
     except ConfigError as e:
         print(f"campaign: refused: {e}", file=sys.stderr)
         return 2

@@ -35,7 +35,8 @@ SCOPES = {"controller": CONTROLLER, "plant": PLANT}
 CONNECTED = {("controller", "position"), ("controller", "velocity"), ("plant", "force")}
 SECTIONS = {"campaign", "run", "oracle", "shared", "controller", "plant", "vary"}
 CAMPAIGN_KEYS = {"name", "seed", "samples", "first_seed", "batch"}
-RUN_KEYS = {"step", "stop_time", "hold"}
+RUN_KEYS = {"step", "stop_time", "hold", "engine"}
+ENGINES = ("native", "fmpy")
 ORACLE_KINDS = {"closed_form", "none"}
 DISTRIBUTIONS = {
     "uniform": {"low", "high"},
@@ -112,6 +113,7 @@ class Campaign:
     axes: list
     plan: pd.DataFrame  # one row per run: run, group, sample, seed, every axis key
     fingerprint: str = ""
+    engine: str = "native"  # the loop: "native" (Rust) or "fmpy" (the reference); the same rows
 
     @property
     def keys(self):
@@ -200,6 +202,9 @@ def from_dict(doc, fmu_dir=None, path=None):
         raise ConfigError(f"run.hold = {hold}: must be >= 0 (s)")
     if step > stop_time:
         raise ConfigError(f"run.step = {step} is longer than run.stop_time = {stop_time}")
+    engine = run.get("engine", "native")
+    if engine not in ENGINES:
+        raise ConfigError(f"run.engine = {engine!r}: must be one of {', '.join(ENGINES)}")
 
     oracle = table(doc, "oracle")
     unknown(oracle, {"kind"}, "oracle")
@@ -231,7 +236,7 @@ def from_dict(doc, fmu_dir=None, path=None):
     plan = make_plan(axes, samples, seed, first_seed)
     c = Campaign(name=name, path=path, fmu_dir=fmu_dir, seed=seed, samples=samples,
                  first_seed=first_seed, batch=batch, step=step, stop_time=stop_time, hold=hold,
-                 oracle=kind, fixed=fixed, axes=axes, plan=plan, vars=vars)
+                 oracle=kind, fixed=fixed, axes=axes, plan=plan, vars=vars, engine=engine)
     if kind == "closed_form":
         check_closed_form(c)
     c.fingerprint = fingerprint(c)
@@ -497,13 +502,13 @@ def start_value(c, scope, name):
 
 
 def check_closed_form(c):
-    """The oracle's T* holds for a constant level, rest to rest, without lag
-    (in closed form for Coulomb friction, by quadrature for the other shapes)."""
+    """The oracle's T* and T_bound hold for a constant level, rest to rest (T*
+    in closed form for Coulomb friction, by quadrature for the other shapes,
+    without the plant's dead time and lag; T_bound behind them)."""
     conditions = [
         ("plant", "process", lambda v: v == "constant", "constant"),
         ("plant", "velocity_start", lambda v: v == 0.0, "0 (a start at rest)"),
         ("controller", "target_velocity", lambda v: v == 0.0, "0 (a rest target)"),
-        ("plant", "actuator_time_constant", lambda v: v == 0.0, "0 (no actuator lag)"),
     ]
     for scope, name, ok, wanted in conditions:
         key = axis_key(c, scope, name)
@@ -554,4 +559,10 @@ def fingerprint(c):
                 if n.startswith("binaries/") or n == "modelDescription.xml":
                     h.update(n.encode())
                     h.update(z.read(n))
+    from . import native  # the loop's binary too, where it is built
+
+    try:
+        h.update(native.blob())
+    except native.NativeMissing:
+        pass
     return h.hexdigest()

@@ -10,16 +10,29 @@ the tasks whose parts exist (`OUT/campaign.json` holds the campaign's
 fingerprint: another campaign is refused there). At the end the parts are
 joined, sorted by run, into `OUT/runs.parquet` and the report is written.
 
-The FMUs travel to the workers as bytes (scattered once), so a worker on
-another machine needs only this package and its requirements, not the files.
-The scheduler needs them too: it unpickles the task graph, which names this
-package's functions (`environment_missing` says so before any task is sent).
+A task runs its runs through one of two engines, the same rows bit for bit
+(wall_time aside): `native` (the default), the loop in Rust
+(`cosim::campaign` through the extension module `rtoc_campaign._native`,
+one call per task, the FMUs' instances kept across its runs), or `fmpy`, the
+reference loop (`loop.closed_loop`, fresh instances per run). The oracle's
+columns (T*, T_bound) are computed here for both, by one implementation
+(`oracle.of_run`).
+
+The FMUs and the extension module travel to the workers as bytes (scattered
+once), so a worker on another machine needs only this package and its
+requirements, not the files. The scheduler needs them too: it unpickles the
+task graph, which names this package's functions (`environment_missing` says
+so before any task is sent).
 """
 
+import hashlib
 import json
 import logging
+import math
 import os
 import pathlib
+import shutil
+import tempfile
 import time
 from dataclasses import dataclass
 
@@ -27,10 +40,14 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from .config import CONTROLLER, PLANT, SCOPES, ConfigError, targets
+from . import native, oracle
+from .config import CONTROLLER, ENGINES, PLANT, SCOPES, ConfigError, start_value, targets
 from .loop import Models, check_initialises, closed_loop, failed
 
 PREFLIGHT_GROUPS = 500
+# the measurement columns of every row, in this order, after the plan's and `task`
+COLUMNS = ("nu", "nu_hat", "T", "T_star", "T_ratio", "T_bound", "T_bound_ratio", "overshoot",
+           "sign_changes", "settled", "end_time", "error", "wall_time")
 
 
 class CampaignError(RuntimeError):
@@ -51,41 +68,96 @@ class Result:
         return self.out / "runs.parquet"
 
 
-def spec(campaign):
+def spec(campaign, engine="native"):
     """What a task needs besides its rows (small, sent with every task)."""
+    if engine not in ENGINES:
+        raise ConfigError(f"engine = {engine!r}: one of {', '.join(ENGINES)}")
     setters = {}
     for key in campaign.keys:
         scope, name = key.split(".", 1)
         setters[key] = (name, targets(scope, name, campaign.vars))
     seed_varied = any(k in ("plant.seed", "shared.seed") for k in campaign.keys)
+    starts = {"plant": {k: start_value(campaign, "plant", k) for k in oracle.PLANT_INPUTS},
+              "controller": {k: start_value(campaign, "controller", k)
+                             for k in oracle.CONTROLLER_INPUTS}}
     return {"fixed": campaign.fixed, "setters": setters, "seed_varied": seed_varied,
             "step": campaign.step, "stop_time": campaign.stop_time, "hold": campaign.hold,
-            "oracle": campaign.oracle}
+            "oracle": campaign.oracle, "starts": starts, "engine": engine}
+
+
+def plain(value):
+    """A plan's value as a Python bool, int, float or str (not a numpy scalar)."""
+    return value.item() if hasattr(value, "item") else value
 
 
 def params_of(spec_, row):
     out = {s: dict(v) for s, v in spec_["fixed"].items()}
     for key, (name, scopes) in spec_["setters"].items():
         for s in scopes:
-            out[s][name] = row[key]
+            out[s][name] = plain(row[key])
     if not spec_["seed_varied"]:
         out["plant"]["seed"] = int(row["seed"])
     return out
 
 
-def run_task(task, records, spec_, blobs):
-    """On a worker: the rows of one task (the plan's columns + the measurements)."""
+class NativeLoop:
+    """The extension module and both FMUs loaded in one worker process, from
+    their bytes, cached by content."""
+
+    _cache = {}
+
+    @classmethod
+    def get(cls, blobs):
+        key = tuple(hashlib.sha256(blobs[m]).hexdigest() for m in (CONTROLLER, PLANT, "native"))
+        if key not in cls._cache:
+            module = native.module(blobs["native"])
+            directory = tempfile.mkdtemp(prefix="rtoc-campaign-")
+            try:
+                for m in (CONTROLLER, PLANT):
+                    (pathlib.Path(directory) / f"{m}.fmu").write_bytes(blobs[m])
+                loop = module.Loop(directory)  # unpacks the archives into its own directories
+            finally:
+                shutil.rmtree(directory, ignore_errors=True)
+            cls._cache[key] = (module, loop)
+        return cls._cache[key]
+
+
+def native_rows(records, spec_, blobs):
+    """The loop's measurements of `records` in one native batch."""
+    _, loop = NativeLoop.get(blobs)
+    runs = [(list(p["controller"].items()), list(p["plant"].items()))
+            for p in (params_of(spec_, r) for r in records)]
+    cols = loop.run_batch(runs, spec_["step"], spec_["stop_time"], spec_["hold"])
+    return [dict(zip(cols, values)) for values in zip(*cols.values())]
+
+
+def fmpy_rows(records, spec_, blobs):
+    """The loop's measurements of `records`, one fmpy loop after the other."""
     models = Models.get(blobs)
-    rows = []
+    out = []
     for r in records:
         wall = time.perf_counter()
         try:
             m = closed_loop(models, params_of(spec_, r), step=spec_["step"],
-                            stop_time=spec_["stop_time"], hold=spec_["hold"],
-                            oracle_kind=spec_["oracle"])
-        except Exception as e:  # an FMU refusing one run's values: recorded, the campaign goes on
+                            stop_time=spec_["stop_time"], hold=spec_["hold"])
+        except Exception as e:  # an FMU refusing one run: recorded, the campaign goes on
             m = failed(str(e), wall)
-        rows.append(dict(r) | {"task": task} | m)
+        out.append(m)
+    return out
+
+
+def run_task(task, records, spec_, blobs):
+    """On a worker: the rows of one task (the plan's columns + the measurements)."""
+    engine = native_rows if spec_["engine"] == "native" else fmpy_rows
+    measured = engine(records, spec_, blobs)
+    t_bound = NativeLoop.get(blobs)[0].t_bound
+    rows = []
+    for r, m in zip(records, measured, strict=True):
+        t_star, bound = oracle.of_run(spec_["oracle"], spec_["starts"], params_of(spec_, r),
+                                      m["nu"], t_bound)
+        m |= {"T_star": t_star, "T_ratio": m["T"] / t_star if t_star else math.nan,
+              "T_bound": bound, "T_bound_ratio": m["T"] / bound if bound else math.nan}
+        rows.append(dict(r) | {"task": task} | {c: m[c] for c in COLUMNS})
     return task, rows
 
 
@@ -119,7 +191,13 @@ def preflight(campaign, blobs):
 
 
 def fmu_blobs(campaign):
-    return {m: (campaign.fmu_dir / f"{m}.fmu").read_bytes() for m in (CONTROLLER, PLANT)}
+    """The FMUs and the extension module, as the workers get them."""
+    blobs = {m: (campaign.fmu_dir / f"{m}.fmu").read_bytes() for m in (CONTROLLER, PLANT)}
+    try:
+        blobs["native"] = native.blob()
+    except native.NativeMissing as e:
+        raise CampaignError(str(e)) from None
+    return blobs
 
 
 def part_path(out, task):
@@ -137,7 +215,8 @@ def prepare_out(campaign, out, fresh):
         if old.get("fingerprint") != campaign.fingerprint:
             raise CampaignError(
                 f"{out} holds the results of another campaign ({old.get('name')!r}, other values, "
-                "settings or FMU binaries): give another output directory, or --fresh to discard them")
+                "settings, FMU binaries or native loop): give another output directory, or --fresh "
+                "to discard them")
     if fresh and (out / "parts").exists():
         for p in (out / "parts").glob("*.parquet"):
             p.unlink()
@@ -214,12 +293,13 @@ def missing_module(error):
 
 
 def run_campaign(campaign, out, *, scheduler=None, workers=None, progress=True, fresh=False,
-                 report=True, client=None):
+                 report=True, client=None, engine=None):
     """Runs (or finishes) `campaign` into the directory `out`; returns a Result.
 
     `scheduler`: a dask scheduler address (tcp://host:8786); default a
     LocalCluster of `workers` processes (all cores). `client`: an existing
-    dask Client to use instead (left open)."""
+    dask Client to use instead (left open). `engine`: "native" or "fmpy"
+    (default the file's `run.engine`, else "native"): the same rows."""
     from dask.distributed import as_completed
     from tqdm import tqdm
 
@@ -236,7 +316,7 @@ def run_campaign(campaign, out, *, scheduler=None, workers=None, progress=True, 
             client, lc = cluster(scheduler, workers)
         try:
             environment_missing(client)
-            sp = spec(campaign)
+            sp = spec(campaign, engine or campaign.engine)
             [blob_future] = client.scatter([blobs], broadcast=True)
             prefix = f"rtoc-campaign-{campaign.fingerprint[:12]}"
             futures = [client.submit(run_task, t, tasks[t], sp, blob_future, pure=False,

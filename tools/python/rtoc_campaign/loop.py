@@ -1,13 +1,17 @@
-"""One closed loop of the two FMUs through fmpy, and what a campaign measures.
+"""One closed loop of the two FMUs through fmpy, and what a campaign measures:
+the reference engine (`engine = "fmpy"`), the loop a user would write. The
+native engine (`cosim::campaign`, crates/cosim/src/campaign.rs) runs the
+same calls in the same order and gives the same rows bit for bit.
 
 The master is Gauss-Seidel, as in the user guide: at each communication
-point t_k = k h read the plant's position and velocity, set them as the
+point t_k = k h read the plant's sensor readings (measured_position,
+measured_velocity: its state itself with the sensors exact), set them as the
 controller's inputs, read its force (direct feedthrough), set it as the
 plant's input, step both by h. Every run uses fresh instances; each worker
 process loads each FMU's library once (`Models`).
 
-Measured on the plant's state, with the controller's tolerances, not on the
-controller's own `reached`:
+Measured on the plant's true state, with the controller's tolerances, not on
+the controller's own `reached`:
 * `T`: the settling time, the communication point from which the state stays
   within position_tolerance and velocity_tolerance of the target up to the
   end of the run; a run ends at `stop_time`, or earlier once the state has
@@ -17,6 +21,11 @@ controller's own `reached`:
   direction of the move) beyond position_tolerance, >= 0.
 * `sign_changes`: sign changes of u (zeros skipped) up to the first arrival
   (the whole run if it never arrives).
+
+A run an FMU refuses (its start values, or a call in the loop) is a row with
+`error` = "<FMU>: <what it logged>" ("<FMU> at t = <t> s: ..." in the loop)
+and NaN measurements (`failed`); the oracle's columns are the engine's
+(engine.run_task).
 """
 
 import hashlib
@@ -26,14 +35,14 @@ import shutil
 import tempfile
 import time
 import atexit
-from ctypes import byref
+from ctypes import byref, sizeof
 
 from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE, fmi2Real, fmi2True,
                         fmi2ValueReference)
 from fmpy.logging import addLoggerProxy
 
-from . import oracle
 from .config import CONTROLLER, PLANT
 
 
@@ -52,13 +61,18 @@ class Log:
     (on a new callbacks struct) where other code in the process registers
     its own, before the messages that must be read."""
 
-    messages = []
+    messages = []  # (instance name, message)
     callbacks = None
     _kept = []  # every struct handed to an instance stays valid until the process ends
 
     @classmethod
-    def _log(cls, _env, _instance, _status, _category, message):
-        cls.messages.append(message.decode(errors="replace"))
+    def _log(cls, _env, instance, _status, _category, message):
+        cls.messages.append((instance.decode(errors="replace"), message.decode(errors="replace")))
+
+    @classmethod
+    def said(cls, instance):
+        """What `instance` logged since the messages were cleared."""
+        return "; ".join(m for i, m in cls.messages if i == instance)
 
     @classmethod
     def claim(cls):
@@ -117,25 +131,14 @@ class Model:
             s.exitInitializationMode()
         except Exception as e:
             self.free()
-            said = "; ".join(self.log.messages) or str(e)
+            said = self.log.said(self.md.modelName) or str(e)
             raise RunError(f"{self.md.modelName}: {said}") from None
         return s
 
-    def shape(self, s):
-        """The friction shape an initialised instance `s` simulates, as the
-        oracle takes it (item name and the shape's parameters)."""
-        var = self.var["friction_model"]
-        (number,) = s.getInteger([var.valueReference])
-        shape = {"friction_model": next(i.name for i in var.declaredType.items
-                                        if int(i.value) == number)}
-        names = ("coulomb_ratio", "stribeck_velocity", "stribeck_exponent", "viscous_k")
-        shape.update(zip(names, s.getReal(self.vr(*names))))
-        return shape
-
-    def start_value(self, name, values):
-        if name in values:
-            return values[name]
-        return float(self.var[name].start)
+    def refused(self, t, e):
+        """The RunError of a call of the loop at `t` that failed with `e`."""
+        said = self.log.said(self.md.modelName) or str(e)
+        return RunError(f"{self.md.modelName} at t = {t:.6f} s: {said}")
 
     def free(self):
         if self.slave.component is not None:
@@ -168,8 +171,8 @@ class Models:
         self.controller, self.plant = models[CONTROLLER], models[PLANT]
 
 
-def closed_loop(models, params, *, step, stop_time, hold, oracle_kind):
-    """One run: the measurements as a dict (see the module doc)."""
+def closed_loop(models, params, *, step, stop_time, hold):
+    """One run: the loop's measurements as a dict (see the module doc)."""
     ctrl_p, plant_p = params["controller"], params["plant"]
     cm, pm = models.controller, models.plant
     wall = time.perf_counter()
@@ -179,18 +182,19 @@ def closed_loop(models, params, *, step, stop_time, hold, oracle_kind):
     except RunError:
         cm.free()
         raise
+    who, t = cm, 0.0
     try:
-        target = cm.start_value("target_position", ctrl_p)
-        ptol = cm.start_value("position_tolerance", ctrl_p)
-        vtol = cm.start_value("velocity_tolerance", ctrl_p)
-        x0 = pm.start_value("position_start", plant_p)
-        (nu,) = p.getReal(pm.vr("nu"))
-        (nu_hat,) = c.getReal(cm.vr("nu_hat"))
+        # what the loop measures against, as the FMUs hold it
+        target, ptol, vtol, nu_hat = c.getReal(cm.vr("target_position", "position_tolerance",
+                                                   "velocity_tolerance", "nu_hat"))
+        x0, nu = p.getReal(pm.vr("position_start", "nu"))
         direction = 1.0 if target >= x0 else -1.0
         n_steps = int(math.floor(stop_time / step + 1e-9))
         # fmpy's checked FMI functions on arrays made once: its getReal/setReal
         # build new ctypes arrays at every call, a third of the loop's time
-        x_vr, x = vrs(pm.vr("position", "velocity")), (fmi2Real * 2)()
+        x_vr, x = vrs(pm.vr("position", "velocity", "measured_position", "measured_velocity")), \
+            (fmi2Real * 4)()
+        measured = (fmi2Real * 2).from_buffer(x, 2 * sizeof(fmi2Real))  # x[2:], no copy
         c_in = vrs(cm.vr("position", "velocity"))
         c_out, fu = vrs(cm.vr("force", "u")), (fmi2Real * 2)()  # force first: the plant takes fu[:1]
         f_in = vrs(pm.vr("force"))
@@ -200,11 +204,12 @@ def closed_loop(models, params, *, step, stop_time, hold, oracle_kind):
         entered, arrived = None, False
         excursion = -math.inf
         last_sign, changes = 0.0, 0
-        t = 0.0
         for k in range(n_steps + 1):
             t = k * step  # computed, never accumulated
-            p_get(pc, x_vr, 2, x)
-            c_set(cc, c_in, 2, x)
+            who = pm
+            p_get(pc, x_vr, 4, x)
+            who = cm
+            c_set(cc, c_in, 2, measured)
             c_get(cc, c_out, 2, fu)
             e1, x2, u = x[0] - target, x[1], fu[1]
             if direction * e1 > excursion:
@@ -224,30 +229,31 @@ def closed_loop(models, params, *, step, stop_time, hold, oracle_kind):
                         last_sign = sign
             if k == n_steps:
                 break
+            who = pm
             p_set(pc, f_in, 1, fu)
+            who = cm
             c_step(cc, t, step, fmi2True)
+            who = pm
             p_step(pc, t, step, fmi2True)
         settled = entered is not None
-        T = entered if settled else math.nan
-        mass = pm.start_value("mass", plant_p)
-        force_max = pm.start_value("force_max", plant_p)
-        t_star = (oracle.rest_to_rest(target - x0, mass, force_max, nu, pm.shape(p))
-                  if oracle_kind == "closed_form" else math.nan)
         return {
-            "nu": nu, "nu_hat": nu_hat, "T": T, "T_star": t_star, "T_ratio": T / t_star,
+            "nu": nu, "nu_hat": nu_hat, "T": entered if settled else math.nan,
             "overshoot": max(0.0, excursion - ptol), "sign_changes": changes,
             "settled": settled, "end_time": t, "error": "",
             "wall_time": time.perf_counter() - wall,
         }
+    except FMICallException as e:
+        raise who.refused(t, e) from None
     finally:
         cm.free()
         pm.free()
 
 
 def failed(message, wall):
-    return {"nu": math.nan, "nu_hat": math.nan, "T": math.nan, "T_star": math.nan,
-            "T_ratio": math.nan, "overshoot": math.nan, "sign_changes": -1, "settled": False,
-            "end_time": math.nan, "error": message, "wall_time": time.perf_counter() - wall}
+    """The row of a refused run: the error named, every measurement NaN."""
+    return {"nu": math.nan, "nu_hat": math.nan, "T": math.nan, "overshoot": math.nan,
+            "sign_changes": -1, "settled": False, "end_time": math.nan, "error": message,
+            "wall_time": time.perf_counter() - wall}
 
 
 def check_initialises(models, params):

@@ -127,3 +127,32 @@ def switch_time(distance, mass, force_max, nu, shape=None):
     points = [0.0, *_breaks(shape, w), w]
     g = lambda v: 1.0 / (a * (1.0 - nu * f(v)))  # noqa: E731
     return sum(_integral(g, lo, hi) for lo, hi in zip(points[:-1], points[1:])), w
+
+
+# The parameters the oracles read, with the model descriptions' start values
+# where a run does not set them (`engine.spec` sends those along).
+PLANT_INPUTS = ("mass", "force_max", "friction_model", "coulomb_ratio", "stribeck_velocity",
+                "stribeck_exponent", "viscous_k", "stiction", "actuator_time_constant", "dead_time",
+                "position_start")
+CONTROLLER_INPUTS = ("target_position",)
+SHAPE = ("friction_model", "coulomb_ratio", "stribeck_velocity", "stribeck_exponent", "viscous_k")
+
+
+def of_run(kind, starts, params, nu, t_bound):
+    """`(T*, T_bound)` of one run (NaN where there is none): the oracle's
+    T* of its true level `nu` (`rest_to_rest`), and the physical bound of
+    the same move behind the plant's dead time and actuator lag
+    (`t_bound`: the native module's, `rtoc::control::oracle::chain_bound`;
+    T* itself without a lag or dead time). Both engines call this, so
+    their columns are one implementation's."""
+    if kind != "closed_form" or not math.isfinite(nu):
+        return math.nan, math.nan
+    plant = {k: params["plant"].get(k, starts["plant"][k]) for k in PLANT_INPUTS}
+    target = params["controller"].get("target_position", starts["controller"]["target_position"])
+    distance = target - plant["position_start"]
+    shape = {k: plant[k] for k in SHAPE}
+    t_star = rest_to_rest(distance, plant["mass"], plant["force_max"], nu, shape)
+    bound = t_bound(distance, plant["mass"], plant["force_max"], nu,
+                    *(plant[k] for k in SHAPE), plant["stiction"],
+                    plant["actuator_time_constant"], plant["dead_time"])
+    return t_star, bound
