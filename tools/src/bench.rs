@@ -57,6 +57,23 @@ const CASES: [(&str, &str, u64); 9] = [
 /// The two step counts whose difference is measured.
 const STEPS: (usize, usize) = (2_000, 22_000);
 
+/// The campaigns' speed (`cargo xtask bench campaign [--quick]`): the native
+/// loop against the fmpy loop, the Dask engine's overhead and scaling, a
+/// 10^5-run campaign killed and resumed, the restore cost of FMU states
+/// (`rtoc_campaign.bench`; target/bench/campaign.md).
+pub fn run_campaign(args: &[String]) -> Result<()> {
+    crate::fmu::build()?;
+    crate::campaign::build_native()?;
+    let python = crate::tests::venv()?;
+    run(Command::new(python)
+        .args(["-m", "rtoc_campaign.bench"])
+        .args(args)
+        .current_dir(root())
+        .env("PYTHONPATH", root().join("tools").join("python"))
+        .env("RTOC_FMU_DIR", target_dir().join("fmu"))
+        .env("RTOC_CAMPAIGN_NATIVE", crate::campaign::native_module()))
+}
+
 /// Only the instructions per co-simulation step (`cargo xtask bench steps`).
 pub fn run_steps() -> Result<()> {
     crate::fmu::build()?;

@@ -42,7 +42,7 @@ pub fn build_native() -> Result<()> {
 }
 
 /// `cargo xtask campaign CONFIG [--out DIR] [--scheduler tcp://host:8786] [--workers N] [--fresh] [--check]`
-/// or `cargo xtask campaign --bench [RUNS [REPEAT]]`.
+/// or `cargo xtask campaign --bench [--quick]` (as `cargo xtask bench campaign`).
 pub fn run_cli(args: &[String]) -> Result<()> {
     if args.is_empty() {
         return Err(
@@ -53,7 +53,7 @@ pub fn run_cli(args: &[String]) -> Result<()> {
     build_native()?;
     let python = crate::tests::venv()?;
     let (module, rest) = match args[0].as_str() {
-        "--bench" => ("rtoc_campaign.bench", &args[1..]),
+        "--bench" => return crate::bench::run_campaign(&args[1..]),
         _ => ("rtoc_campaign", args),
     };
     // the working directory stays the caller's: relative paths in the arguments hold

@@ -33,13 +33,14 @@ const USAGE: &str =
          a table against the time-optimal oracle, CSVs and phase-plane figures in target/demo
   bench  build, the control-quality benchmark (target/bench/quality.md) and the
          instructions per co-simulation step of the FMUs (callgrind);
-         `bench steps` the instructions per step only
+         `bench steps` the instructions per step only; `bench campaign [--quick]` the
+         campaigns' speed (native and fmpy loops, the Dask engine, 10^5 runs, restores)
   valgrind  the C-API reliability tests (crates/reliability), small, under valgrind
          memcheck against debug builds of the FMUs (part of test)
   campaign CONFIG [--out DIR] [--scheduler tcp://host:8786] [--workers N] [--fresh] [--check]
          build, then a Monte Carlo campaign of the closed loop on dask.distributed
          (a LocalCluster on all cores by default): rows in OUT/runs.parquet, report
-         in OUT/report.md; `campaign --bench [RUNS [REPEAT]]` its throughput (docs/campaigns.md)
+         in OUT/report.md; `campaign --bench` = `bench campaign` (docs/campaigns.md)
   build-native  the campaigns' native loop (the extension module rtoc_campaign._native),
          target/native/_native.abi3.so (part of campaign and test)";
 
@@ -51,6 +52,9 @@ fn main() -> ExitCode {
         Some("test") => tests::all(),
         Some("demo") => demo::run(),
         Some("bench") if args.get(1).is_some_and(|a| a == "steps") => bench::run_steps(),
+        Some("bench") if args.get(1).is_some_and(|a| a == "campaign") => {
+            bench::run_campaign(&args[2..])
+        }
         Some("bench") => bench::run_all(),
         Some("valgrind") => valgrind::run_all(),
         Some("campaign") => campaign::run_cli(&args[1..]),

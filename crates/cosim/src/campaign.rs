@@ -25,13 +25,13 @@
 //! it logged, its measurements NaN: the batch goes on with the next run on
 //! fresh instances.
 //!
-//! Instances are kept across the runs of a batch ([`Reuse`]): each FMU's
-//! state after its initialisation is saved, and a run with the same
-//! parameters as the one before sets that state instead of initialising
-//! (the controller's parameters vary by grid point only, so most runs of a
-//! task reuse its curves); other parameters reset the instance
-//! (`fmi2Reset`) and initialise it. `cargo xtask bench campaign` measures
-//! the three ways.
+//! Instances are kept across the runs of a batch ([`Reuse`]): an FMU
+//! initialised with the parameters of the run before has its state saved,
+//! and the runs after it with those parameters set that state instead of
+//! initialising (the controller's parameters vary by grid point only, so
+//! most runs of a task reuse its curves); other parameters reset the
+//! instance (`fmi2Reset`) and initialise it. `cargo xtask bench campaign`
+//! measures the three ways.
 
 use std::time::Instant;
 
@@ -52,8 +52,9 @@ pub enum Reuse {
     Fresh,
     /// One instance per FMU, `fmi2Reset` and initialised again per run.
     Reset,
-    /// As `Reset`, but a run with the parameters of the run before sets the
-    /// state saved after that run's initialisation (`fmi2SetFMUstate`).
+    /// As `Reset`, but an FMU's state is saved after an initialisation with
+    /// the parameters of the run before, and set again (`fmi2SetFMUstate`)
+    /// for the runs after it with those parameters.
     SavedState,
 }
 
@@ -145,14 +146,16 @@ impl Refusal {
     }
 }
 
-/// One FMU's instance in a batch, and its state after the last
-/// initialisation with the parameters it was made with.
+/// One FMU's instance in a batch, and its state after an initialisation
+/// with parameters that repeat.
 struct Kept<'a> {
     fmu: &'a Fmu,
     slave: Option<Slave<'a>>,
     saved: Option<State>,
     /// The parameters `saved` was initialised with.
     saved_for: Option<Vec<(String, Value)>>,
+    /// The parameters of the last initialisation.
+    last: Option<Vec<(String, Value)>>,
 }
 
 impl<'a> Kept<'a> {
@@ -162,6 +165,7 @@ impl<'a> Kept<'a> {
             slave: None,
             saved: None,
             saved_for: None,
+            last: None,
         }
     }
 
@@ -199,9 +203,15 @@ impl<'a> Kept<'a> {
             slave.set(name, value)?;
         }
         slave.exit_initialization()?;
+        // saved once the parameters repeat: a plant whose seed changes with
+        // every run is never saved (a save costs a copy of the instance)
         if reuse == Reuse::SavedState {
-            slave.save_state(&mut self.saved)?;
-            self.saved_for = Some(values.to_vec());
+            if self.last.as_deref() == Some(values) {
+                slave.save_state(&mut self.saved)?;
+                self.saved_for = self.last.take();
+            } else {
+                self.last = Some(values.to_vec());
+            }
         }
         Ok(slave)
     }
@@ -211,6 +221,7 @@ impl<'a> Kept<'a> {
         self.slave = None;
         self.saved = None;
         self.saved_for = None;
+        self.last = None;
     }
 
     /// After a run, unless the instance is kept.

@@ -108,7 +108,7 @@ class NativeLoop:
 
     @classmethod
     def get(cls, blobs):
-        key = tuple(hashlib.sha256(blobs[m]).hexdigest() for m in (CONTROLLER, PLANT, "native"))
+        key = blobs["digest"]
         if key not in cls._cache:
             module = native.module(blobs["native"])
             directory = tempfile.mkdtemp(prefix="rtoc-campaign-")
@@ -161,6 +161,15 @@ def run_task(task, records, spec_, blobs):
     return task, rows
 
 
+def task_part(task, records, spec_, blobs):
+    """On a worker: one task's rows as the bytes of its Parquet part (the
+    client only writes them)."""
+    task, rows = run_task(task, records, spec_, blobs)
+    sink = pa.BufferOutputStream()
+    pq.write_table(pa.Table.from_pylist(rows), sink)
+    return task, len(rows), sink.getvalue().to_pybytes()
+
+
 def preflight(campaign, blobs):
     """Both FMUs initialised with the first run of every grid point (up to
     PREFLIGHT_GROUPS of them), before any run: values that each pass the model
@@ -197,6 +206,8 @@ def fmu_blobs(campaign):
         blobs["native"] = native.blob()
     except native.NativeMissing as e:
         raise CampaignError(str(e)) from None
+    # what the workers cache their loaded copies by
+    blobs["digest"] = hashlib.sha256(b"".join(blobs[k] for k in (CONTROLLER, PLANT, "native"))).hexdigest()
     return blobs
 
 
@@ -228,10 +239,11 @@ def prepare_out(campaign, out, fresh):
     return out
 
 
-def write_part(out, task, rows):
+def write_part(out, task, data):
+    """A part, whole or absent: its bytes to a temporary name, then renamed."""
     path = part_path(out, task)
     tmp = path.with_suffix(".tmp")
-    pq.write_table(pa.Table.from_pylist(rows), tmp)
+    tmp.write_bytes(data)
     os.replace(tmp, path)
 
 
@@ -319,22 +331,22 @@ def run_campaign(campaign, out, *, scheduler=None, workers=None, progress=True, 
             sp = spec(campaign, engine or campaign.engine)
             [blob_future] = client.scatter([blobs], broadcast=True)
             prefix = f"rtoc-campaign-{campaign.fingerprint[:12]}"
-            futures = [client.submit(run_task, t, tasks[t], sp, blob_future, pure=False,
+            futures = [client.submit(task_part, t, tasks[t], sp, blob_future, pure=False,
                                      key=f"{prefix}-task-{t:05d}") for t in todo]
             bar = tqdm(total=len(campaign.plan), initial=sum(len(tasks[t]) for t in done),
                        unit="run", desc=campaign.name, disable=not progress, smoothing=0.1)
             with bar:
                 for fut in as_completed(futures):
                     try:
-                        task, rows = fut.result()
+                        task, n, data = fut.result()
                     except Exception as e:  # a scheduler or worker replaced mid-campaign
                         module = missing_module(e)
                         if module is None:
                             raise
                         raise CampaignError(f"the cluster cannot import {module}: "
                                             f"{ENVIRONMENT_FIX}") from e
-                    write_part(out, task, rows)
-                    bar.update(len(rows))
+                    write_part(out, task, data)
+                    bar.update(n)
                     fut.release()
         finally:
             if own:

@@ -154,7 +154,8 @@ class Models:
 
     @classmethod
     def get(cls, blobs):
-        key = tuple(hashlib.sha256(blobs[m]).hexdigest() for m in (CONTROLLER, PLANT))
+        key = blobs.get("digest") or tuple(hashlib.sha256(blobs[m]).hexdigest()
+                                           for m in (CONTROLLER, PLANT))
         if key not in cls._cache:
             cls._cache[key] = cls(blobs)
         return cls._cache[key]
