@@ -122,7 +122,7 @@ impl Row {
 struct Refusal {
     fmu: String,
     at: Option<f64>,
-    error: Error,
+    error: Box<Error>,
 }
 
 impl Refusal {
@@ -275,7 +275,11 @@ impl<'a> Batch<'a> {
         let reuse = self.reuse;
         let refused = |fmu: &Fmu, at: Option<f64>| {
             let fmu = fmu.name().to_owned();
-            move |error| Refusal { fmu, at, error }
+            move |error| Refusal {
+                fmu,
+                at,
+                error: Box::new(error),
+            }
         };
         let (cf, pf) = (self.controller.fmu, self.plant.fmu);
         let c = self
