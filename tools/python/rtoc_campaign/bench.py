@@ -1,6 +1,6 @@
 """The campaign's speed, side by side in one run (`cargo xtask bench campaign`).
 
-    python -m rtoc_campaign.bench [--quick]
+    python -m rtoc_campaign.bench [--quick] [--only loops|engine|big|restore]
 
 Prints Markdown tables (and writes them to target/bench/campaign.md):
 
@@ -13,7 +13,8 @@ Prints Markdown tables (and writes them to target/bench/campaign.md):
    through the native loop without Dask, then through the Dask engine on a
    LocalCluster of 1 and of 2 workers and on a `dask scheduler` with two
    `dask worker` processes on 127.0.0.1 (cluster start-up and the report
-   not timed); the rows of all four must be equal.
+   not timed; the four timed in turn, 3 rounds); the rows of all four must
+   be equal.
 3. A 10^5-run campaign (the example grid, 11112 samples, tasks of 500) run
    by the command line with its progress bar, killed (SIGKILL of its
    process group) once a third of its parts are written, and started again:
@@ -116,6 +117,23 @@ def loops(quick, out):
     return table
 
 
+def cpu_seconds():
+    """CPU seconds (user + system) of this process and every process it
+    started (LocalCluster workers, a scheduler and its workers): robust to
+    a load of other programs, unlike the wall time."""
+    import psutil
+
+    me = psutil.Process()
+    total = 0.0
+    for p in [me, *me.children(recursive=True)]:
+        try:
+            t = p.cpu_times()
+            total += t.user + t.system
+        except psutil.Error:
+            pass
+    return total
+
+
 def free_port():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -196,46 +214,67 @@ def engine(quick, out):
     def without():
         return [row for t, recs in tasks for row in run_task(t, recs, sp, blobs)[1]]
 
-    wall0, ref = best(without, repeat)
-    results = {"native loop, no engine (one process)": (wall0, 1, None)}
-    for label, workers in (("Dask engine, LocalCluster", 1), ("Dask engine, LocalCluster", 2)):
-        t0 = time.perf_counter()
-        client, lc = cluster(None, workers)
-        startup = time.perf_counter() - t0
-        try:
-            with tempfile.TemporaryDirectory() as d:
-                wall, r = best(lambda: run_campaign(campaign, d, client=client, progress=False,
-                                                    report=False, fresh=True), repeat)
-            assert equal(r.rows, ref), f"{label} {workers}: other rows"
-            results[f"{label}, {workers} worker{'s' if workers > 1 else ''}"] = (wall, workers, startup)
-        finally:
-            client.close()
-            lc.close()
+    # every cluster up before any is timed, and the configurations timed in
+    # turn, `repeat` rounds: a load that comes and goes on a shared machine
+    # then falls on all of them alike
     procs = Processes()
+    clients = {}
     try:
+        for workers in (1, 2):
+            t0 = time.perf_counter()
+            client, lc = cluster(None, workers)
+            clients[f"Dask engine, LocalCluster, {workers} worker{'s' if workers > 1 else ''}"] = \
+                (client, lc, workers, time.perf_counter() - t0)
         t0 = time.perf_counter()
         client = scheduler_and_workers(procs, 2)
-        startup = time.perf_counter() - t0
-        with tempfile.TemporaryDirectory() as d:
-            wall, r = best(lambda: run_campaign(campaign, d, client=client, progress=False,
-                                                report=False, fresh=True), repeat)
-        client.close()
-        assert equal(r.rows, ref), "scheduler + workers: other rows"
-        results["Dask engine, `dask scheduler` + 2 `dask worker` on 127.0.0.1"] = (wall, 2, startup)
+        clients["Dask engine, `dask scheduler` + 2 `dask worker` on 127.0.0.1"] = \
+            (client, None, 2, time.perf_counter() - t0)
+        alone = "native loop, no engine (one process)"
+        walls = {alone: math.inf} | {k: math.inf for k in clients}
+        cpus = {k: math.inf for k in walls}
+        ref = None
+        for _ in range(repeat):
+            c0 = cpu_seconds()
+            wall, rows = best(without, 1)
+            cpus[alone] = min(cpus[alone], cpu_seconds() - c0)
+            ref = rows if ref is None else ref
+            walls[alone] = min(walls[alone], wall)
+            for label, (client, _, _, _) in clients.items():
+                with tempfile.TemporaryDirectory() as d:
+                    c0 = cpu_seconds()
+                    wall, r = best(lambda: run_campaign(campaign, d, client=client, progress=False,
+                                                        report=False, fresh=True), 1)
+                    cpus[label] = min(cpus[label], cpu_seconds() - c0)
+                assert equal(r.rows, ref), f"{label}: other rows"
+                walls[label] = min(walls[label], wall)
     finally:
+        for client, lc, _, _ in clients.values():
+            client.close()
+            if lc is not None:
+                lc.close()
         procs.close()
+    results = {alone: (walls[alone], 1, None, cpus[alone])}
+    results |= {label: (walls[label], w, startup, cpus[label])
+                for label, (_, _, w, startup) in clients.items()}
+    wall0, cpu0 = walls[alone], cpus[alone]
     n = len(records)
     one = results["Dask engine, LocalCluster, 1 worker"][0]
-    lines = [f"### The Dask engine ({n} runs of the example grid, tasks of {batch}, best of {repeat})",
-             "", "| how | workers | wall (s) | closed loops/s | against 1 worker | cluster start (s, not timed) |",
-             "| --- | --: | --: | --: | --: | --: |"]
-    for how, (wall, w, startup) in results.items():
+    cpu1 = cpus["Dask engine, LocalCluster, 1 worker"]
+    lines = [f"### The Dask engine ({n} runs of the example grid, tasks of {batch}, best of {repeat} "
+             "rounds, the configurations in turn)", "",
+             "| how | workers | wall (s) | closed loops/s | against 1 worker | CPU (s, every process) "
+             "| CPU against no engine | cluster start (s, not timed) |",
+             "| --- | --: | --: | --: | --: | --: | --: | --: |"]
+    for how, (wall, w, startup, cpu) in results.items():
         start = "" if startup is None else f"{startup:.1f}"
-        lines.append(f"| {how} | {w} | {wall:.2f} | {n / wall:.0f} | {one / wall:.2f}x | {start} |")
+        lines.append(f"| {how} | {w} | {wall:.2f} | {n / wall:.0f} | {one / wall:.2f}x | {cpu:.2f} "
+                     f"| {cpu / cpu0:.2f}x | {start} |")
     lines += ["", f"Engine overhead, 1 worker against the loop without it: "
-              f"{100 * (one - wall0) / wall0:.1f} % ({1e3 * (one - wall0) / len(tasks):.1f} ms per task "
-              f"of {batch} runs; the check of the start values, the fingerprint, tasks, pickling, "
-              "Parquet parts and the final runs.parquet included).", ""]
+              f"{100 * (one - wall0) / wall0:.1f} % of the wall time "
+              f"({1e3 * (one - wall0) / len(tasks):.1f} ms per task of {batch} runs), "
+              f"{100 * (cpu1 - cpu0) / cpu0:.1f} % of the CPU time (the client's, the scheduler's "
+              "and the workers': the check of the start values, tasks, pickling, Parquet parts and "
+              "the final runs.parquet included).", ""]
     out.extend(lines)
     return results
 
@@ -408,6 +447,12 @@ def main(argv=None):
     out = [f"## Campaign speed (`cargo xtask bench campaign`{' --quick' if quick else ''}, "
            f"{os.cpu_count()} cores)", ""]
     parts = [loops, engine, big, restore]
+    if "--only" in argv:  # one part, its table only (no targets)
+        only = argv[argv.index("--only") + 1]
+        part = next(p for p in parts if p.__name__ == only)
+        part(quick, out)
+        print("\n".join(out))
+        return
     results = {}
     for part in parts:
         t0 = time.perf_counter()
