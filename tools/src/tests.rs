@@ -27,7 +27,8 @@ pub fn all() -> Result<()> {
         .args(["-m", "pytest", "tests/python"])
         .current_dir(root())
         .env("RTOC_FMU_DIR", &fmu_dir)
-        .env("RTOC_COSIM", target_dir().join("release").join("cosim"));
+        .env("RTOC_COSIM", target_dir().join("release").join("cosim"))
+        .env("RTOC_CAMPAIGN_NATIVE", crate::campaign::native_module());
     run(&mut pytest)?;
     println!("xtask test: all tests passed");
     Ok(())
