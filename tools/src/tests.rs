@@ -19,13 +19,16 @@ pub fn all() -> Result<()> {
     crate::valgrind::run_all()?;
     // the native master's command line, for the fmpy comparison
     run(cargo().args(["build", "--release", "-p", "cosim", "--bin", "cosim"]))?;
+    // the campaigns' native loop
+    crate::campaign::build_native()?;
     let python = venv()?;
     let mut pytest = Command::new(&python);
     pytest
         .args(["-m", "pytest", "tests/python"])
         .current_dir(root())
         .env("RTOC_FMU_DIR", &fmu_dir)
-        .env("RTOC_COSIM", target_dir().join("release").join("cosim"));
+        .env("RTOC_COSIM", target_dir().join("release").join("cosim"))
+        .env("RTOC_CAMPAIGN_NATIVE", crate::campaign::native_module());
     run(&mut pytest)?;
     println!("xtask test: all tests passed");
     Ok(())
