@@ -1,47 +1,43 @@
 //! `gen` and `build`: model descriptions, documentation, shared libraries, `.fmu` archives.
 
-use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use fmi_layer::{ModelInfo, docs, fmi3, model_description};
 
-use crate::util::{Result, cargo, output, root, run, target_dir, write_if_changed};
+use crate::binary;
+use crate::platform::{self, Fmi, Os, Platform};
+use crate::util::{Result, cargo, root, run, target_dir, write_if_changed};
 
 /// An FMI version the FMUs are built for: where its files go and what its
 /// shared libraries must export.
 #[derive(Clone, Copy)]
 struct Standard {
+    /// The standard.
+    fmi: Fmi,
     /// `"2.0"` or `"3.0"`, for messages.
     version: &'static str,
     /// The subdirectory of `modelDescription/` and `target/fmu/` (`""` for 2.0).
     dir: &'static str,
     /// The suffix of the cdylib packages (`fmu-controller<suffix>`).
     package_suffix: &'static str,
-    /// The platform directory under `binaries/` (FMI 2.0 section 2.3, FMI 3.0 section 2.5).
-    platform: &'static str,
-    /// The C functions every library must export.
-    functions: &'static [&'static str],
     /// The model description of a table.
     description: fn(&ModelInfo) -> String,
 }
 
 const FMI2: Standard = Standard {
+    fmi: Fmi::V2,
     version: "2.0",
     dir: "",
     package_suffix: "",
-    platform: "linux64",
-    functions: &fmi_layer::ffi::EXPORTED_FUNCTIONS,
     description: model_description,
 };
 
 const FMI3: Standard = Standard {
+    fmi: Fmi::V3,
     version: "3.0",
     dir: "fmi3",
     package_suffix: "-fmi3",
-    platform: "x86_64-linux",
-    functions: &fmi3::ffi::EXPORTED_FUNCTIONS,
     description: fmi3::xml::model_description,
 };
 
@@ -56,7 +52,7 @@ fn fmus(standard: Standard) -> Vec<(&'static ModelInfo, String)> {
         (controller, format!("fmu-controller{suffix}")),
         (plant, format!("fmu-plant{suffix}")),
     ];
-    if standard.version == FMI2.version {
+    if standard.fmi == Fmi::V2 {
         let [controller, plant] = rtoc_fmus::rotational::all();
         out.push((controller, "fmu-controller-rotational".to_string()));
         out.push((plant, "fmu-plant-rotational".to_string()));
@@ -71,16 +67,6 @@ fn tables() -> Vec<(&'static ModelInfo, bool)> {
     let rotational = rtoc_fmus::rotational::all().into_iter().map(|i| (i, false));
     translational.chain(rotational).collect()
 }
-
-/// The shared libraries an FMU may depend on: the C runtime only.
-const ALLOWED_NEEDED: [&str; 6] = [
-    "libc.so",
-    "libm.so",
-    "libdl.so",
-    "libpthread.so",
-    "libgcc_s.so",
-    "ld-linux",
-];
 
 /// The heading of the rotational twins' part of `docs/parameters.md`.
 const ROTATIONAL_REFERENCE: &str = "# Rotational twins\n\n`TimeOptimalControllerRotational` and \
@@ -166,141 +152,116 @@ pub fn check_generated() -> Result<()> {
     }
 }
 
-/// `gen`, release build, symbol check, `.fmu` archives: the FMI 2.0 ones
-/// (with the rotational twins) in `target/fmu/`, the FMI 3.0 ones in
-/// `target/fmu/fmi3/`; then the closed loops as SSP (`target/fmu/*.ssp`).
-/// Returns the `.fmu` archives, 2.0 first.
+/// `gen`, release builds for every platform (see [`crate::platform`]: the
+/// host's by the toolchain running the xtask, the others cross-built), the
+/// checks of each binary ([`crate::binary`]), `.fmu` archives carrying a
+/// binary per platform: the FMI 2.0 ones (with the rotational twins) in
+/// `target/fmu/`, the FMI 3.0 ones in `target/fmu/fmi3/`; then the closed
+/// loops as SSP (`target/fmu/*.ssp`). Returns the `.fmu` archives, 2.0 first.
 pub fn build() -> Result<Vec<PathBuf>> {
     generate()?;
+    let packages: Vec<String> = STANDARDS
+        .into_iter()
+        .flat_map(fmus)
+        .map(|(_, package)| package)
+        .collect();
     let mut args = vec!["build".to_string(), "--release".to_string()];
-    for standard in STANDARDS {
-        for (_, package) in fmus(standard) {
-            args.extend(["-p".to_string(), package]);
-        }
+    for package in &packages {
+        args.extend(["-p".to_string(), package.clone()]);
     }
     run(cargo().args(&args))?;
+    let platforms = platform::selected();
+    for p in platforms.iter().filter(|p| !p.is_host()) {
+        p.build(&packages)?;
+    }
+    if platform::host_only() {
+        println!(
+            "host only (--host-only / RTOC_HOST_ONLY): the FMUs carry the Linux x86-64 binary alone"
+        );
+    }
     let mut archives = Vec::new();
+    let mut rows = Vec::new();
     for standard in STANDARDS {
         let out_dir = target_dir().join("fmu").join(standard.dir);
         std::fs::create_dir_all(&out_dir)
             .map_err(|e| format!("cannot create {}: {e}", out_dir.display()))?;
         for (info, package) in fmus(standard) {
-            let library = target_dir()
-                .join("release")
-                .join(format!("lib{}.so", package.replace('-', "_")));
-            check_library(standard, &library)?;
+            let mut binaries = Vec::new();
+            for p in &platforms {
+                let library = p.cdylib(&package);
+                let checked = binary::check(p, standard.fmi, &library)?;
+                let bytes = stripped(p, &library, &out_dir)?;
+                let name = format!(
+                    "binaries/{}/{}.{}",
+                    p.folder(standard.fmi),
+                    info.model_identifier,
+                    p.extension()
+                );
+                rows.push(format!(
+                    "| {} | {} | `{name}` | {:.2} MB | {} |",
+                    info.model_identifier,
+                    standard.version,
+                    bytes.len() as f64 / 1e6,
+                    checked.glibc.map_or("-".to_string(), |(v, _)| v)
+                ));
+                binaries.push((name, bytes));
+            }
             let archive = out_dir.join(format!("{}.fmu", info.model_identifier));
-            package_fmu(standard, info, &library, &archive)?;
+            package_fmu(standard, info, binaries, &archive)?;
             println!("wrote {}", rel(&archive));
             archives.push(archive);
         }
     }
+    let table = format!(
+        "| FMU | FMI | binary | size (stripped) | glibc at least |\n| --- | --- | --- | --- | --- |\n{}\n",
+        rows.join("\n")
+    );
+    let summary = target_dir().join("fmu").join("binaries.md");
+    write_if_changed(&summary, &table)?;
+    println!("{table}(also in {})", rel(&summary));
     for ssp in crate::ssp::build(&target_dir().join("fmu"))? {
         println!("wrote {}", rel(&ssp));
     }
     Ok(archives)
 }
 
-/// Fails unless `library` exports every function of `standard` (34 for FMI
-/// 2.0, the whole header for 3.0), nothing of the other standard, and needs
-/// only the C runtime.
-fn check_library(standard: Standard, library: &Path) -> Result<()> {
-    let lib = library.to_string_lossy().into_owned();
-    let symbols = output(Command::new("nm").args(["-D", "--defined-only", &lib]))?;
-    let exported: BTreeSet<&str> = symbols
-        .lines()
-        .filter_map(|l| {
-            let mut f = l.split_whitespace();
-            let (_, kind, name) = (f.next()?, f.next()?, f.next()?);
-            (kind == "T").then_some(name)
-        })
-        .collect();
-    let missing: Vec<&str> = standard
-        .functions
-        .iter()
-        .copied()
-        .filter(|f| !exported.contains(f))
-        .collect();
-    if !missing.is_empty() {
-        return Err(format!(
-            "{} does not export {}",
-            rel(library),
-            missing.join(", ")
-        ));
-    }
-    let dynamic = output(Command::new("readelf").args(["-d", &lib]))?;
-    let needed: Vec<&str> = dynamic
-        .lines()
-        .filter(|l| l.contains("(NEEDED)"))
-        .filter_map(|l| l.split('[').nth(1)?.split(']').next())
-        .collect();
-    let foreign: Vec<&str> = needed
-        .iter()
-        .copied()
-        .filter(|n| !ALLOWED_NEEDED.iter().any(|a| n.starts_with(a)))
-        .collect();
-    if !foreign.is_empty() {
-        return Err(format!(
-            "{} needs libraries outside the C runtime: {}",
-            rel(library),
-            foreign.join(", ")
-        ));
-    }
-    let prefix = &standard.functions[0][..4];
-    let foreign_api: Vec<&str> = exported
-        .iter()
-        .copied()
-        .filter(|s| s.starts_with("fmi") && !s.starts_with(prefix))
-        .collect();
-    if !foreign_api.is_empty() {
-        return Err(format!(
-            "{} (FMI {}) also exports {}",
-            rel(library),
-            standard.version,
-            foreign_api.join(", ")
-        ));
-    }
-    let n = exported.iter().filter(|s| s.starts_with(prefix)).count();
-    println!(
-        "checked {}: {n} {prefix} functions exported ({} required), needs {}",
-        rel(library),
-        standard.functions.len(),
-        needed.join(" ")
-    );
-    Ok(())
+/// The bytes an FMU ships of `library`: without its debug information (the
+/// release profile keeps it for profiling). ELF objects keep their symbol
+/// table (function names for debuggers and profilers); a PE DLL is stripped
+/// whole, since Windows debuggers read PDB files, not the COFF symbol table.
+fn stripped(platform: &Platform, library: &Path, scratch: &Path) -> Result<Vec<u8>> {
+    let out = scratch.join(format!(
+        "stripped-{}",
+        library.file_name().unwrap_or_default().to_string_lossy()
+    ));
+    let flag = match platform.os {
+        Os::Linux => "--strip-debug",
+        Os::Windows => "--strip-all",
+    };
+    run(platform.tool("objcopy").arg(flag).arg(library).arg(&out))?;
+    let bytes = std::fs::read(&out).map_err(|e| format!("cannot read {}: {e}", out.display()))?;
+    std::fs::remove_file(&out).map_err(|e| format!("cannot remove {}: {e}", out.display()))?;
+    Ok(bytes)
 }
 
 /// Writes the `.fmu` zip (FMI 2.0 section 2.3, FMI 3.0 section 2.5): the
-/// model description, `binaries/<platform>/<modelIdentifier>.so`, the
-/// documentation. The library is shipped without its debug information
-/// (the release profile keeps it for profiling).
-fn package_fmu(standard: Standard, info: &ModelInfo, library: &Path, archive: &Path) -> Result<()> {
-    let stripped = archive.with_extension("so");
-    run(Command::new("objcopy")
-        .arg("--strip-debug")
-        .arg(library)
-        .arg(&stripped))?;
-    let binary =
-        std::fs::read(&stripped).map_err(|e| format!("cannot read {}: {e}", stripped.display()))?;
-    std::fs::remove_file(&stripped)
-        .map_err(|e| format!("cannot remove {}: {e}", stripped.display()))?;
-    let entries: [(String, Vec<u8>); 3] = [
-        (
-            "modelDescription.xml".to_string(),
-            (standard.description)(info).into_bytes(),
-        ),
-        (
-            format!(
-                "binaries/{}/{}.so",
-                standard.platform, info.model_identifier
-            ),
-            binary,
-        ),
-        (
-            "documentation/index.html".to_string(),
-            documentation(standard, info).into_bytes(),
-        ),
-    ];
+/// model description, the `binaries` (one per platform, path and bytes),
+/// the documentation.
+fn package_fmu(
+    standard: Standard,
+    info: &ModelInfo,
+    binaries: Vec<(String, Vec<u8>)>,
+    archive: &Path,
+) -> Result<()> {
+    let mut entries: Vec<(String, Vec<u8>)> = vec![(
+        "modelDescription.xml".to_string(),
+        (standard.description)(info).into_bytes(),
+    )];
+    entries.extend(binaries);
+    entries.push((
+        "documentation/index.html".to_string(),
+        documentation(standard, info).into_bytes(),
+    ));
     let file = std::fs::File::create(archive)
         .map_err(|e| format!("cannot create {}: {e}", archive.display()))?;
     let mut zip = zip::ZipWriter::new(file);
@@ -325,7 +286,7 @@ fn package_fmu(standard: Standard, info: &ModelInfo, library: &Path, archive: &P
 /// 3.0 and the instantiation token (the same string).
 fn documentation(standard: Standard, info: &ModelInfo) -> String {
     let html = docs::html(info);
-    if standard.version == FMI2.version {
+    if standard.fmi == Fmi::V2 {
         return html;
     }
     html.replace(

@@ -2,18 +2,25 @@
 //!
 //! ```text
 //! cargo xtask gen     regenerate modelDescription/*.xml and docs/parameters.md from the variable tables
-//! cargo xtask build   gen, build the shared libraries in release, check their symbols, write target/fmu/*.fmu and the closed loops target/fmu/*.ssp
-//! cargo xtask test    build, cargo test --workspace, then the fmpy suite (pytest) in target/venv
+//! cargo xtask build   gen, build the shared libraries in release for every platform, check them, write target/fmu/*.fmu and the closed loops target/fmu/*.ssp
+//! cargo xtask test    build, cargo test --workspace, the fmpy suite (pytest) in target/venv, the tests under Wine and QEMU
 //! cargo xtask demo    build, then the paper's closed loops through the native master: table, CSVs, figures in target/demo
 //! cargo xtask bench   the control-quality benchmark and the instructions per co-simulation step
 //! cargo xtask valgrind the C-API reliability tests, small, under valgrind memcheck (part of test)
 //! cargo xtask campaign CONFIG  a Monte Carlo campaign of the closed loop on dask.distributed (docs/campaigns.md)
+//! cargo xtask cross   the tests where the cross-built binaries run (part of test)
 //! ```
+//!
+//! `--host-only` (or `RTOC_HOST_ONLY=1`) with any command builds and tests
+//! the Linux x86-64 binaries alone, for quick local work (see `platform`).
 
 mod bench;
+mod binary;
 mod campaign;
+mod cross;
 mod demo;
 mod fmu;
+mod platform;
 mod ssp;
 mod tests;
 mod util;
@@ -21,12 +28,15 @@ mod valgrind;
 
 use std::process::ExitCode;
 
-const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | valgrind | campaign>
+const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | valgrind | cross | campaign> [--host-only]
 
   gen    regenerate modelDescription/*.xml and docs/parameters.md from the variable tables
-  build  gen, cargo build --release of the FMUs, symbol check, write target/fmu/*.fmu
-         and the closed loops as SSP, target/fmu/ClosedLoop.ssp and ClosedLoopRotational.ssp
-  test   every test: build, cargo test --workspace, the fmpy suite in target/venv
+  build  gen, cargo build --release of the FMUs for Linux x86-64, Windows x86-64 and
+         Linux AArch64 (installing Debian's cross toolchains when missing), the checks of
+         every binary, write target/fmu/*.fmu and the closed loops as SSP,
+         target/fmu/ClosedLoop.ssp and ClosedLoopRotational.ssp
+  test   every test: build, cargo test --workspace, the fmpy suite in target/venv, the
+         reliability tests and closed loops under Wine (Windows) and QEMU (AArch64)
   demo   build, then the paper's closed loops through the native co-simulation master:
          a table against the time-optimal oracle, CSVs and phase-plane figures in target/demo
   bench  build, the control-quality benchmark (target/bench/quality.md) and the
@@ -34,13 +44,21 @@ const USAGE: &str = "usage: cargo xtask <gen | build | test | demo | bench | val
          `bench steps` the instructions per step only
   valgrind  the C-API reliability tests (crates/reliability), small, under valgrind
          memcheck against debug builds of the FMUs (part of test)
+  cross  build, then the reliability tests and the closed loops of every FMU pair on each
+         cross platform, under Wine and QEMU (part of test)
   campaign CONFIG [--out DIR] [--scheduler tcp://host:8786] [--workers N] [--fresh] [--check]
          build, then a Monte Carlo campaign of the closed loop on dask.distributed
          (a LocalCluster on all cores by default): rows in OUT/runs.parquet, report
-         in OUT/report.md; `campaign --bench [RUNS [REPEAT]]` its throughput (docs/campaigns.md)";
+         in OUT/report.md; `campaign --bench [RUNS [REPEAT]]` its throughput (docs/campaigns.md)
+
+  --host-only (or RTOC_HOST_ONLY=1): the Linux x86-64 binaries alone, no cross build or test";
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (flags, args): (Vec<String>, Vec<String>) =
+        std::env::args().skip(1).partition(|a| a == "--host-only");
+    if !flags.is_empty() {
+        platform::set_host_only();
+    }
     let result = match args.first().map(String::as_str) {
         Some("gen") => fmu::generate().map(|_| ()),
         Some("build") => fmu::build().map(|_| ()),
@@ -49,6 +67,7 @@ fn main() -> ExitCode {
         Some("bench") if args.get(1).is_some_and(|a| a == "steps") => bench::run_steps(),
         Some("bench") => bench::run_all(),
         Some("valgrind") => valgrind::run_all(),
+        Some("cross") => fmu::build().and_then(|archives| cross::run_all(&archives)),
         Some("campaign") => campaign::run_cli(&args[1..]),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");

@@ -78,3 +78,42 @@ pub fn write_if_changed(path: &Path, content: &str) -> Result<bool> {
     std::fs::write(path, content).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     Ok(true)
 }
+
+/// Whether the Debian package `name` is installed.
+fn installed(name: &str) -> bool {
+    output(Command::new("dpkg-query").args(["-W", "-f=${Status}", name]))
+        .is_ok_and(|s| s.contains("install ok installed"))
+}
+
+/// Installs those of the Debian `packages` that are missing (`apt-get`, as
+/// root), or fails naming them; `why` says what needs them.
+pub fn ensure_packages(packages: &[&str], why: &str) -> Result<()> {
+    let missing: Vec<&str> = packages.iter().copied().filter(|p| !installed(p)).collect();
+    if missing.is_empty() {
+        return Ok(());
+    }
+    let list = missing.join(" ");
+    let by_hand = format!(
+        "{why} needs Debian's {list}: install it with `apt-get install -y {list}` (as root), \
+         or build and test the host platform only with `--host-only` (RTOC_HOST_ONLY=1)"
+    );
+    let uid = output(Command::new("id").arg("-u")).unwrap_or_default();
+    if uid.trim() != "0" {
+        return Err(by_hand);
+    }
+    println!("{why} needs Debian's {list}: installing");
+    static UPDATED: std::sync::Once = std::sync::Once::new();
+    let mut updated = Ok(());
+    UPDATED.call_once(|| updated = run(Command::new("apt-get").args(["update", "-q"])));
+    updated.map_err(|e| format!("{e}\n{by_hand}"))?;
+    let mut install = Command::new("apt-get");
+    install
+        .args(["install", "-y", "-q", "--no-install-recommends"])
+        .args(&missing)
+        .env("DEBIAN_FRONTEND", "noninteractive");
+    run(&mut install).map_err(|e| format!("{e}\n{by_hand}"))?;
+    match missing.iter().find(|p| !installed(p)) {
+        Some(p) => Err(format!("apt-get did not install {p}\n{by_hand}")),
+        None => Ok(()),
+    }
+}

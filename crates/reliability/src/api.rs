@@ -3,13 +3,15 @@
 //!
 //! The tests call exactly what an importer calls: the release `cdylib`s
 //! `libfmu_controller.so` and `libfmu_plant.so` (the binaries inside the
-//! `.fmu` archives, before `objcopy --strip-debug`). Statuses are received
+//! `.fmu` archives, before `objcopy --strip-debug`); built for Windows, the
+//! tests load `fmu_controller.dll` and `fmu_plant.dll` ([`library_file`]). Statuses are received
 //! as plain `c_int`s so that an out-of-range value is a test failure, not
 //! undefined behaviour.
 //!
 //! Where the libraries come from:
 //! * `RTOC_FMU_LIB_DIR`, when set: that directory, as it is (used by the
-//!   valgrind step of `cargo xtask test`, which must not spawn cargo);
+//!   valgrind step of `cargo xtask test`, which must not spawn cargo, and
+//!   by the cross-built tests under Wine and QEMU, which cannot);
 //! * otherwise `<target>/release`, after `cargo build --release -p
 //!   fmu-controller -p fmu-plant` (and their `-fmi3` twins) run once per test process, so that
 //!   `cargo test --workspace` never tests stale binaries (cargo's own
@@ -52,11 +54,11 @@ impl Kind {
         self.info().model_identifier
     }
 
-    fn library(self) -> &'static str {
-        match self {
-            Kind::Controller => "libfmu_controller.so",
-            Kind::Plant => "libfmu_plant.so",
-        }
+    fn library(self) -> String {
+        library_file(match self {
+            Kind::Controller => "fmu_controller",
+            Kind::Plant => "fmu_plant",
+        })
     }
 
     /// The loaded library of this FMU (loaded once per process).
@@ -69,6 +71,14 @@ impl Kind {
         };
         cell.get_or_init(|| Api::load(&library_dir().join(self.library())))
     }
+}
+
+/// The file cargo writes for the cdylib crate `stem` on the platform these
+/// tests are built for: `libfmu_plant.so` on Linux, `fmu_plant.dll` on
+/// Windows (the tests also run cross-built, under Wine and QEMU).
+pub fn library_file(stem: &str) -> String {
+    use std::env::consts::{DLL_PREFIX, DLL_SUFFIX};
+    format!("{DLL_PREFIX}{stem}{DLL_SUFFIX}")
 }
 
 /// `fmi2Instantiate`.

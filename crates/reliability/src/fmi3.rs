@@ -14,7 +14,7 @@ use fmi_layer::fmi3::types::{
 };
 use fmi_layer::{Status, VarType};
 
-use crate::api::{Kind, library_dir};
+use crate::api::{Kind, library_dir, library_file};
 use crate::fmu::{Log, Message, Val, status};
 use crate::importer::{Importer, string_bits};
 
@@ -81,11 +81,10 @@ unsafe impl Send for Api3 {}
 
 impl Api3 {
     fn load(kind: Kind) -> Self {
-        let file = match kind {
-            Kind::Controller => "libfmu_controller_fmi3.so",
-            Kind::Plant => "libfmu_plant_fmi3.so",
-        };
-        let path = library_dir().join(file);
+        let path = library_dir().join(library_file(match kind {
+            Kind::Controller => "fmu_controller_fmi3",
+            Kind::Plant => "fmu_plant_fmi3",
+        }));
         assert!(
             path.exists(),
             "{} not found: build the FMUs with `cargo xtask build` (or set RTOC_FMU_LIB_DIR)",

@@ -41,8 +41,9 @@ impl Message {
 pub type Log = Mutex<Vec<Message>>;
 
 /// The logger callback. Stable Rust cannot define a C-variadic function; on
-/// the System V x86-64 and the Linux AArch64 ABIs a variadic call whose
-/// arguments are all pointers is laid out like a non-variadic one, so this
+/// the System V x86-64, the Windows x64 and the Linux AArch64 ABIs (the
+/// platforms the tests run on) a variadic call whose arguments are all
+/// pointers or integers is laid out like a non-variadic one, so this
 /// function receives the layer's single `"%s"` argument as `arg`. The format
 /// must be exactly `"%s"`: a message passed as a format string would be a
 /// format-string hole in the importer.

@@ -11,11 +11,9 @@ use std::time::{Duration, Instant};
 
 use reliability::{Fmu, Kind, Val};
 
-/// The threads of this process now (`/proc/self/task`).
+/// The threads of this process now (`/proc/self/task`, a Toolhelp snapshot on Windows).
 fn threads() -> usize {
-    std::fs::read_dir("/proc/self/task")
-        .expect("/proc/self/task")
-        .count()
+    reliability::thread_count()
 }
 
 /// The thread count once it is back at `want`, or the last one seen after a
