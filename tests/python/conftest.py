@@ -58,6 +58,25 @@ def any_fmu(request):
 
 BUILDS = [(n, v) for v in VERSIONS for n in NAMES] + [(n, "2.0") for n in TWINS.values()]
 
+# The folder and extension of each platform's binary in an FMU of each version
+# (FMI 2.0 section 2.3, whose 2.0.4 text takes the FMI 3.0 platform tuple for a
+# platform other than x86: aarch64-linux; FMI 3.0 section 2.5.1.4.1), with fmpy's
+# name of the platform (fmpy 0.3.32 has none for AArch64 Linux). `cargo xtask
+# build --host-only` (RTOC_HOST_ONLY=1, which `cargo xtask test --host-only`
+# passes on) builds the first alone.
+PLATFORMS = {
+    "2.0": [("linux64", "so", "linux64"), ("win64", "dll", "win64"), ("aarch64-linux", "so", None)],
+    "3.0": [("x86_64-linux", "so", "linux64"), ("x86_64-windows", "dll", "win64"),
+            ("aarch64-linux", "so", None)],
+}
+if os.environ.get("RTOC_HOST_ONLY", "") not in ("", "0"):
+    PLATFORMS = {v: p[:1] for v, p in PLATFORMS.items()}
+
+
+def binaries(ident, version="2.0"):
+    """The paths of the binaries an FMU of `version` carries."""
+    return {f"binaries/{folder}/{ident}.{ext}" for folder, ext, _ in PLATFORMS[version]}
+
 
 @pytest.fixture(params=BUILDS, ids=lambda p: f"{p[0]}-{p[1]}")
 def any_build(request):

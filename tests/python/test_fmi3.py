@@ -19,7 +19,7 @@ from fmpy.fmi3 import (FMU3Slave, fmi3ClockUpdateCallback, fmi3IntermediateUpdat
                        fmi3LockPreemptionCallback, fmi3LogMessageCallback, fmi3UnlockPreemptionCallback)
 from fmpy.validation import validate_fmu
 
-from conftest import NAMES, Logged, fmu_path
+from conftest import NAMES, Logged, binaries, fmu_path
 from master import closed_loop
 
 
@@ -42,9 +42,8 @@ def test_archive_layout(pair):
     ident = md.coSimulation.modelIdentifier
     assert set(zipfile.ZipFile(pair[1]).namelist()) == {
         "modelDescription.xml",
-        f"binaries/x86_64-linux/{ident}.so",
         "documentation/index.html",
-    }
+    } | binaries(ident, "3.0")
 
 
 def co_simulation(path):

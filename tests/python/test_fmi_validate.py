@@ -1,15 +1,17 @@
 """Both FMUs are valid FMI 2.0 Co-Simulation FMUs that fmpy loads, validates and
 simulates (validation and simulation with defaults also for the FMI 3.0 builds
-and the rotational twins)."""
+and the rotational twins), carrying a binary for each platform."""
 
 import math
 import zipfile
 
 import numpy as np
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import read_model_description, simulate_fmu, supported_platforms
 from fmpy.fmi2 import fmi2Error
 from fmpy.validation import validate_fmu
+
+from conftest import PLATFORMS, binaries
 
 
 def test_validate_reports_no_problem(any_build):
@@ -20,11 +22,13 @@ def test_archive_layout(any_fmu):
     md = read_model_description(any_fmu)
     ident = md.coSimulation.modelIdentifier
     names = set(zipfile.ZipFile(any_fmu).namelist())
-    assert names == {
-        "modelDescription.xml",
-        f"binaries/linux64/{ident}.so",
-        "documentation/index.html",
-    }
+    assert names == {"modelDescription.xml", "documentation/index.html"} | binaries(ident)
+
+
+def test_fmpy_lists_every_platform_it_has_a_name_for(any_build):
+    version = read_model_description(any_build).fmiVersion
+    expected = [name for _, _, name in PLATFORMS[version] if name]
+    assert supported_platforms(any_build) == expected
 
 
 def test_model_description_capabilities(any_fmu):

@@ -232,7 +232,7 @@ impl Pair {
 }
 
 /// The closed loops, then the battery on each cross platform.
-pub fn run_all(_archives: &[PathBuf]) -> Result<()> {
+pub fn run_all() -> Result<()> {
     let cross = platform::cross();
     if cross.is_empty() {
         println!("host only (--host-only / RTOC_HOST_ONLY): no tests under Wine or QEMU");
@@ -373,11 +373,11 @@ fn compare(reference: &[Point], run: &[Point], exact: bool) -> std::result::Resu
     let mut first: Option<(usize, &str)> = None;
     let mut worst = 0.0f64;
     for (k, (a, b)) in reference.iter().zip(run).enumerate() {
-        for i in 0..3 {
-            if a.0[i] != b.0[i] {
-                let (x, y) = (f64::from_bits(a.0[i]), f64::from_bits(b.0[i]));
+        for ((&x, &y), signal) in a.0.iter().zip(&b.0).zip(SIGNALS) {
+            if x != y {
+                let (x, y) = (f64::from_bits(x), f64::from_bits(y));
                 differ += 1;
-                first.get_or_insert((k, SIGNALS[i]));
+                first.get_or_insert((k, signal));
                 worst = worst.max((x - y).abs() / x.abs().max(y.abs()));
             }
         }
@@ -478,11 +478,15 @@ fn closed_loops(cross: &[Platform]) -> Result<()> {
 /// the tests (`crates/reliability`, see docs/reliability.md).
 pub fn battery_scale(platform: &Platform) -> &'static [(&'static str, &'static str)] {
     match platform.os {
-        // Wine runs the x86-64 code natively: the full battery.
-        Os::Windows => &[],
-        // QEMU translates every instruction (about 10 times slower here).
+        // Wine runs the x86-64 code natively, but its heap and threads are
+        // slower: the controller's fuzzing takes 3.5 times as long as on
+        // Linux, so a third of the sequences; the rest at full scale.
+        Os::Windows => &[("RTOC_FUZZ_SEQUENCES", "2000")],
+        // QEMU translates every instruction, about 30 times slower than
+        // native here: a twelfth of the fuzz sequences, a tenth of the soak
+        // steps, a fifth of the memory cycles.
         Os::Linux => &[
-            ("RTOC_FUZZ_SEQUENCES", "1000"),
+            ("RTOC_FUZZ_SEQUENCES", "500"),
             ("RTOC_SOAK_STEPS", "1000000"),
             ("RTOC_SOAK_CYCLES", "2000"),
         ],

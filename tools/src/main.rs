@@ -67,7 +67,7 @@ fn main() -> ExitCode {
         Some("bench") if args.get(1).is_some_and(|a| a == "steps") => bench::run_steps(),
         Some("bench") => bench::run_all(),
         Some("valgrind") => valgrind::run_all(),
-        Some("cross") => fmu::build().and_then(|archives| cross::run_all(&archives)),
+        Some("cross") => fmu::build().and_then(|_| cross::run_all()),
         Some("campaign") => campaign::run_cli(&args[1..]),
         Some("help" | "--help" | "-h") => {
             println!("{USAGE}");

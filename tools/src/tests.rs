@@ -5,8 +5,9 @@ use std::process::Command;
 use crate::util::{Result, cargo, output, root, run, target_dir};
 
 /// The FMU build (the native co-simulation tests load the `.fmu` files),
-/// `cargo test --workspace`, then pytest on `tests/python` in a virtual
-/// environment made from the pinned `tests/requirements.txt`.
+/// `cargo test --workspace`, pytest on `tests/python` in a virtual
+/// environment made from the pinned `tests/requirements.txt`, then the
+/// tests of the cross-built binaries where they run ([`crate::cross`]).
 pub fn all() -> Result<()> {
     ensure_libclang()?;
     crate::fmu::check_generated()?;
@@ -25,8 +26,17 @@ pub fn all() -> Result<()> {
         .args(["-m", "pytest", "tests/python"])
         .current_dir(root())
         .env("RTOC_FMU_DIR", &fmu_dir)
-        .env("RTOC_COSIM", target_dir().join("release").join("cosim"));
+        .env("RTOC_COSIM", target_dir().join("release").join("cosim"))
+        .env(
+            "RTOC_HOST_ONLY",
+            if crate::platform::host_only() {
+                "1"
+            } else {
+                "0"
+            },
+        );
     run(&mut pytest)?;
+    crate::cross::run_all()?;
     println!("xtask test: all tests passed");
     Ok(())
 }
