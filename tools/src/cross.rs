@@ -19,7 +19,8 @@
 //!   fuzzing, soak, memory and threads, FMI 2.0 and 3.0), cross-built for
 //!   each platform (`cargo test --release -Zbuild-std --target …`) and run
 //!   by cargo through the runner of `.cargo/config.toml` against that
-//!   platform's libraries, at the scale of [`battery_scale`].
+//!   platform's libraries, at the scale of [`battery_scale`]; with it the
+//!   FMI layer's own tests ([`CROSS_TESTED`]), whose test model panics.
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -231,7 +232,7 @@ impl Pair {
     }
 }
 
-/// The closed loops, then the battery on each cross platform.
+/// The closed loops, then the batteries on each cross platform.
 pub fn run_all() -> Result<()> {
     let cross = platform::cross();
     if cross.is_empty() {
@@ -242,10 +243,7 @@ pub fn run_all() -> Result<()> {
         p.ensure_runner()?;
     }
     closed_loops(&cross)?;
-    for p in &cross {
-        battery(p)?;
-    }
-    Ok(())
+    batteries(&cross)
 }
 
 /// The working directory of the loops on `platform`.
@@ -493,30 +491,57 @@ pub fn battery_scale(platform: &Platform) -> &'static [(&'static str, &'static s
     }
 }
 
-/// The reliability battery, cross-built and run on `platform`.
-fn battery(platform: &Platform) -> Result<()> {
-    platform.ensure_build_tools()?;
+/// The packages whose tests run cross-built: the reliability battery, and
+/// the FMI layer's own tests, whose small test model panics on purpose
+/// (`a_panicking_model_gives_fatal_not_an_abort`): unwinding and its
+/// containment (`catch_unwind` at every C entry point) work on the platform.
+const CROSS_TESTED: [&str; 2] = ["reliability", "fmi-layer"];
+
+/// The reliability battery and the layer's tests, cross-built for all of
+/// `cross` in one build, then run on each platform at its scale.
+fn batteries(cross: &[Platform]) -> Result<()> {
     let t0 = Instant::now();
-    let mut cargo = platform.cross_cargo("test");
-    cargo
-        .args(["-p", "reliability", "--tests"])
-        .env("RTOC_FMU_LIB_DIR", platform.release_dir())
-        .env("WINEPREFIX", platform::cross_dir().join("wine-prefix"));
-    for (k, v) in battery_scale(platform) {
-        cargo.env(k, v);
-    }
-    run(&mut cargo).map_err(|e| {
-        format!(
-            "{e}\nthe reliability tests on {} failed (built for {}, run by {})",
-            platform.name,
-            platform.triple,
-            platform.runner.unwrap_or("the host")
-        )
-    })?;
+    let tested = |cargo: &mut std::process::Command| {
+        for package in CROSS_TESTED {
+            cargo.args(["-p", package]);
+        }
+        cargo.arg("--tests");
+    };
+    let mut build = platform::cross_cargo(cross, "test");
+    tested(&mut build);
+    run(build.arg("--no-run"))?;
     println!(
-        "reliability tests on {}: passed in {:.0} s (build and run)",
-        platform.name,
+        "built the tests for {} in {:.0} s",
+        cross
+            .iter()
+            .map(|p| p.name)
+            .collect::<Vec<_>>()
+            .join(" and "),
         t0.elapsed().as_secs_f64()
     );
+    for p in cross {
+        let t0 = Instant::now();
+        let mut cargo = platform::cross_cargo(std::slice::from_ref(p), "test");
+        tested(&mut cargo);
+        cargo
+            .env("RTOC_FMU_LIB_DIR", p.release_dir())
+            .env("WINEPREFIX", platform::cross_dir().join("wine-prefix"));
+        for (k, v) in battery_scale(p) {
+            cargo.env(k, v);
+        }
+        run(&mut cargo).map_err(|e| {
+            format!(
+                "{e}\nthe reliability tests on {} failed (built for {}, run by {})",
+                p.name,
+                p.triple,
+                p.runner.unwrap_or("the host")
+            )
+        })?;
+        println!(
+            "reliability and layer tests on {}: passed in {:.0} s",
+            p.name,
+            t0.elapsed().as_secs_f64()
+        );
+    }
     Ok(())
 }

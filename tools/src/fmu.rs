@@ -170,10 +170,8 @@ pub fn build() -> Result<Vec<PathBuf>> {
         args.extend(["-p".to_string(), package.clone()]);
     }
     run(cargo().args(&args))?;
+    platform::build_cross(&platform::cross(), &packages)?;
     let platforms = platform::selected();
-    for p in platforms.iter().filter(|p| !p.is_host()) {
-        p.build(&packages)?;
-    }
     if platform::host_only() {
         println!(
             "host only (--host-only / RTOC_HOST_ONLY): the FMUs carry the Linux x86-64 binary alone"

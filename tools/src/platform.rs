@@ -273,55 +273,67 @@ impl Platform {
             &format!("running the {} tests", self.name),
         )
     }
+}
 
-    /// Debian's cargo set up for this (cross) platform: `cargo <subcommand>
-    /// --release -Zbuild-std=std,test --target <triple>` in the cross target
-    /// directory. The `test` crate is in the set for the builds of the FMUs
-    /// too (they do not link it): cargo's units then hash alike, so the
-    /// cross-built tests reuse std and every dependency the FMUs compiled.
-    pub fn cross_cargo(&self, subcommand: &str) -> Command {
-        let mut c = Command::new(CROSS_CARGO);
-        c.current_dir(root())
-            .arg(subcommand)
-            .args(["--release", "-Zbuild-std=std,test", "--target", self.triple])
-            .env("RUSTC_BOOTSTRAP", "1")
-            .env("RUSTC", CROSS_RUSTC)
-            .env("CARGO_TARGET_DIR", cross_dir())
-            // The host toolchain's settings, when the xtask runs under rustup, are not Debian's.
-            .env_remove("RUSTUP_TOOLCHAIN")
-            .env_remove("RUSTC_WRAPPER")
-            .env_remove("CARGO");
-        c
+/// Debian's cargo set up for the cross `platforms`: `cargo <subcommand>
+/// --release -Zbuild-std=std,test --target <triple>...` in the cross target
+/// directory. One invocation for all of them, so that cargo schedules both
+/// targets' units together on every core (std's largest crates compile on
+/// one core each). The `test` crate is in the set for the builds of the
+/// FMUs too (they do not link it): cargo's units then hash alike, so the
+/// cross-built tests reuse std and every dependency the FMUs compiled.
+pub fn cross_cargo(platforms: &[Platform], subcommand: &str) -> Command {
+    let mut c = Command::new(CROSS_CARGO);
+    c.current_dir(root())
+        .arg(subcommand)
+        .args(["--release", "-Zbuild-std=std,test"]);
+    for p in platforms {
+        c.args(["--target", p.triple]);
     }
+    c.env("RUSTC_BOOTSTRAP", "1")
+        .env("RUSTC", CROSS_RUSTC)
+        .env("CARGO_TARGET_DIR", cross_dir())
+        // The host toolchain's settings, when the xtask runs under rustup, are not Debian's.
+        .env_remove("RUSTUP_TOOLCHAIN")
+        .env_remove("RUSTC_WRAPPER")
+        .env_remove("CARGO");
+    c
+}
 
-    /// Builds the cdylibs `packages` in release for this cross platform.
-    pub fn build(&self, packages: &[String]) -> Result<()> {
-        self.ensure_build_tools()?;
-        let mut cargo = self.cross_cargo("build");
-        for p in packages {
-            cargo.args(["-p", p]);
-        }
-        let t0 = Instant::now();
-        run(&mut cargo).map_err(|e| {
-            format!(
-                "{e}\nthe {} build failed. If it failed in std (a crate under \
-                 /usr/lib/rustlib/src/rust/library), Debian's rust-web-src must match rustc-web \
-                 (`apt-get install -y rustc-web cargo-web rust-web-src`) and crates.io must be \
-                 reachable (std's own dependencies come from it); if at the link, \
-                 {} must work (Debian's {}). `--host-only` (RTOC_HOST_ONLY=1) builds the host \
-                 platform alone.",
-                self.name,
-                self.cc,
-                self.packages.join(", ")
-            )
-        })?;
-        println!(
-            "built {} for {} ({}) in {:.0} s",
-            packages.join(", "),
-            self.name,
-            self.triple,
-            t0.elapsed().as_secs_f64()
-        );
-        Ok(())
+/// Builds the cdylibs `packages` in release for the cross `platforms`.
+pub fn build_cross(platforms: &[Platform], packages: &[String]) -> Result<()> {
+    if platforms.is_empty() {
+        return Ok(());
     }
+    for p in platforms {
+        p.ensure_build_tools()?;
+    }
+    let mut cargo = cross_cargo(platforms, "build");
+    for package in packages {
+        cargo.args(["-p", package]);
+    }
+    let names: Vec<&str> = platforms.iter().map(|p| p.name).collect();
+    let t0 = Instant::now();
+    run(&mut cargo).map_err(|e| {
+        let linkers: Vec<String> = platforms
+            .iter()
+            .map(|p| format!("{} (Debian's {})", p.cc, p.packages.join(", ")))
+            .collect();
+        format!(
+            "{e}\nthe build for {} failed. If it failed in std (a crate under \
+             /usr/lib/rustlib/src/rust/library), Debian's rust-web-src must match rustc-web \
+             (`apt-get install -y rustc-web cargo-web rust-web-src`) and crates.io must be \
+             reachable (std's own dependencies come from it); if at the link, {} must work. \
+             `--host-only` (RTOC_HOST_ONLY=1) builds the host platform alone.",
+            names.join(" and "),
+            linkers.join(" and ")
+        )
+    })?;
+    println!(
+        "built {} for {} in {:.0} s",
+        packages.join(", "),
+        names.join(" and "),
+        t0.elapsed().as_secs_f64()
+    );
+    Ok(())
 }
