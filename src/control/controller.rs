@@ -523,6 +523,29 @@ impl ClosedLoop {
         Ok(self.decision(u, region, reached, Mode::Law))
     }
 
+    /// The decision for a command `u` a drive chain's law chose for the
+    /// state `inputs` (its region, and the sign-change count of `u`).
+    pub(crate) fn decided(
+        &self,
+        inputs: &Inputs,
+        u: f64,
+        reached: bool,
+        mode: Mode,
+    ) -> Result<Decision, InputError> {
+        let f = self.frame(inputs)?;
+        let region = if reached {
+            Region::Target
+        } else {
+            self.region_of(&f)
+        };
+        Ok(self.decision(u, region, reached, mode))
+    }
+
+    /// The actuator.
+    pub fn actuator(&self) -> Actuator {
+        self.actuator
+    }
+
     fn decision(&self, u: f64, region: Region, reached: bool, mode: Mode) -> Decision {
         // A sign change: `sign_of(u)` and the last sign (−1, 0 or +1) both
         // non-zero and opposite, which is one product: `|u| > 1e-12` with
@@ -550,7 +573,7 @@ impl ClosedLoop {
     /// [`commit`](Self::commit) behind a drive chain: the decision was made
     /// for the chain's estimate `fed` at `time`,
     /// and the adaptive estimate, if any, learns from the `readings` taken
-    /// at `read_at`, with `impulse` = `∫F dt` of the force that reached the
+    /// at `read_at` (none without a velocity sensor), with `impulse` = `∫F dt` of the force that reached the
     /// body since the last readings (`fed` gives the frame of its braking
     /// latch and horizon).
     pub(crate) fn commit_behind_chain(
@@ -559,10 +582,10 @@ impl ClosedLoop {
         fed: &Inputs,
         decision: &Decision,
         read_at: f64,
-        readings: &Inputs,
+        readings: Option<&Inputs>,
         impulse: f64,
     ) {
-        if self.adaptive.is_some() {
+        if let Some(readings) = readings.filter(|_| self.adaptive.is_some()) {
             self.learn(read_at, readings, Some(impulse), decision.u, fed);
         }
         self.commit_decision(time, fed, decision);

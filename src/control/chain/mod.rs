@@ -38,6 +38,8 @@
 
 pub mod axis;
 pub mod filter;
+pub mod law;
+pub mod membership;
 
 use std::collections::VecDeque;
 
@@ -45,7 +47,9 @@ use serde::{Deserialize, Serialize};
 
 use self::axis::{Axis, AxisState};
 use self::filter::{Estimate, Noise, Readings};
-use super::controller::{ClosedLoop, Decision, InputError, Inputs, Mode};
+use self::law::{Phase, StopLaw};
+use self::membership::{Anchor, Membership, READING_BOUND, narrow};
+use super::controller::{Actuator, ClosedLoop, Decision, InputError, Inputs, Mode};
 use super::region::Region;
 use crate::error::{ParamError, ParamResult, non_negative};
 
@@ -59,6 +63,10 @@ const RELEASE_SHORT: f64 = 0.5;
 /// fraction of the lower credible bound of the holding force (the margin
 /// keeps the resting body held).
 const RELEASE_HOLD: f64 = 0.8;
+/// Exact readings of a speed at most this (m/s) are a body at rest (the
+/// plant's velocity creeps to zero when the force is a hair below the
+/// level).
+const REST_SPEED: f64 = 4e-9;
 /// The most communication steps a dead time may span.
 pub const DEAD_TIME_STEPS_MAX: f64 = 1000.0;
 
@@ -167,12 +175,27 @@ pub struct ChainMemory {
     /// target_position)`: whether the target moves with its velocity or is
     /// a point to pass.
     target: Option<(f64, f64)>,
+    /// The phase of the chain's law and its direction of motion.
+    phase: (Phase, f64),
+    /// The levels the position readings leave (the adaptive estimate with
+    /// noisy or quantised positions), if in use.
+    membership: Option<Membership>,
+    /// The readings at the last communication point, `(time, position,
+    /// velocity)`.
+    readings: Option<(f64, f64, f64)>,
+    /// The level a body seen at rest has proved (exact readings): at rest
+    /// over a step the friction held the largest force of that step,
+    /// `ν >= max|F| / max(s, f(0+))`.
+    proved_level: f64,
 }
 
 /// The chain between the readings and the closed loop.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain {
     params: ChainParams,
+    /// `max(s, f(0+))`: a body at rest is held while `|F|` is at most this
+    /// times the level.
+    hold_ratio: f64,
     noise: Noise,
     /// The variance of the level correction at the start: the support's.
     level_variance: f64,
@@ -200,6 +223,23 @@ pub struct Step {
     /// `∫F dt` of the force that reached the body since the last
     /// communication point (computed only for the adaptive estimate).
     impulse: f64,
+    /// The level proved by a body seen at rest, this step included.
+    proved_level: f64,
+    /// The phase of the chain's law after this step.
+    phase: (Phase, f64),
+    /// The levels the position readings leave, after this step.
+    membership: Option<Membership>,
+    /// The level the chain's law steers by: the closed loop's `ν̂` raised
+    /// to the level a body at rest proved, or the lowest level the
+    /// position readings leave (less a margin).
+    pub level: f64,
+}
+
+impl Step {
+    /// The levels the position readings leave, if they are in use.
+    pub fn levels(&self) -> Option<membership::Interval> {
+        self.membership.filter(|m| !m.failed).map(|m| m.levels)
+    }
 }
 
 impl Chain {
@@ -224,8 +264,11 @@ impl Chain {
             acceleration: (0.01 * a).powi(2) * 1e-2,
             level: (0.02 * width.max(0.01)).powi(2),
         };
+        let membership = Self::learns_from_positions(&params, closed)
+            .then(|| Membership::new(law.support.nu_min, law.support.nu_max));
         Ok(Self {
             params,
+            hold_ratio: law.shape.limit_at_zero().max(1.0),
             noise,
             level_variance: (width.max(0.01)).powi(2) / 12.0,
             memory: ChainMemory {
@@ -233,8 +276,33 @@ impl Chain {
                 estimate: None,
                 releasing: 0.0,
                 target: None,
+                phase: (Phase::Free, 0.0),
+                membership,
+                readings: None,
+                proved_level: 0.0,
             },
         })
+    }
+
+    /// `true` when the adaptive estimate of `closed` learns the level from
+    /// the position readings behind this chain (docs/design.md section 11):
+    /// noisy or quantised positions, a lag and Coulomb friction, the chain's
+    /// own law. Without a velocity sensor it is the only way to learn it.
+    pub fn learns_from_positions(params: &ChainParams, closed: &ClosedLoop) -> bool {
+        closed.posterior().is_some()
+            && params.position_noise > 0.0
+            && params.actuator_time_constant > 0.0
+            && closed.law().params().shape.is_coulomb()
+            && closed.actuator() == Actuator::Proportional
+    }
+
+    /// The chain of a plant whose stiction factor is `stiction` (`s >= 0`,
+    /// the plant's default `1`): a body at rest is held while `|F| <=
+    /// max(s, f(0+))·ν`, which is what a body seen at rest proves.
+    pub fn with_stiction(mut self, stiction: f64) -> ParamResult<Self> {
+        non_negative("stiction", stiction)?;
+        self.hold_ratio = self.hold_ratio.max(stiction);
+        Ok(self)
     }
 
     /// The parameters.
@@ -252,13 +320,15 @@ impl Chain {
         self.memory = memory;
     }
 
-    /// The chain's model at the closed loop's estimate `ν̂ + δν`.
-    fn axis(&self, closed: &ClosedLoop, correction: f64) -> Axis {
+    /// The chain's model at the closed loop's estimate `ν̂` plus the
+    /// filter's correction `δν`, and at least the level `proved` by a body
+    /// seen at rest.
+    fn axis(&self, closed: &ClosedLoop, correction: f64, proved: f64) -> Axis {
         let law = closed.law().params();
         Axis {
             a_max: law.a_max,
             shape: law.shape,
-            nu: closed.nu_hat() + correction,
+            nu: (closed.nu_hat() + correction).max(proved),
             lag: self.params.actuator_time_constant,
         }
     }
@@ -294,20 +364,23 @@ impl Chain {
         s
     }
 
-    /// `∫F dt` from `t0` to `t1` of the force that reaches the body, from
-    /// the force `f0` at `t0`.
-    fn impulse(&self, axis: &Axis, mut f0: f64, t0: f64, t1: f64) -> f64 {
-        let mut total = 0.0;
+    /// `(∫F dt, max |F|)` from `t0` to `t1` of the force that reaches the
+    /// body, from the force `f0` at `t0` (the force is monotone within a
+    /// piece).
+    fn impulse(&self, axis: &Axis, mut f0: f64, t0: f64, t1: f64) -> (f64, f64) {
+        let (mut total, mut peak) = (0.0, f0.abs());
         for (u, dt) in self.pieces(t0, t1) {
             let (piece, f1) = axis.impulse(f0, u, dt);
             total += piece;
+            peak = peak.max(f1.abs());
             f0 = f1;
         }
-        total
+        (total, peak)
     }
 
-    /// The estimate at `time` from the readings `inputs`.
-    fn estimate(&self, closed: &ClosedLoop, time: f64, inputs: &Inputs) -> Estimate {
+    /// The estimate at `time` from the readings `inputs`, the model at the
+    /// level `proved` by a body seen at rest or above.
+    fn estimate(&self, closed: &ClosedLoop, time: f64, inputs: &Inputs, proved: f64) -> Estimate {
         let readings = Readings {
             position: inputs.position,
             velocity: self.params.velocity_input.then_some(inputs.velocity),
@@ -315,7 +388,7 @@ impl Chain {
         let Some(last) = self.memory.estimate.filter(|e| e.time <= time) else {
             return Estimate::first(time, readings, &self.noise, self.level_variance);
         };
-        let axis = self.axis(closed, last.level_correction);
+        let axis = self.axis(closed, last.level_correction, proved);
         let state = self.run(&axis, last.state, last.time, time);
         let prior = Estimate {
             time,
@@ -329,7 +402,80 @@ impl Chain {
             ),
             ..last
         };
-        filter::update(&prior, readings, &self.noise)
+        let mut estimate = filter::update(&prior, readings, &self.noise);
+        if !self.params.needs_filter() && inputs.velocity.abs() <= REST_SPEED {
+            // exact readings of a resting body
+            estimate.state.v = 0.0;
+        }
+        estimate
+    }
+
+    /// The set of levels after the position reading at `time`, and the
+    /// model's state at its lowest level (`None` before a rest to start
+    /// from, or once the readings contradicted the model): `None` when
+    /// not in use.
+    fn membership(
+        &self,
+        closed: &ClosedLoop,
+        time: f64,
+        inputs: &Inputs,
+        estimate: &Estimate,
+    ) -> Option<(Membership, Option<AxisState>)> {
+        let mut m = self.memory.membership?;
+        if m.failed {
+            return Some((m, None));
+        }
+        let Some(anchor) = m.anchor.filter(|a| a.time <= time) else {
+            // a rest to start from: the filter's
+            if estimate.state.v == 0.0 {
+                m.anchor = Some(Anchor {
+                    time,
+                    position: inputs.position,
+                    force: estimate.state.force,
+                });
+            }
+            return Some((m, None));
+        };
+        let base = self.axis(closed, 0.0, 0.0);
+        let start = AxisState {
+            x: anchor.position,
+            v: 0.0,
+            force: anchor.force,
+        };
+        let at = |nu: f64| self.run(&Axis { nu, ..base }, start, anchor.time, time);
+        // the direction of the motion: the lowest level moves first
+        let first = at(m.levels.lo);
+        let dir = if first.x != anchor.position {
+            (first.x - anchor.position).signum()
+        } else {
+            (inputs.position - anchor.position).signum()
+        };
+        let window = 2.0 * READING_BOUND * self.params.position_noise;
+        let kept = if dir == 0.0 {
+            Some(m.levels)
+        } else {
+            narrow(m.levels, dir * inputs.position, window, |nu| dir * at(nu).x)
+        };
+        let Some(levels) = kept else {
+            m.failed = true;
+            return Some((m, None));
+        };
+        m.levels = levels;
+        let tracked = if levels.lo == self.memory.membership?.levels.lo {
+            first
+        } else {
+            at(levels.lo)
+        };
+        if tracked.v == 0.0 {
+            // at rest (and every higher level with it): the next motion
+            // starts here
+            m.anchor = Some(Anchor {
+                time,
+                position: inputs.position,
+                force: tracked.force,
+            });
+        }
+        Some((m, Some(tracked)))
     }
 
     /// The decision at `time` for the readings `inputs` (pure).
@@ -353,17 +499,82 @@ impl Chain {
         if let Some(h) = h {
             self.check_step(h)?;
         }
-        let estimate = self.estimate(closed, time, &inputs);
-        let impulse = match (closed.posterior(), self.memory.estimate) {
-            (Some(_), Some(last)) if last.time <= time => {
-                self.impulse(&self.axis(closed, 0.0), last.state.force, last.time, time)
-            }
-            _ => 0.0,
+        let last = self.memory.estimate.filter(|e| e.time <= time);
+        let (impulse, peak) = match last {
+            Some(last) => self.impulse(
+                &self.axis(closed, 0.0, 0.0),
+                last.state.force,
+                last.time,
+                time,
+            ),
+            None => (0.0, 0.0),
         };
+        // exact readings at rest at both ends of the step (to REST_SPEED,
+        // and a position that moved no more): the friction held the largest
+        // force of the step, but for what a change of the velocity by up to
+        // twice REST_SPEED would have taken
+        let at_rest = last.is_some_and(|l| l.time < time)
+            && self.memory.readings.is_some_and(|(t, x, v)| {
+                !self.params.needs_filter()
+                    && t < time
+                    && v.abs() <= REST_SPEED
+                    && inputs.velocity.abs() <= REST_SPEED
+                    && (inputs.position - x).abs() <= REST_SPEED * (time - t)
+            });
+        // (the adaptive estimate learns the level itself; and no proof
+        // goes beyond the support, which a mis-told chain could give)
+        let proved_level = match last {
+            Some(l) if at_rest && closed.posterior().is_none() => {
+                let law = closed.law().params();
+                let slack = 2.0 * REST_SPEED / (law.a_max * (time - l.time));
+                self.memory
+                    .proved_level
+                    .max(((peak - slack) / self.hold_ratio).min(law.support.nu_max))
+            }
+            _ => self.memory.proved_level,
+        };
+        let estimate = self.estimate(closed, time, &inputs, proved_level);
         let d = self.params.dead_time;
-        let axis = self.axis(closed, estimate.level_correction);
-        let predicted = self.run(&axis, estimate.state, time, time + d);
         let w = inputs.target_velocity;
+        let lag = self.params.actuator_time_constant;
+        let stop_law = h.filter(|_| {
+            lag > 0.0
+                && w == 0.0
+                && closed.law().params().shape.is_coulomb()
+                && closed.actuator() == Actuator::Proportional
+        });
+        // The prediction takes the best estimate of the level: the
+        // posterior's mean where the level is learnt, else the filter's
+        // correction of the rule's estimate. The chain's law steers at the
+        // level of the rule (a lower credible bound with the adaptive
+        // estimate), at least the level proved.
+        // With the position readings' set of levels, both run on its lowest
+        // level, from the model's state at that level.
+        let membership = self.membership(closed, time, &inputs, &estimate);
+        let tracked = membership.and_then(|(m, s)| s.map(|s| (m, s)));
+        let (axis, law_axis, state) = match (tracked, closed.posterior()) {
+            (Some((m, s)), _) => {
+                let axis = Axis {
+                    nu: m.braking_level(),
+                    ..self.axis(closed, 0.0, 0.0)
+                };
+                (axis, axis, s)
+            }
+            (None, Some(p)) if stop_law.is_some() => (
+                Axis {
+                    nu: p.mean.max(proved_level),
+                    ..self.axis(closed, 0.0, proved_level)
+                },
+                self.axis(closed, 0.0, proved_level),
+                estimate.state,
+            ),
+            _ => (
+                self.axis(closed, estimate.level_correction, proved_level),
+                self.axis(closed, 0.0, proved_level),
+                estimate.state,
+            ),
+        };
+        let predicted = self.run(&axis, state, time, time + d);
         // a target that moves with its velocity is where it will be when the
         // command acts; a fixed point to pass at `w` stays where it is
         let target = if self.target_moves(closed, time, &inputs) {
@@ -371,47 +582,72 @@ impl Chain {
         } else {
             inputs.target_position
         };
-        let lag = self.params.actuator_time_constant;
-        let fed = if lag > 0.0 {
-            Inputs {
-                position: predicted.x + lag * predicted.v,
-                velocity: predicted.v + lag * axis.acceleration(predicted.v, predicted.force),
-                target_position: target + lag * w,
-                target_velocity: w,
-            }
-        } else {
-            Inputs {
+        let fed_time = time + d;
+        let mut releasing = 0.0;
+        let mut phase = (Phase::Free, 0.0);
+        let (fed, decision) = if let Some(h) = stop_law {
+            // the chain's own law on the predicted state
+            let (tolerance, _) = closed.tolerances();
+            let law = StopLaw {
+                axis: law_axis,
+                target,
+                tolerance,
+                h,
+                last: self.memory.issued.back().map_or(0.0, |&(_, u)| u),
+                phase: self.memory.phase,
+                speed_limit: closed.law().params().velocity_limit.map(|l| l.b),
+            };
+            let c = law.command(&predicted);
+            phase = c.phase;
+            let fed = Inputs {
                 position: predicted.x,
                 velocity: predicted.v,
                 target_position: target,
-                target_velocity: w,
-            }
-        };
-        let fed_time = time + d;
-        // a release lasts while the body moves the way it did when the
-        // release began (a velocity that turns with noise has stopped)
-        let mut releasing = if predicted.v * self.memory.releasing > 0.0 {
-            self.memory.releasing
+                target_velocity: 0.0,
+            };
+            (fed, closed.decided(&fed, c.u, c.reached, c.mode)?)
         } else {
-            0.0
-        };
-        let decision = if releasing != 0.0 {
-            self.release(closed, releasing)
-        } else {
-            let decision = closed.evaluate(fed_time, &fed, h)?;
-            if lag > 0.0
-                && w == 0.0
-                && predicted.v != 0.0
-                && (decision.reached
-                    || h.is_some_and(|h| {
-                        self.release_now(closed, &axis, &predicted, target, decision.u, h)
-                    }))
-            {
-                releasing = predicted.v.signum();
+            let fed = if lag > 0.0 {
+                Inputs {
+                    position: predicted.x + lag * predicted.v,
+                    velocity: predicted.v + lag * axis.acceleration(predicted.v, predicted.force),
+                    target_position: target + lag * w,
+                    target_velocity: w,
+                }
+            } else {
+                Inputs {
+                    position: predicted.x,
+                    velocity: predicted.v,
+                    target_position: target,
+                    target_velocity: w,
+                }
+            };
+            // a release lasts while the body moves the way it did when the
+            // release began (a velocity that turns with noise has stopped)
+            releasing = if predicted.v * self.memory.releasing > 0.0 {
+                self.memory.releasing
+            } else {
+                0.0
+            };
+            let decision = if releasing != 0.0 {
                 self.release(closed, releasing)
             } else {
-                decision
-            }
+                let decision = closed.evaluate(fed_time, &fed, h)?;
+                if lag > 0.0
+                    && w == 0.0
+                    && predicted.v != 0.0
+                    && (decision.reached
+                        || h.is_some_and(|h| {
+                            self.release_now(closed, &axis, &predicted, target, decision.u, h)
+                        }))
+                {
+                    releasing = predicted.v.signum();
+                    self.release(closed, releasing)
+                } else {
+                    decision
+                }
+            };
+            (fed, decision)
         };
         Ok(Step {
             decision,
@@ -423,6 +659,10 @@ impl Chain {
             target_position: inputs.target_position,
             readings: inputs,
             impulse,
+            proved_level,
+            phase,
+            membership: membership.map(|(m, _)| m),
+            level: law_axis.nu,
         })
     }
 
@@ -516,12 +756,14 @@ impl Chain {
     /// point, and the closed loop's.
     pub fn commit(&mut self, closed: &mut ClosedLoop, time: f64, step: &Step) {
         let before = closed.nu_hat();
+        // the adaptive estimate's likelihood is of the velocity readings
+        let readings = self.params.velocity_input.then_some(&step.readings);
         closed.commit_behind_chain(
             step.fed_time,
             &step.fed,
             &step.decision,
             time,
-            &step.readings,
+            readings,
             step.impulse,
         );
         let mut estimate = step.estimate;
@@ -534,6 +776,10 @@ impl Chain {
         m.estimate = Some(estimate);
         m.releasing = step.releasing;
         m.target = Some((time, step.target_position));
+        m.proved_level = step.proved_level;
+        m.phase = step.phase;
+        m.membership = step.membership;
+        m.readings = Some((time, step.readings.position, step.readings.velocity));
         if m.issued.back().is_some_and(|&(t, _)| t >= time) {
             // the same instant again (a repeated step): the newest decision
             m.issued.retain(|&(t, _)| t < time);
@@ -546,7 +792,10 @@ impl Chain {
         {
             m.issued.push_back((time, step.decision.u));
         }
-        let horizon = time - self.params.dead_time;
+        // the commands since the membership's anchor stay: its model runs
+        // from there
+        let anchored = m.membership.and_then(|s| s.anchor).map(|a| a.time);
+        let horizon = (time - self.params.dead_time).min(anchored.unwrap_or(f64::INFINITY));
         while m.issued.len() >= 2 && m.issued[1].0 <= horizon {
             m.issued.pop_front();
         }
