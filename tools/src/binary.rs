@@ -11,7 +11,7 @@
 //! * the newest glibc symbol version an ELF object requires, reported: the
 //!   oldest glibc it loads on.
 //!
-//! The list of functions comes from the FMI layer, through
+//! The list of functions comes from the FMI runtime, through
 //! [`exported_functions`] alone.
 
 use std::collections::BTreeSet;
@@ -21,12 +21,13 @@ use crate::fmu::rel;
 use crate::platform::{Fmi, Os, Platform};
 use crate::util::{Result, output};
 
-/// The C functions an FMU of `fmi` exports: the FMI layer's own list, the
-/// one its fronts are checked against. The only place the xtask reads it.
+/// The C functions an FMU of `fmi` exports: the names of the FMI runtime's
+/// declarative table of C functions, the one its fronts are generated
+/// from. The only place the xtask reads it.
 pub fn exported_functions(fmi: Fmi) -> &'static [&'static str] {
     match fmi {
-        Fmi::V2 => &fmi_layer::ffi::EXPORTED_FUNCTIONS,
-        Fmi::V3 => &fmi_layer::fmi3::ffi::EXPORTED_FUNCTIONS,
+        Fmi::Fmi2 => fmi_runtime::fmi2::FUNCTIONS,
+        Fmi::Fmi3 => fmi_runtime::fmi3::FUNCTIONS,
     }
 }
 
@@ -93,7 +94,7 @@ pub fn check(platform: &Platform, fmi: Fmi, library: &Path) -> Result<Checked> {
         return Err(format!(
             "{name} exports more than the {} functions of FMI {}: {}",
             functions.len(),
-            fmi_version(fmi),
+            fmi.version(),
             extra.join(", ")
         ));
     }
@@ -116,17 +117,10 @@ pub fn check(platform: &Platform, fmi: Fmi, library: &Path) -> Result<Checked> {
     println!(
         "checked {name}: exactly the {} FMI {} functions; needs {}{glibc_text}",
         functions.len(),
-        fmi_version(fmi),
+        fmi.version(),
         needs.join(" ")
     );
     Ok(Checked { glibc })
-}
-
-fn fmi_version(fmi: Fmi) -> &'static str {
-    match fmi {
-        Fmi::V2 => "2.0",
-        Fmi::V3 => "3.0",
-    }
 }
 
 fn allowed(os: Os, needed: &str) -> bool {

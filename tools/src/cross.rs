@@ -26,7 +26,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use fmi_layer::{ModelInfo, VarType};
+use fmi_schema::{ModelInfo, VarType};
 
 use crate::fmu::rel;
 use crate::platform::{self, Fmi, LINUX_X86_64, Os, Platform};
@@ -118,19 +118,19 @@ fn pairs() -> [Pair; 3] {
     let [rot_controller, rot_plant] = rtoc_fmus::rotational::all();
     [
         Pair {
-            fmi: Fmi::V2,
+            fmi: Fmi::Fmi2,
             controller,
             plant,
             rename: |n| n,
         },
         Pair {
-            fmi: Fmi::V2,
+            fmi: Fmi::Fmi2,
             controller: rot_controller,
             plant: rot_plant,
             rename: rtoc_fmus::rotational::name,
         },
         Pair {
-            fmi: Fmi::V3,
+            fmi: Fmi::Fmi3,
             controller,
             plant,
             rename: |n| n,
@@ -140,10 +140,7 @@ fn pairs() -> [Pair; 3] {
 
 impl Pair {
     fn version(&self) -> &'static str {
-        match self.fmi {
-            Fmi::V2 => "2.0",
-            Fmi::V3 => "3.0",
-        }
+        self.fmi.version()
     }
 
     fn label(&self) -> String {
@@ -157,14 +154,14 @@ impl Pair {
     fn archive(&self, info: &ModelInfo) -> PathBuf {
         let dir = crate::util::target_dir().join("fmu");
         let dir = match self.fmi {
-            Fmi::V2 => dir,
-            Fmi::V3 => dir.join("fmi3"),
+            Fmi::Fmi2 => dir,
+            Fmi::Fmi3 => dir.join("fmi3"),
         };
         dir.join(format!("{}.fmu", info.model_identifier))
     }
 
     /// The value reference of the translational `name` in `side`'s table.
-    fn vr(&self, side: Side, name: &str) -> Result<(u32, &'static fmi_layer::Variable)> {
+    fn vr(&self, side: Side, name: &str) -> Result<(u32, &'static fmi_schema::Variable)> {
         let info = match side {
             C => self.controller,
             P => self.plant,
@@ -299,14 +296,14 @@ type Point = ([u64; 3], bool);
 /// Runs one loop on `platform`; its communication points.
 fn run_loop(platform: &Platform, exe: &Path, pair: &Pair, s: &Scenario) -> Result<Vec<Point>> {
     let dir = loop_dir(platform).join(match pair.fmi {
-        Fmi::V2 => "fmi2",
-        Fmi::V3 => "fmi3",
+        Fmi::Fmi2 => "fmi2",
+        Fmi::Fmi3 => "fmi3",
     });
     extract(pair, platform, &dir)?;
     let mut cmd = platform.command(exe);
     cmd.arg(match pair.fmi {
-        Fmi::V2 => "2",
-        Fmi::V3 => "3",
+        Fmi::Fmi2 => "2",
+        Fmi::Fmi3 => "3",
     })
     .arg(&dir)
     .args(pair.arguments(s)?)
@@ -495,7 +492,7 @@ pub fn battery_scale(platform: &Platform) -> &'static [(&'static str, &'static s
 /// the FMI layer's own tests, whose small test model panics on purpose
 /// (`a_panicking_model_gives_fatal_not_an_abort`): unwinding and its
 /// containment (`catch_unwind` at every C entry point) work on the platform.
-const CROSS_TESTED: [&str; 2] = ["reliability", "fmi-layer"];
+const CROSS_TESTED: [&str; 2] = ["reliability", "fmi-runtime"];
 
 /// The reliability battery and the layer's tests, cross-built for all of
 /// `cross` in one build, then run on each platform at its scale.

@@ -1,44 +1,39 @@
 //! `gen` and `build`: model descriptions, documentation, shared libraries, `.fmu` archives.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use fmi_layer::{ModelInfo, docs, fmi3, model_description};
+use fmi_schema::{ModelInfo, docs, xml};
 
 use crate::binary;
-use crate::platform::{self, Fmi, Os, Platform};
-use crate::util::{Result, cargo, root, run, target_dir, write_if_changed};
+use crate::platform::{self, Os, Platform};
+use crate::util::{Result, cargo, root, run, target_dir, write_if_changed, write_zip};
 
 /// An FMI version the FMUs are built for: where its files go and what its
 /// shared libraries must export.
 #[derive(Clone, Copy)]
 struct Standard {
-    /// The standard.
-    fmi: Fmi,
     /// `"2.0"` or `"3.0"`, for messages.
     version: &'static str,
     /// The subdirectory of `modelDescription/` and `target/fmu/` (`""` for 2.0).
     dir: &'static str,
     /// The suffix of the cdylib packages (`fmu-controller<suffix>`).
     package_suffix: &'static str,
-    /// The model description of a table.
-    description: fn(&ModelInfo) -> String,
+    /// The standard, for its model description and documentation.
+    schema: fmi_schema::Standard,
 }
 
 const FMI2: Standard = Standard {
-    fmi: Fmi::V2,
     version: "2.0",
     dir: "",
     package_suffix: "",
-    description: model_description,
+    schema: fmi_schema::Standard::Fmi2,
 };
 
 const FMI3: Standard = Standard {
-    fmi: Fmi::V3,
     version: "3.0",
     dir: "fmi3",
     package_suffix: "-fmi3",
-    description: fmi3::xml::model_description,
+    schema: fmi_schema::Standard::Fmi3,
 };
 
 const STANDARDS: [Standard; 2] = [FMI2, FMI3];
@@ -52,7 +47,7 @@ fn fmus(standard: Standard) -> Vec<(&'static ModelInfo, String)> {
         (controller, format!("fmu-controller{suffix}")),
         (plant, format!("fmu-plant{suffix}")),
     ];
-    if standard.fmi == Fmi::V2 {
+    if standard.version == FMI2.version {
         let [controller, plant] = rtoc_fmus::rotational::all();
         out.push((controller, "fmu-controller-rotational".to_string()));
         out.push((plant, "fmu-plant-rotational".to_string()));
@@ -106,13 +101,13 @@ fn generated() -> Result<Vec<(PathBuf, String)>> {
         let path = root()
             .join("modelDescription")
             .join(format!("{}.xml", info.model_identifier));
-        files.push((path, model_description(info)));
+        files.push((path, xml::fmi2::model_description(info)));
         if fmi3 {
             let path = root()
                 .join("modelDescription")
                 .join(FMI3.dir)
                 .join(format!("{}.xml", info.model_identifier));
-            files.push((path, fmi3::xml::model_description(info)));
+            files.push((path, xml::fmi3::model_description(info)));
         }
         reference.push_str(&docs::markdown(info));
     }
@@ -187,11 +182,11 @@ pub fn build() -> Result<Vec<PathBuf>> {
             let mut binaries = Vec::new();
             for p in &platforms {
                 let library = p.cdylib(&package);
-                let checked = binary::check(p, standard.fmi, &library)?;
+                let checked = binary::check(p, standard.schema, &library)?;
                 let bytes = stripped(p, &library, &out_dir)?;
                 let name = format!(
                     "binaries/{}/{}.{}",
-                    p.folder(standard.fmi),
+                    p.folder(standard.schema),
                     info.model_identifier,
                     p.extension()
                 );
@@ -253,44 +248,14 @@ fn package_fmu(
 ) -> Result<()> {
     let mut entries: Vec<(String, Vec<u8>)> = vec![(
         "modelDescription.xml".to_string(),
-        (standard.description)(info).into_bytes(),
+        xml::model_description(info, standard.schema).into_bytes(),
     )];
     entries.extend(binaries);
     entries.push((
         "documentation/index.html".to_string(),
-        documentation(standard, info).into_bytes(),
+        docs::html(info, standard.schema).into_bytes(),
     ));
-    let file = std::fs::File::create(archive)
-        .map_err(|e| format!("cannot create {}: {e}", archive.display()))?;
-    let mut zip = zip::ZipWriter::new(file);
-    let options = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Deflated)
-        .unix_permissions(0o644);
-    for (name, bytes) in entries {
-        let fail = |e: &dyn std::fmt::Display| {
-            format!("cannot write {name} into {}: {e}", archive.display())
-        };
-        zip.start_file(name.as_str(), options)
-            .map_err(|e| fail(&e))?;
-        zip.write_all(&bytes).map_err(|e| fail(&e))?;
-    }
-    zip.finish()
-        .map_err(|e| format!("cannot finish {}: {e}", archive.display()))?;
-    Ok(())
-}
-
-/// The `documentation/index.html` of an FMU: the parameter reference, whose
-/// header names the standard and the GUID; the FMI 3.0 archives name FMI
-/// 3.0 and the instantiation token (the same string).
-fn documentation(standard: Standard, info: &ModelInfo) -> String {
-    let html = docs::html(info);
-    if standard.fmi == Fmi::V2 {
-        return html;
-    }
-    html.replace(
-        "FMI 2.0 Co-Simulation, GUID",
-        "FMI 3.0 Co-Simulation, instantiationToken",
-    )
+    write_zip(archive, &entries)
 }
 
 /// `path` relative to the workspace root, for messages.

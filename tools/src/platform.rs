@@ -42,14 +42,8 @@ pub enum Os {
     Windows,
 }
 
-/// An FMI standard, as far as the platforms care.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Fmi {
-    /// FMI 2.0.
-    V2,
-    /// FMI 3.0.
-    V3,
-}
+/// An FMI standard: the schema crate's.
+pub use fmi_schema::Standard as Fmi;
 
 /// A platform: where its binaries go in an FMU, how they are built, read and run.
 #[derive(Clone, Copy, Debug)]
@@ -181,8 +175,8 @@ impl Platform {
     /// Its folder under `binaries/` in an FMU of `fmi`.
     pub fn folder(&self, fmi: Fmi) -> &'static str {
         match fmi {
-            Fmi::V2 => self.fmi2,
-            Fmi::V3 => self.fmi3,
+            Fmi::Fmi2 => self.fmi2,
+            Fmi::Fmi3 => self.fmi3,
         }
     }
 

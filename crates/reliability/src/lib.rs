@@ -26,6 +26,7 @@
 
 pub mod api;
 pub mod cases;
+pub mod expected;
 pub mod fmi3;
 pub mod fmu;
 pub mod importer;
@@ -33,7 +34,7 @@ pub mod oracle;
 pub mod rng;
 
 pub use api::{Api, Kind};
-pub use fmi_layer::Status;
+pub use fmi_runtime::Status;
 pub use fmu::{Fmu, Instantiation, Message, Val, status};
 pub use importer::Importer;
 
