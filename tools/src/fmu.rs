@@ -231,7 +231,15 @@ fn stripped(platform: &Platform, library: &Path, scratch: &Path) -> Result<Vec<u
         Os::Linux => "--strip-debug",
         Os::Windows => "--strip-all",
     };
-    run(platform.tool("objcopy").arg(flag).arg(library).arg(&out))?;
+    // A PE header holds a time stamp, which objcopy sets to the time of the
+    // copy unless SOURCE_DATE_EPOCH gives one: fixed, so that an unchanged
+    // build packs the same bytes (campaigns fingerprint the binaries).
+    run(platform
+        .tool("objcopy")
+        .arg(flag)
+        .arg(library)
+        .arg(&out)
+        .env("SOURCE_DATE_EPOCH", "0"))?;
     let bytes = std::fs::read(&out).map_err(|e| format!("cannot read {}: {e}", out.display()))?;
     std::fs::remove_file(&out).map_err(|e| format!("cannot remove {}: {e}", out.display()))?;
     Ok(bytes)
