@@ -50,11 +50,11 @@ impl Kind {
         self.info().model_identifier
     }
 
-    fn library(self) -> &'static str {
-        match self {
-            Kind::Controller => "libfmu_controller.so",
-            Kind::Plant => "libfmu_plant.so",
-        }
+    fn library(self) -> String {
+        library_file(match self {
+            Kind::Controller => "fmu_controller",
+            Kind::Plant => "fmu_plant",
+        })
     }
 
     /// The loaded library of this FMU (loaded once per process).
@@ -67,6 +67,14 @@ impl Kind {
         };
         cell.get_or_init(|| Api::load(&library_dir().join(self.library())))
     }
+}
+
+/// The file cargo writes for the cdylib crate `stem` on the platform these
+/// tests are built for: `libfmu_plant.so` on Linux, `fmu_plant.dll` on
+/// Windows (the tests also run cross-built, under Wine and QEMU).
+pub fn library_file(stem: &str) -> String {
+    use std::env::consts::{DLL_PREFIX, DLL_SUFFIX};
+    format!("{DLL_PREFIX}{stem}{DLL_SUFFIX}")
 }
 
 /// The FMI 2.0 Co-Simulation functions of one loaded library: the typed
