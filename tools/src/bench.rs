@@ -7,7 +7,7 @@ use std::process::Command;
 use crate::util::{Result, cargo, output, root, run, target_dir};
 
 /// The cases of the per-step cost, with their targets (instructions).
-const CASES: [(&str, &str, u64); 9] = [
+const CASES: [(&str, &str, u64); 13] = [
     (
         "controller_coulomb_bang_bang",
         "controller, Coulomb, bang-bang",
@@ -41,6 +41,26 @@ const CASES: [(&str, &str, u64); 9] = [
     (
         "controller_coulomb_bang_bang_adaptive_drive_chain",
         "controller, Coulomb, bang-bang, adaptive, drive chain (10 ms dead time, 20 ms lag, filter)",
+        8000,
+    ),
+    (
+        "controller_servo_adaptive",
+        "controller, servo axis (10 ms dead time, 20 ms lag), adaptive, exact readings",
+        8000,
+    ),
+    (
+        "controller_servo_minimax",
+        "controller, servo axis (10 ms dead time, 20 ms lag), minimax, exact readings",
+        8000,
+    ),
+    (
+        "controller_servo_adaptive_encoder",
+        "controller, servo axis (10 ms dead time, 20 ms lag), adaptive, encoder only",
+        8000,
+    ),
+    (
+        "controller_servo_adaptive_encoder_speed",
+        "controller, servo axis (10 ms dead time, 20 ms lag), adaptive, encoder + speed sensor",
         8000,
     ),
     (
@@ -117,6 +137,69 @@ fn instructions(case: &str, steps: usize, dry: bool) -> Result<u64> {
         .ok_or_else(|| format!("no instruction count in callgrind's output:\n{err}"))
 }
 
+/// The most instructions a single step of a servo-axis case takes (a 1 ms
+/// cycle on a small target must fit it).
+const WORST_STEP: u64 = 200_000;
+/// Steps of the worst-step run: ten moves of the servo axis.
+const WORST_STEPS: usize = 2_000;
+
+/// The instructions of the costliest single co-simulation step of `case`:
+/// callgrind writes its counts before every `fmi2SetReal` (one per step),
+/// and the largest difference is the worst step (its driver loop
+/// included, some hundred instructions).
+fn worst_step(case: &str) -> Result<u64> {
+    let exe = target_dir().join("release/step_cost");
+    let dir = target_dir().join("bench/worst");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let out_file = dir.join("callgrind.out");
+    let out = Command::new("valgrind")
+        .args(["--tool=callgrind", "--dump-before=fmi2SetReal"])
+        .arg(format!("--callgrind-out-file={}", out_file.display()))
+        .arg(&exe)
+        .args([case, &WORST_STEPS.to_string()])
+        .current_dir(root())
+        .env("RTOC_FMU_LIB_DIR", target_dir().join("release"))
+        .output()
+        .map_err(|e| format!("cannot run valgrind: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "step_cost {case} failed under callgrind:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    let mut counts: Vec<(usize, u64)> = Vec::new();
+    for entry in
+        std::fs::read_dir(&dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?
+    {
+        let path = entry.map_err(|e| e.to_string())?.path();
+        let part = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .and_then(|e| e.parse::<usize>().ok());
+        let Some(part) = part else { continue };
+        let text = std::fs::read_to_string(&path).map_err(|e| e.to_string())?;
+        if let Some(total) = text
+            .lines()
+            .find_map(|l| l.strip_prefix("totals: "))
+            .and_then(|n| n.trim().parse().ok())
+        {
+            counts.push((part, total));
+        }
+    }
+    counts.sort();
+    // the first dumps hold the set-up (the driver sets at most ten
+    // parameters with fmi2SetReal, and initialises), the last the end of
+    // the run
+    counts
+        .iter()
+        .skip(12)
+        .take(counts.len().saturating_sub(13))
+        .map(|&(_, n)| n)
+        .max()
+        .ok_or_else(|| format!("no per-step counts from callgrind for {case}"))
+}
+
 /// Native time per step of `case` (ns), from the driver's own clock.
 fn native_ns(case: &str) -> Result<f64> {
     let out = output(
@@ -181,6 +264,14 @@ fn step_costs() -> Result<()> {
             total, driver
         )
         .expect("string");
+    }
+    md.push_str(
+        "\n| servo axis case | the worst single step, driver loop included | target |\n| --- | --: | --: |\n",
+    );
+    for (case, label, _) in CASES.iter().filter(|(c, ..)| c.contains("servo")) {
+        let worst = worst_step(case)?;
+        println!("{label}: worst step {worst} instructions (target {WORST_STEP})");
+        writeln!(md, "| {label} | {worst} | <= {WORST_STEP} |").expect("string");
     }
     let dir = target_dir().join("bench");
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
