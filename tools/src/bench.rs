@@ -7,7 +7,7 @@ use std::process::Command;
 use crate::util::{Result, cargo, output, root, run, target_dir};
 
 /// The cases of the per-step cost, with their targets (instructions).
-const CASES: [(&str, &str, u64); 11] = [
+const CASES: [(&str, &str, u64); 15] = [
     (
         "controller_coulomb_bang_bang",
         "controller, Coulomb, bang-bang",
@@ -54,6 +54,26 @@ const CASES: [(&str, &str, u64); 11] = [
         8000,
     ),
     (
+        "controller_servo_adaptive",
+        "controller, servo axis (10 ms dead time, 20 ms lag), adaptive, exact readings",
+        8000,
+    ),
+    (
+        "controller_servo_minimax",
+        "controller, servo axis (10 ms dead time, 20 ms lag), minimax, exact readings",
+        8000,
+    ),
+    (
+        "controller_servo_adaptive_encoder",
+        "controller, servo axis (10 ms dead time, 20 ms lag), adaptive, encoder only",
+        8000,
+    ),
+    (
+        "controller_servo_adaptive_encoder_speed",
+        "controller, servo axis (10 ms dead time, 20 ms lag), adaptive, encoder + speed sensor",
+        8000,
+    ),
+    (
         "plant_coulomb_constant",
         "plant, Coulomb, constant level, 1 ms",
         1500,
@@ -66,6 +86,23 @@ const CASES: [(&str, &str, u64); 11] = [
 ];
 /// The two step counts whose difference is measured.
 const STEPS: (usize, usize) = (2_000, 22_000);
+
+/// The campaigns' speed (`cargo xtask bench campaign [--quick]`): the native
+/// loop against the fmpy loop, the Dask engine's overhead and scaling, a
+/// 10^5-run campaign killed and resumed, the restore cost of FMU states
+/// (`rtoc_campaign.bench`; target/bench/campaign.md).
+pub fn run_campaign(args: &[String]) -> Result<()> {
+    crate::fmu::build()?;
+    crate::campaign::build_native()?;
+    let python = crate::tests::venv()?;
+    run(Command::new(python)
+        .args(["-m", "rtoc_campaign.bench"])
+        .args(args)
+        .current_dir(root())
+        .env("PYTHONPATH", root().join("tools").join("python"))
+        .env("RTOC_FMU_DIR", target_dir().join("fmu"))
+        .env("RTOC_CAMPAIGN_NATIVE", crate::campaign::native_module()))
+}
 
 /// Only the instructions per co-simulation step (`cargo xtask bench steps`).
 pub fn run_steps() -> Result<()> {
@@ -108,6 +145,69 @@ fn instructions(case: &str, steps: usize, dry: bool) -> Result<u64> {
         .find_map(|l| l.split("Collected :").nth(1))
         .and_then(|n| n.trim().parse().ok())
         .ok_or_else(|| format!("no instruction count in callgrind's output:\n{err}"))
+}
+
+/// The most instructions a single step of a servo-axis case takes (a 1 ms
+/// cycle on a small target must fit it).
+const WORST_STEP: u64 = 200_000;
+/// Steps of the worst-step run: ten moves of the servo axis.
+const WORST_STEPS: usize = 2_000;
+
+/// The instructions of the costliest single co-simulation step of `case`:
+/// callgrind writes its counts before every `fmi2SetReal` (one per step),
+/// and the largest difference is the worst step (its driver loop
+/// included, some hundred instructions).
+fn worst_step(case: &str) -> Result<u64> {
+    let exe = target_dir().join("release/step_cost");
+    let dir = target_dir().join("bench/worst");
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let out_file = dir.join("callgrind.out");
+    let out = Command::new("valgrind")
+        .args(["--tool=callgrind", "--dump-before=fmi2SetReal"])
+        .arg(format!("--callgrind-out-file={}", out_file.display()))
+        .arg(&exe)
+        .args([case, &WORST_STEPS.to_string()])
+        .current_dir(root())
+        .env("RTOC_FMU_LIB_DIR", target_dir().join("release"))
+        .output()
+        .map_err(|e| format!("cannot run valgrind: {e}"))?;
+    if !out.status.success() {
+        return Err(format!(
+            "step_cost {case} failed under callgrind:\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        ));
+    }
+    let mut counts: Vec<(usize, u64)> = Vec::new();
+    for entry in
+        std::fs::read_dir(&dir).map_err(|e| format!("cannot read {}: {e}", dir.display()))?
+    {
+        let path = entry.map_err(|e| e.to_string())?.path();
+        let part = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .and_then(|e| e.parse::<usize>().ok());
+        let Some(part) = part else { continue };
+        let text = std::fs::read_to_string(&path).map_err(|e| e.to_string())?;
+        if let Some(total) = text
+            .lines()
+            .find_map(|l| l.strip_prefix("totals: "))
+            .and_then(|n| n.trim().parse().ok())
+        {
+            counts.push((part, total));
+        }
+    }
+    counts.sort();
+    // the first dumps hold the set-up (the driver sets at most ten
+    // parameters with fmi2SetReal, and initialises), the last the end of
+    // the run
+    counts
+        .iter()
+        .skip(12)
+        .take(counts.len().saturating_sub(13))
+        .map(|&(_, n)| n)
+        .max()
+        .ok_or_else(|| format!("no per-step counts from callgrind for {case}"))
 }
 
 /// Native time per step of `case` (ns), from the driver's own clock.
@@ -174,6 +274,14 @@ fn step_costs() -> Result<()> {
             total, driver
         )
         .expect("string");
+    }
+    md.push_str(
+        "\n| servo axis case | the worst single step, driver loop included | target |\n| --- | --: | --: |\n",
+    );
+    for (case, label, _) in CASES.iter().filter(|(c, ..)| c.contains("servo")) {
+        let worst = worst_step(case)?;
+        println!("{label}: worst step {worst} instructions (target {WORST_STEP})");
+        writeln!(md, "| {label} | {worst} | <= {WORST_STEP} |").expect("string");
     }
     let dir = target_dir().join("bench");
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;

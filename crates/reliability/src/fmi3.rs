@@ -15,7 +15,7 @@ use fmi_runtime::fmi3::types::{
 };
 use fmi_schema::VarType;
 
-use crate::api::{Kind, library_dir, load};
+use crate::api::{Kind, library_dir, library_file, load};
 use crate::fmu::{Log, Message, Val, status};
 use crate::importer::{Importer, string_bits};
 
@@ -41,10 +41,10 @@ impl std::ops::Deref for Api3 {
 
 impl Api3 {
     fn load(kind: Kind) -> Self {
-        let file = match kind {
-            Kind::Controller => "libfmu_controller_fmi3.so",
-            Kind::Plant => "libfmu_plant_fmi3.so",
-        };
+        let file = library_file(match kind {
+            Kind::Controller => "fmu_controller_fmi3",
+            Kind::Plant => "fmu_plant_fmi3",
+        });
         let (functions, library) = load(&library_dir().join(file), |lookup| {
             // SAFETY: the library is an FMI 3.0 FMU of this project: each
             // symbol of the table is that C function, with the signature of

@@ -32,10 +32,12 @@ use serde::{Deserialize, Serialize};
 pub const CANDIDATES: usize = 25;
 /// The told lag's index.
 const TOLD: usize = 12;
+/// Candidates per octave.
+const PER_OCTAVE: f64 = 12.0;
 /// Sliding steps before a lag may replace the told one.
 const STEPS_MIN: u32 = 5;
 /// Sliding steps after which the fit stops.
-pub const STEPS: u32 = 40;
+pub const STEPS: u32 = 20;
 /// A lag replaces the told one when its variance of `z` is at most this
 /// share of the told lag's.
 const RATIO: f64 = 0.01;
@@ -52,7 +54,7 @@ pub struct LagFit {
     /// `Σz²` per lag.
     sum_sq: [f64; CANDIDATES],
     /// The largest force a body at rest withstood, per lag.
-    pub rest_peak: [f64; CANDIDATES],
+    pub withstood: [f64; CANDIDATES],
     /// Sliding steps seen.
     steps: u32,
     /// A mass known to a range: the regression's sums, per lag.
@@ -88,12 +90,12 @@ pub struct StepReadings {
 
 /// The fractional index of a lag `ratio` times the told one.
 pub fn index(ratio: f64) -> f64 {
-    (TOLD as f64 + 12.0 * ratio.log2()).clamp(0.0, (CANDIDATES - 1) as f64)
+    (TOLD as f64 + PER_OCTAVE * ratio.log2()).clamp(0.0, (CANDIDATES - 1) as f64)
 }
 
 /// The ratio of candidate `j` to the told lag.
 pub fn ratio(j: usize) -> f64 {
-    2f64.powf((j as f64 - TOLD as f64) / 12.0)
+    2f64.powf((j as f64 - TOLD as f64) / PER_OCTAVE)
 }
 
 impl LagFit {
@@ -103,7 +105,7 @@ impl LagFit {
             forces: [f0; CANDIDATES],
             sum: [0.0; CANDIDATES],
             sum_sq: [0.0; CANDIDATES],
-            rest_peak: [0.0; CANDIDATES],
+            withstood: [0.0; CANDIDATES],
             steps: 0,
             regression: None,
         }
@@ -131,7 +133,7 @@ impl LagFit {
     }
 
     /// The fit after a step: `impulse(j)` gives `(∫F dt, the force at the
-    /// end, max |F|)` of the step under candidate `j` from its force.
+    /// end, the force a body at rest withstood)` of the step under candidate `j` from its force.
     pub fn update(
         &self,
         a_max: f64,
@@ -146,7 +148,7 @@ impl LagFit {
             .as_ref()
             .map(|g| dir * (r.v1 - r.v0) / (g.a * r.h));
         for j in 0..CANDIDATES {
-            let (i, f1, peak) = impulse(j, self.forces[j]);
+            let (i, f1, withstood) = impulse(j, self.forces[j]);
             next.forces[j] = f1;
             match (&mut next.regression, y) {
                 (Some(g), Some(y)) if slides => {
@@ -163,7 +165,7 @@ impl LagFit {
                 _ => {}
             }
             if r.at_rest {
-                next.rest_peak[j] = next.rest_peak[j].max(peak);
+                next.withstood[j] = next.withstood[j].max(withstood);
             }
         }
         if let (Some(g), Some(y)) = (&mut next.regression, y)
@@ -218,7 +220,7 @@ impl LagFit {
             0.0
         };
         let index = best as f64 + offset;
-        Some((2f64.powf((index - TOLD as f64) / 12.0), index))
+        Some((2f64.powf((index - TOLD as f64) / PER_OCTAVE), index))
     }
 
     /// A per-lag quantity at a fractional index, linearly interpolated.

@@ -69,6 +69,8 @@ const RELEASE_HOLD: f64 = 0.8;
 /// plant's velocity creeps to zero when the force is a hair below the
 /// level).
 const REST_SPEED: f64 = 4e-9;
+/// How much lower a level the chain's law brakes on with noisy readings.
+const NOISE_MARGIN: f64 = 0.01;
 /// The most communication steps a dead time may span.
 pub const DEAD_TIME_STEPS_MAX: f64 = 1000.0;
 
@@ -274,7 +276,13 @@ impl Chain {
             acceleration: (0.01 * a).powi(2) * 1e-2,
             level: (0.02 * width.max(0.01)).powi(2),
         };
-        let membership = Self::learns_from_positions(&params, closed)
+        // the positions' set of levels: the adaptive estimate learns the
+        // level from it; without adaptation it proves what a body at rest
+        // withstood
+        let membership = (params.position_noise > 0.0
+            && params.actuator_time_constant > 0.0
+            && law.shape.is_coulomb()
+            && closed.actuator() == Actuator::Proportional)
             .then(|| Membership::new(law.support.nu_min, law.support.nu_max));
         Ok(Self {
             params,
@@ -355,6 +363,7 @@ impl Chain {
             shape: law.shape,
             nu: (closed.nu_hat() + correction).max(proved),
             lag,
+            stick: 0.0,
         }
     }
 
@@ -389,18 +398,31 @@ impl Chain {
         s
     }
 
-    /// `(∫F dt, F(t1), max |F|)` from `t0` to `t1` of the force that
-    /// reaches the body, from the force `f0` at `t0` (the force is
-    /// monotone within a piece).
+    /// `(∫F dt, F(t1), withstood)` from `t0` to `t1` of the force that
+    /// reaches the body, from the force `f0` at `t0`. `withstood`: the
+    /// force a body at rest over the interval has proved it withstood,
+    /// `|F|` less what its exposure leaves unproved: a body held by less
+    /// would have gained the speed `a_max·∫(|F| − hold)⁺ dt`, and rest
+    /// (to `REST_SPEED` at both ends) allows `ε = 2·REST_SPEED/a_max` of
+    /// that integral. Without a lag a piece of length `δ` at `|u|` proves
+    /// `|u| − ε/δ`; with one the force is continuous with `|F'| <= 2/T_a`,
+    /// so its peak proves `peak − √(4ε/T_a)`.
     fn impulse(&self, axis: &Axis, mut f0: f64, t0: f64, t1: f64) -> (f64, f64, f64) {
-        let (mut total, mut peak) = (0.0, f0.abs());
+        let eps = 2.0 * REST_SPEED / axis.a_max;
+        let (mut total, mut peak, mut withstood) = (0.0, f0.abs(), 0.0f64);
         for (u, dt) in self.pieces(t0, t1) {
             let (piece, f1) = axis.impulse(f0, u, dt);
             total += piece;
             peak = peak.max(f1.abs());
+            if axis.lag == 0.0 {
+                withstood = withstood.max(u.abs() - eps / dt);
+            }
             f0 = f1;
         }
-        (total, f0, peak)
+        if axis.lag > 0.0 {
+            withstood = peak - (4.0 * eps / axis.lag).sqrt();
+        }
+        (total, f0, withstood.max(0.0))
     }
 
     /// The estimate at `time` from the readings `inputs`, the model at the
@@ -468,39 +490,86 @@ impl Chain {
             force: anchor.force,
         };
         let at = |nu: f64| self.run(&Axis { nu, ..base }, start, anchor.time, time);
+        let window = 2.0 * READING_BOUND * self.params.position_noise;
+        // the model at the ends of the interval: carried on from the last
+        // readings, or from the anchor
+        let (lo_state, hi_state) = match m.ends.filter(|e| e.time <= time) {
+            Some(e) => {
+                let carried = |nu: f64, s| self.run(&Axis { nu, ..base }, s, e.time, time);
+                (carried(m.levels.lo, e.lo), carried(m.levels.hi, e.hi))
+            }
+            None => (at(m.levels.lo), at(m.levels.hi)),
+        };
         // the direction of the motion: the lowest level moves first
-        let first = at(m.levels.lo);
-        let dir = if first.x != anchor.position {
-            (first.x - anchor.position).signum()
+        let dir = if lo_state.x != anchor.position {
+            (lo_state.x - anchor.position).signum()
         } else {
             (inputs.position - anchor.position).signum()
         };
-        let window = 2.0 * READING_BOUND * self.params.position_noise;
-        let kept = if dir == 0.0 {
+        // without adaptation only a rest proves a level: while the readings
+        // stay at the anchor's
+        let proves_only = closed.posterior().is_none();
+        let resting = (inputs.position - anchor.position).abs() <= window;
+        let levels = if dir == 0.0 || (proves_only && !resting) {
             Some(m.levels)
         } else {
-            narrow(m.levels, dir * inputs.position, window, |nu| dir * at(nu).x)
+            let ends = (dir * lo_state.x, dir * hi_state.x);
+            narrow(m.levels, dir * inputs.position, window, ends, |nu| {
+                dir * at(nu).x
+            })
         };
-        let Some(levels) = kept else {
-            m.failed = true;
+        let Some(levels) = levels else {
+            // (without adaptation the levels are only a lower bound: kept)
+            m.failed = !proves_only;
             return Some((m, None));
         };
-        m.levels = levels;
-        let tracked = if levels.lo == self.memory.membership?.levels.lo {
-            first
+        let lo_state = if levels.lo == m.levels.lo {
+            lo_state
         } else {
             at(levels.lo)
         };
-        if tracked.v == 0.0 {
-            // at rest (and every higher level with it): the next motion
-            // starts here
+        let hi_state = if levels.hi == m.levels.hi {
+            hi_state
+        } else {
+            at(levels.hi)
+        };
+        m.levels = levels;
+        m.ends = Some(membership::Ends {
+            time,
+            lo: lo_state,
+            hi: hi_state,
+        });
+        // at rest (and every higher level with it): the next motion starts
+        // here; without adaptation a rest in the filter's estimate after a
+        // motion
+        let rests = if proves_only {
+            !resting && estimate.state.v == 0.0
+        } else {
+            lo_state.v == 0.0
+        };
+        if rests {
+            let force = if proves_only {
+                estimate.state.force
+            } else {
+                lo_state.force
+            };
             m.anchor = Some(Anchor {
                 time,
                 position: inputs.position,
-                force: tracked.force,
+                force,
+            });
+            let rest = AxisState {
+                x: inputs.position,
+                v: 0.0,
+                force,
+            };
+            m.ends = Some(membership::Ends {
+                time,
+                lo: rest,
+                hi: rest,
             });
         }
-        Some((m, Some(tracked)))
+        Some((m, (!proves_only).then_some(lo_state)))
     }
 
     /// The decision at `time` for the readings `inputs` (pure).
@@ -526,9 +595,8 @@ impl Chain {
         }
         let last = self.memory.estimate.filter(|e| e.time <= time);
         // exact readings at rest at both ends of the step (to REST_SPEED,
-        // and a position that moved no more): the friction held the largest
-        // force of the step, but for what a change of the velocity by up to
-        // twice REST_SPEED would have taken
+        // and a position that moved no more): the friction held what the
+        // step's force proves (`impulse`)
         let at_rest = last.is_some_and(|l| l.time < time)
             && self.memory.readings.is_some_and(|(t, x, v)| {
                 !self.params.needs_filter()
@@ -572,7 +640,7 @@ impl Chain {
             (Some(fit), Some((_, index))) if switched => LagFit::at(&fit.forces, index),
             _ => last.map_or(0.0, |l| l.state.force),
         };
-        let (impulse, _, peak) = match last {
+        let (impulse, _, withstood) = match last {
             Some(l) => self.impulse(&self.axis(closed, 0.0, 0.0, lag), f_last, l.time, time),
             None => (0.0, 0.0, 0.0),
         };
@@ -580,16 +648,13 @@ impl Chain {
         // which learns the level itself; and never beyond the support,
         // which a mis-told chain could give): while the lag is fitted, the
         // largest force withstood under the lag found.
-        let slack = |h: f64| 2.0 * REST_SPEED / (law.a_max * h);
-        let proof =
-            |peak: f64, h: f64| ((peak - slack(h)) / self.hold_ratio).min(law.support.nu_max);
+        let proof = |withstood: f64| (withstood / self.hold_ratio).min(law.support.nu_max);
         let proved_level = match (lag_fit, last) {
             _ if closed.posterior().is_some() => 0.0,
-            (Some(fit), Some(l)) if !fit.done() => {
-                let index = lagfit::index(lag / told);
-                proof(LagFit::at(&fit.rest_peak, index), time - l.time).max(0.0)
+            (Some(fit), Some(_)) if !fit.done() => {
+                proof(LagFit::at(&fit.withstood, lagfit::index(lag / told)))
             }
-            (_, Some(l)) if at_rest => self.memory.proved_level.max(proof(peak, time - l.time)),
+            (_, Some(_)) if at_rest => self.memory.proved_level.max(proof(withstood)),
             _ => self.memory.proved_level,
         };
         let mut estimate = self.estimate(closed, time, &inputs, proved_level);
@@ -610,8 +675,16 @@ impl Chain {
         // level of the rule (a lower credible bound with the adaptive
         // estimate), at least the level proved.
         // With the position readings' set of levels, both run on its lowest
-        // level, from the model's state at that level.
+        // level, from the model's state at that level (the adaptive
+        // estimate); without adaptation a rest in the readings proves a
+        // level as a rest in exact readings does.
         let membership = self.membership(closed, time, &inputs, &estimate);
+        let proved_level = match membership {
+            Some((m, None)) if closed.posterior().is_none() => {
+                proved_level.max(m.braking_level().min(law.support.nu_max))
+            }
+            _ => proved_level,
+        };
         let tracked = membership.and_then(|(m, s)| s.map(|s| (m, s)));
         let mean_a = closed.load().map(|l| l.a_mean);
         let (axis, law_axis, state) = match (tracked, closed.posterior()) {
@@ -620,7 +693,12 @@ impl Chain {
                     nu: m.braking_level(),
                     ..self.axis(closed, 0.0, 0.0, lag)
                 };
-                (axis, axis, s)
+                // a body at rest is held as the lowest level holds it
+                let law = Axis {
+                    stick: m.levels.lo - axis.nu,
+                    ..axis
+                };
+                (axis, law, s)
             }
             (None, Some(p)) if stop_law.is_some() => (
                 // the prediction at the posterior's mean (with a mass
@@ -652,15 +730,31 @@ impl Chain {
         let mut phase = (Phase::Free, 0.0);
         let (fed, decision) = if let Some(h) = stop_law {
             // the chain's own law on the predicted state
-            let (tolerance, _) = closed.tolerances();
+            let (tolerance, velocity_tolerance) = closed.tolerances();
+            // noisy readings through the filter: the law brakes on a level
+            // a little lower, so that the estimate's errors do not end the
+            // move past the target or with the force still braking (the
+            // positions' model state is no estimate of that kind)
+            let margin = if self.params.needs_filter() && tracked.is_none() {
+                NOISE_MARGIN
+            } else {
+                0.0
+            };
             let law = StopLaw {
-                axis: law_axis,
+                axis: Axis {
+                    nu: (law_axis.nu - margin).max(0.0),
+                    stick: margin.min(law_axis.nu.max(0.0)),
+                    ..law_axis
+                },
                 target,
                 tolerance,
+                velocity_tolerance,
+                held: closed.has_reached(),
                 h,
                 last: self.memory.issued.back().map_or(0.0, |&(_, u)| u),
                 phase: self.memory.phase,
                 speed_limit: closed.law().params().velocity_limit.map(|l| l.b),
+                guess: Default::default(),
             };
             let c = law.command(&predicted);
             phase = c.phase;
@@ -827,8 +921,12 @@ impl Chain {
             closed.forget_evidence();
         }
         let before = closed.nu_hat();
-        // the adaptive estimate's likelihood is of the velocity readings
-        let readings = self.params.velocity_input.then_some(&step.readings);
+        // the adaptive estimate's likelihood is of the velocity readings;
+        // while the positions' set of levels steers the law, it is the
+        // estimate (the posterior would learn only for its own outputs,
+        // and a failing set falls back to the prior: the cautious rule)
+        let readings =
+            (self.params.velocity_input && step.levels().is_none()).then_some(&step.readings);
         closed.commit_behind_chain(
             step.fed_time,
             &step.fed,
