@@ -1,5 +1,5 @@
 //! A body with Coulomb friction behind a first-order lag of its force, in
-//! closed form (docs/design.md section 11):
+//! closed form (docs/design.md section 10):
 //!
 //! ```text
 //! T_a·F' = u − F,    x'' = a_max·(F − ν·sign x'),

@@ -364,7 +364,13 @@ def test_the_adaptive_estimate_behind_the_chain(runs, controller, plant, conditi
     if "bound" in bounds:
         lag, dead = condition.plant.get("actuator_time_constant", 0.0), condition.dead_time
         t_bound = ref.chain_bound_time(distance, A_MAX, level, lag, dead)
-        assert t_bound - 2 * H <= settled <= bounds["bound"] * t_bound + 2 * H, (settled, t_bound)
+        # The box is entered sooner than the target is reached at rest: at
+        # its near edge, still moving at the box's speed. Not sooner than
+        # the bound to that edge less the time a braking force sheds that
+        # speed in.
+        edge = ref.chain_bound_time(abs(distance) - BOX, A_MAX, level, lag, dead)
+        earliest = edge - BOX / (A_MAX * (1.0 - level))
+        assert earliest - H <= settled <= bounds["bound"] * t_bound + 2 * H, (settled, earliest, t_bound)
     assert tr.sign_changes(until=settled) <= bounds["sign_changes"]
     assert np.max((tr.x1 - distance) * np.sign(distance)) <= BOX
     assert abs(tr.outputs["nu_mean"][-1] - level) <= 0.005

@@ -522,6 +522,103 @@ pub fn servo_axis() -> Vec<Scenario> {
     v
 }
 
+/// Servo axes off the benchmark's grid, to check that the servo axis'
+/// results are physics, not tuning: two other axes (inertia 1e-3 kg·m²
+/// with 0.5 N·m, `a_max` 500 rad/s²; 5e-5 kg·m² with 1.6 N·m, 32000
+/// rad/s²), moves of 1.3, 7.1 and 40 rad both ways at the levels 0.22,
+/// 0.31 and 0.38, behind chains of (10, 3) and (35, 6) ms, with exact
+/// readings, a coarser encoder (2^15 counts a turn) alone, or that
+/// encoder and a speed sensor.
+pub fn servo_other_grid() -> Vec<Scenario> {
+    let exact = ServoCondition {
+        group: "",
+        lag: 0.0,
+        dead_time: 0.0,
+        told_lag: None,
+        encoder: false,
+        velocity_input: true,
+        velocity_noise: 0.0,
+    };
+    let mut conditions = Vec::new();
+    for (lag, dead_time, names) in [
+        (10e-3, 3e-3, SERVO_OTHER_GROUPS[0]),
+        (35e-3, 6e-3, SERVO_OTHER_GROUPS[1]),
+    ] {
+        let chain = ServoCondition {
+            lag,
+            dead_time,
+            ..exact
+        };
+        conditions.push(ServoCondition {
+            group: names[0],
+            ..chain
+        });
+        conditions.push(ServoCondition {
+            group: names[1],
+            encoder: true,
+            velocity_input: false,
+            ..chain
+        });
+        conditions.push(ServoCondition {
+            group: names[2],
+            encoder: true,
+            velocity_noise: 0.01,
+            ..chain
+        });
+    }
+    let encoder_resolution = 2.0 * std::f64::consts::PI / 32_768.0;
+    let moves: Vec<Move> = [1.3, 7.1, 40.0]
+        .into_iter()
+        .flat_map(|d| [((0.0, 0.0), (d, 0.0)), ((0.0, 0.0), (-d, 0.0))])
+        .collect();
+    let levels: Vec<LevelSpec> = [0.22, 0.31, 0.38].map(LevelSpec::Constant).to_vec();
+    let mut v = Vec::new();
+    for (mass, force_max) in [(1e-3, 0.5), (5e-5, 1.6)] {
+        for c in &conditions {
+            let encoder = if c.encoder { encoder_resolution } else { 0.0 };
+            let told = ChainParams {
+                dead_time: c.dead_time,
+                actuator_time_constant: c.told_lag.unwrap_or(c.lag),
+                position_noise: encoder / 12f64.sqrt(),
+                velocity_noise: if c.velocity_input {
+                    c.velocity_noise
+                } else {
+                    0.0
+                },
+                velocity_input: c.velocity_input,
+            };
+            for sc in product(c.group, &moves, &levels, 1e-3, c.lag) {
+                v.push(Scenario {
+                    dead_time: c.dead_time,
+                    encoder_resolution: encoder,
+                    velocity_noise: c.velocity_noise,
+                    told,
+                    mass,
+                    force_max,
+                    tolerance: SERVO_TOLERANCE,
+                    unit: "rad",
+                    ..sc
+                });
+            }
+        }
+    }
+    v
+}
+
+/// The groups of [`servo_other_grid`].
+pub const SERVO_OTHER_GROUPS: [[&str; 3]; 2] = [
+    [
+        "servo, other axes: lag 10 ms + dead time 3 ms, exact readings",
+        "servo, other axes: lag 10 ms + dead time 3 ms, encoder only",
+        "servo, other axes: lag 10 ms + dead time 3 ms, encoder + speed sensor",
+    ],
+    [
+        "servo, other axes: lag 35 ms + dead time 6 ms, exact readings",
+        "servo, other axes: lag 35 ms + dead time 6 ms, encoder only",
+        "servo, other axes: lag 35 ms + dead time 6 ms, encoder + speed sensor",
+    ],
+];
+
 /// The servo axis' groups per chain: exact readings, an encoder alone, an
 /// encoder and a speed sensor.
 pub const SERVO_GROUPS: [[&str; 3]; 4] = [

@@ -1,4 +1,4 @@
-//! The lag from the readings (docs/design.md section 11): a mis-told
+//! The lag from the readings (docs/design.md section 10): a mis-told
 //! `actuator_time_constant` found from the first motion.
 //!
 //! With exact readings and Coulomb friction, each step on which the body

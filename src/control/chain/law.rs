@@ -1,4 +1,4 @@
-//! The drive chain's own time-optimal law (docs/design.md section 11):
+//! The drive chain's own time-optimal law (docs/design.md section 10):
 //! for a lagged drive with Coulomb friction and a rest target, the command
 //! that steers the body's *stop point*.
 //!
@@ -20,7 +20,7 @@
 //!   the end of the step; instead the command is the one of a grid over
 //!   `[−1, 1]` that leaves the body at rest with the force inside the
 //!   holding band by a margin, nearest the target.
-//! * **The hold.** Inside the tolerances (twice them once held), `u = 0`
+//! * **The hold.** Inside the tolerances (the speed within twice its own once held), `u = 0`
 //!   with the force inside the band: it decays there and stays; a force a
 //!   little beyond it is brought inside.
 //! * **The phases** ([`Phase`]). Noisy estimates make the root flip sign
@@ -82,8 +82,8 @@ pub struct StopLaw {
     /// `velocity_tolerance` (m/s).
     pub velocity_tolerance: f64,
     /// `true` when the last step held the reached target: the hold lasts
-    /// within twice the tolerances (noisy estimates leave no chatter at
-    /// the box's edge).
+    /// within twice the velocity tolerance (a noisy speed estimate leaves
+    /// no chatter at the box's edge), within the position tolerance.
     pub held: bool,
     /// The step (s).
     pub h: f64,
@@ -153,8 +153,11 @@ impl StopLaw {
 
     /// The command for the predicted state `s`.
     pub fn command(&self, s: &AxisState) -> Command {
+        // once held, the speed may leave the box by as much again (a noisy
+        // speed estimate leaves no chatter at the box's edge); the position
+        // may not: a body at rest outside the box is moved
         let widen = if self.held { 2.0 } else { 1.0 };
-        if (s.x - self.target).abs() <= widen * self.tolerance
+        if (s.x - self.target).abs() <= self.tolerance
             && s.v.abs() <= widen * self.velocity_tolerance
         {
             return Command {

@@ -1,4 +1,4 @@
-//! The level from the position readings (docs/design.md section 11): the
+//! The level from the position readings (docs/design.md section 10): the
 //! set of levels consistent with the readings of one motion.
 //!
 //! From a body at rest (the *anchor*: a time, its position reading and the

@@ -309,7 +309,7 @@ impl Chain {
     }
 
     /// `true` when the adaptive estimate of `closed` learns the level from
-    /// the position readings behind this chain (docs/design.md section 11):
+    /// the position readings behind this chain (docs/design.md section 10):
     /// noisy or quantised positions, a lag and Coulomb friction, the chain's
     /// own law. Without a velocity sensor it is the only way to learn it.
     pub fn learns_from_positions(params: &ChainParams, closed: &ClosedLoop) -> bool {

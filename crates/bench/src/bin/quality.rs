@@ -11,7 +11,8 @@ use bench::peers::{Pid, Ptos};
 
 use bench::report::{Row, markdown, row};
 use bench::scenario::{
-    LevelSpec, SERVO_GROUPS, SERVO_MISTOLD, Scenario, drive_loop, lagged, servo_axis, standard,
+    LevelSpec, SERVO_GROUPS, SERVO_MISTOLD, SERVO_OTHER_GROUPS, Scenario, drive_loop, lagged,
+    servo_axis, servo_other_grid, standard,
 };
 use rayon::prelude::*;
 use rtoc::control::controller::Actuator;
@@ -344,6 +345,18 @@ fn servo_jobs() -> Vec<(Contender, Scenario)> {
         .collect()
 }
 
+/// Every job of the servo axes off the grid.
+fn servo_other_jobs() -> Vec<(Contender, Scenario)> {
+    servo_other_grid()
+        .into_iter()
+        .flat_map(|sc| {
+            servo_contenders(&sc)
+                .into_iter()
+                .map(move |c| (c, sc.clone()))
+        })
+        .collect()
+}
+
 /// The servo axis' groups in the report's order.
 fn servo_groups() -> Vec<&'static str> {
     SERVO_GROUPS
@@ -369,11 +382,22 @@ fn main() {
         }
         return;
     }
-    if std::env::var("QUALITY_SERVO").is_ok() {
-        // the servo-axis groups alone
-        let jobs = servo_jobs();
+    if let Ok(which) = std::env::var("QUALITY_SERVO") {
+        // the servo-axis groups alone; `QUALITY_SERVO=other`: the axes off
+        // the benchmark's grid
+        let other = which == "other";
+        let jobs = if other {
+            servo_other_jobs()
+        } else {
+            servo_jobs()
+        };
         let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
-        println!("{}", markdown(&rows(&jobs, &outcomes, &servo_groups())));
+        let groups: Vec<&str> = if other {
+            SERVO_OTHER_GROUPS.iter().flatten().copied().collect()
+        } else {
+            servo_groups()
+        };
+        println!("{}", markdown(&rows(&jobs, &outcomes, &groups)));
         if let Ok(name) = std::env::var("QUALITY_WORST") {
             for ((c, s), o) in jobs.iter().zip(&outcomes) {
                 if c.name.contains(&name) && o.bound_ratio().is_none_or(|r| r > 1.03) {

@@ -22,6 +22,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use rtoc::control::decision::Rule;
 use rtoc::control::law::Structure;
+use rtoc::control::oracle::{Mechanics, chain_bound};
 
 use crate::figures::{Figure, Overlay, Run};
 use crate::overlay::Stroke;
@@ -202,6 +203,42 @@ impl Drive {
     }
 }
 
+impl Drive {
+    /// `T_bound` of the move: the least time behind the plant's dead time
+    /// and lag at the plant's level (Coulomb friction, stiction 1).
+    fn t_bound(&self, setup: &Setup) -> Result<f64, String> {
+        let chain = (self.plant)();
+        let value = |name: &str| {
+            chain
+                .iter()
+                .find(|(p, _)| *p == name)
+                .map_or(0.0, |(_, v)| match v {
+                    Value::Real(x) => *x,
+                    _ => 0.0,
+                })
+        };
+        let nu = match setup.plant {
+            Level::Known(nu) => nu,
+            _ => return Err(format!("{}: T_bound needs a known plant level", self.id)),
+        };
+        let mech = Mechanics {
+            a_max: setup.a_max(),
+            shape: setup.shape(),
+            stiction: 1.0,
+        };
+        let distance = (setup.target.0 - setup.start.0).abs();
+        chain_bound(
+            &mech,
+            nu,
+            value("actuator_time_constant"),
+            value("dead_time"),
+            distance,
+        )
+        .map(|b| b.t_bound)
+        .map_err(|e| format!("{}: T_bound: {e}", self.id))
+    }
+}
+
 /// The controller's estimate at one communication point.
 #[derive(Debug, Clone, Copy)]
 struct Estimate {
@@ -277,7 +314,9 @@ pub fn run(fmus: &Fmus, drive: &Drive, out: &Path) -> Result<Vec<Row>, String> {
             csv.push_str(&format!("{},{},{}\n", e.t, e.position, e.velocity));
         }
         write(&out.join(format!("{name}_estimate.csv")), &csv)?;
-        rows.push(Row::new(&fig, run, &tr));
+        let mut row = Row::new(&fig, run, &tr);
+        row.t_bound = Some(drive.t_bound(&run.setup)?);
+        rows.push(row);
         runs.push(tr);
     }
     let stem = out.join(drive.id);
@@ -304,6 +343,8 @@ pub fn run(fmus: &Fmus, drive: &Drive, out: &Path) -> Result<Vec<Row>, String> {
 
 /// `T*`'s mark in the time plots.
 const T_STAR: RGBColor = RGBColor(120, 120, 120);
+/// `T_bound`'s mark.
+const T_BOUND: RGBColor = RGBColor(0, 0, 0);
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     drive: &Drive,
@@ -322,6 +363,7 @@ fn draw<DB: DrawingBackend>(
     phase_plane(&whole, "(a) the move", drive, target, runs, &all)?;
     // the zoom: what happens once the told loop could have arrived
     let t_star = rows.first().and_then(|r| r.t_star).unwrap_or(0.0);
+    let t_bound = rows.first().and_then(|r| r.t_bound);
     let late = |s: &Sample| s.t >= t_star;
     phase_plane(
         &near,
@@ -347,7 +389,7 @@ fn draw<DB: DrawingBackend>(
         &format!("x₁ − p_f ({small})"),
         error_range,
         runs,
-        (t_star, drive.duration),
+        (t_star, t_bound, drive.duration),
         &|s, _| milli(s),
     )?;
     over_time(
@@ -356,7 +398,7 @@ fn draw<DB: DrawingBackend>(
         &format!("x₂ ({speed})"),
         v,
         runs,
-        (t_star, drive.duration),
+        (t_star, t_bound, drive.duration),
         &|s, _| s.velocity,
     )?;
     // u is held over each step: drawn as a staircase
@@ -366,7 +408,7 @@ fn draw<DB: DrawingBackend>(
         "u (1)",
         (-1.15, 1.15),
         runs,
-        (t_star, drive.duration),
+        (t_star, t_bound, drive.duration),
         &|s, held| held.map_or(s.u, |p| p.u),
     )?;
     draw_legend(&right, &legend(drive, fig, runs, rows))?;
@@ -464,7 +506,7 @@ fn over_time<DB: DrawingBackend>(
     y_desc: &str,
     y: (f64, f64),
     runs: &[Trajectory],
-    (t_star, t_end): (f64, f64),
+    (t_star, t_bound, t_end): (f64, Option<f64>, f64),
     value: &dyn Fn(&Sample, Option<&Sample>) -> f64,
 ) -> Fallible {
     let held = caption.contains("control");
@@ -488,6 +530,16 @@ fn over_time<DB: DrawingBackend>(
             style(T_STAR, 2),
         ))
         .map_err(err)?;
+    if let Some(tb) = t_bound {
+        chart
+            .draw_series(DashedLineSeries::new(
+                [(tb, y.0), (tb, y.1)],
+                10,
+                5,
+                style(T_BOUND, 2),
+            ))
+            .map_err(err)?;
+    }
     for (i, r) in runs.iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
         let mut pts = Vec::with_capacity(2 * r.samples.len());
@@ -533,7 +585,14 @@ fn legend(drive: &Drive, fig: &Figure, runs: &[Trajectory], rows: &[Row]) -> Vec
             ),
         };
         let times = match (row.arrival, row.t_star) {
-            (Some(t), Some(ts)) => format!("T = {t:.3} s, T/T* = {:.3}", t / ts),
+            (Some(t), Some(ts)) => match (row.settled, row.t_bound) {
+                (Some(Some(st)), Some(tb)) => format!(
+                    "T = {t:.3} s, T/T* = {:.3}, settled/T_bound = {:.3}",
+                    t / ts,
+                    st / tb
+                ),
+                _ => format!("T = {t:.3} s, T/T* = {:.3}", t / ts),
+            },
             _ => "never reached".to_owned(),
         };
         loops.push((
@@ -554,6 +613,12 @@ fn legend(drive: &Drive, fig: &Figure, runs: &[Trajectory], rows: &[Row]) -> Vec
         loops.push((
             Swatch::Line(T_STAR, Stroke::Dotted),
             format!("T* = {ts:.3} s (time-optimal for the true level, without the chain)"),
+        ));
+    }
+    if let Some(tb) = rows.first().and_then(|r| r.t_bound) {
+        loops.push((
+            Swatch::Line(T_BOUND, Stroke::Dashed),
+            format!("T_bound = {tb:.3} s (the least time behind the chain, at the true level)"),
         ));
     }
     let none = || Swatch::Line(WHITE, Stroke::Solid);

@@ -19,6 +19,9 @@ pub struct Row {
     pub arrival: Option<f64>,
     /// The oracle's minimum time for the true level, without velocity limit (s).
     pub t_star: Option<f64>,
+    /// `T_bound`: the least time of the same move behind the plant's drive
+    /// chain at the true level (s); `None` without a chain (it is `T*`).
+    pub t_bound: Option<f64>,
     pub limited: bool,
     /// Rest targets: the time from which the true state stays within the
     /// tolerances to the end of the run (`Some(None)`: it does not settle);
@@ -51,6 +54,7 @@ impl Row {
             t_star: coulomb_constant(&mech, nu, s.start, s.target)
                 .ok()
                 .map(|o| o.t_arrival),
+            t_bound: None,
             limited: s.limit.0 > 0.0,
             settled: (s.target.1 == 0.0).then(|| tr.settling(s.target.0, s.tolerance)),
             overshoot: (s.target.1 == 0.0).then(|| tr.overshoot(s.target.0)),
@@ -82,6 +86,11 @@ impl Row {
                 Some(None) => "no".to_owned(),
                 None => "-".to_owned(),
             },
+            opt(self.t_bound),
+            match (self.settled, self.t_bound) {
+                (Some(Some(t)), Some(tb)) if tb > 0.0 => format!("{:.3}", t / tb),
+                _ => "-".to_owned(),
+            },
             self.overshoot.map_or("-".to_owned(), |x| format!("{x:.4}")),
             self.sign_changes.to_string(),
             self.fractional.to_string(),
@@ -89,7 +98,7 @@ impl Row {
     }
 }
 
-const COLUMNS: usize = 11;
+const COLUMNS: usize = 13;
 
 const HEADER: [&str; COLUMNS] = [
     "figure",
@@ -100,6 +109,8 @@ const HEADER: [&str; COLUMNS] = [
     "T* (s)",
     "T/T*",
     "settled (s)",
+    "T_bound (s)",
+    "settled/T_bound",
     "overshoot (m)",
     "sign changes of u",
     "steps with 0<|u|<1",
@@ -107,7 +118,8 @@ const HEADER: [&str; COLUMNS] = [
 
 const NOTE: &str = "T = first time the controller reports `reached`; T* = the time-optimal \
 oracle for the true level (rtoc::control::oracle), † = without the velocity limit (a bound, not \
-reachable); settled = from when the true state stays within the controller's tolerances (1 mm and \
+reachable); T_bound = the least time of the same move behind the plant's drive chain at the true \
+level (rtoc::control::oracle::chain_bound: no controller settles sooner than about T_bound); settled = from when the true state stays within the controller's tolerances (1 mm and \
 1 mm/s unless stated) of a rest target to the end of the run (no = it does not); overshoot and sign \
 changes up to arrival (or the end).";
 
