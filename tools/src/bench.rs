@@ -31,12 +31,12 @@ const CASES: [(&str, &str, u64); 13] = [
     (
         "controller_coulomb_bang_bang_drive_chain",
         "controller, Coulomb, bang-bang, drive chain (10 ms dead time, 20 ms lag, filter)",
-        4000,
+        8000, // behind a lag the chain's own law runs (docs/benchmarks.md)
     ),
     (
         "controller_coulomb_boundary_layer_drive_chain",
         "controller, Coulomb, boundary layer, drive chain (10 ms dead time, 20 ms lag, filter)",
-        4000,
+        8000, // behind a lag the chain's own law runs (docs/benchmarks.md)
     ),
     (
         "controller_coulomb_bang_bang_adaptive_drive_chain",
