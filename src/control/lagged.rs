@@ -160,9 +160,11 @@ impl Lagged {
             }
             let slope = 2.0 * a * (f1 - self.nu) / (1.0 - f1);
             let newton = tau - v2 / slope;
-            // to 1e-12 of the time: the stop point to far below any
-            // tolerance (the end velocity's rounding allows no better)
-            if (newton - tau).abs() <= 1e-12 * (tl + tau) {
+            // Newton converges quadratically here (the end velocity is
+            // smooth and strictly falling in the braking time): a step
+            // under 1e-8 of the time leaves the next one within about
+            // 1e-16 of it, so it is taken without another evaluation
+            if (newton - tau).abs() <= 1e-8 * (tl + tau) {
                 tau = newton.max(tau_min);
                 break;
             }

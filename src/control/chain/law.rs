@@ -167,7 +167,7 @@ impl StopLaw {
                 phase: (Phase::Free, 0.0),
             };
         }
-        let (mut u, mut mode) = self.root(s);
+        let (mut u, mut mode, after_full) = self.root(s);
         // the phase lasts while the body moves on the same way; braking
         // begins towards the target, and a released body is braked again
         // only once it is past the target by more than the tolerance
@@ -197,7 +197,10 @@ impl StopLaw {
         if let Some(b) = self.speed_limit {
             u = self.capped(s, u, b);
         }
-        let end = self.axis.advance(*s, u, self.h);
+        let end = match after_full {
+            (full, end) if full == u => end,
+            _ => self.axis.advance(*s, u, self.h),
+        };
         // the body comes to rest inside the step (and may be pushed off
         // again by a force beyond the band)
         let stops = if s.v != 0.0 {
@@ -242,8 +245,9 @@ impl StopLaw {
     /// it (`−1`). The search starts at the last command: a full one most
     /// steps keep; from a fractional one (the body sliding on a level
     /// below the true one) the root moves little, and is bracketed by
-    /// steps widening from it.
-    fn root(&self, s: &AxisState) -> (f64, Mode) {
+    /// steps widening from it. Also the full command and the state after a
+    /// step of it (the caller's end of the step when it keeps that command).
+    fn root(&self, s: &AxisState) -> (f64, Mode, (f64, AxisState)) {
         let mut g = |u: f64| self.miss(s, u);
         // to 1e-10: far below any drive's resolution
         let solve = |g: &mut dyn FnMut(f64) -> f64, a: f64, b: f64, ga: f64, gb: f64| {
@@ -257,10 +261,12 @@ impl StopLaw {
             (u, Mode::Switch)
         };
         let full = if self.last < 0.0 { -1.0 } else { 1.0 };
-        if self.surely_short(&self.axis.advance(*s, full, self.h), full) {
-            return (full, Mode::Law);
+        let after_full = self.axis.advance(*s, full, self.h);
+        let kept = (full, after_full);
+        if self.surely_short(&after_full, full) {
+            return (full, Mode::Law, kept);
         }
-        let gf = g(full);
+        let gf = self.stop_point(&after_full) - self.target;
         // Full braking is kept while the stop stays short of the target by
         // less than a quarter of the tolerance, until the release is near:
         // a body that brakes harder than the level the law brakes on (a
@@ -277,7 +283,7 @@ impl StopLaw {
             && gf * toward_target >= -0.25 * self.tolerance
             && !release_near
         {
-            return (full, Mode::Law);
+            return (full, Mode::Law, kept);
         }
         let (start, g0) = if self.last.abs() < 1.0 && self.last != 0.0 {
             (self.last, g(self.last))
@@ -285,36 +291,39 @@ impl StopLaw {
             (full, gf)
         };
         if g0 == 0.0 {
-            return (start, Mode::Switch);
+            return (start, Mode::Switch, kept);
         }
         // the root lies where the miss has the other sign: below when past
         let toward = if g0 > 0.0 { -1.0 } else { 1.0 };
         if start.abs() == 1.0 {
             if start * toward > 0.0 {
                 // the full command keeps the stop on this side
-                return (start, Mode::Law);
+                return (start, Mode::Law, kept);
             }
             let gb = g(-start);
             if gb * g0 > 0.0 {
-                return (-start, Mode::Law);
+                return (-start, Mode::Law, kept);
             }
-            return solve(&mut g, start, -start, g0, gb);
+            let (u, m) = solve(&mut g, start, -start, g0, gb);
+            return (u, m, kept);
         }
         // sliding: a secant over a thousandth of the command lands within a
         // thousandth of the tolerance (the stop point is smooth in u)
         let probe = (start + 1e-3 * toward).clamp(-1.0, 1.0);
         let gp = g(probe);
         if gp * g0 <= 0.0 {
-            return solve(&mut g, start, probe, g0, gp);
+            let (u, m) = solve(&mut g, start, probe, g0, gp);
+            return (u, m, kept);
         }
         if gp != g0 {
             let secant = (start - g0 * (probe - start) / (gp - g0)).clamp(-1.0, 1.0);
             let gs = g(secant);
             if gs.abs() <= 1e-3 * self.tolerance {
-                return (secant, Mode::Switch);
+                return (secant, Mode::Switch, kept);
             }
             if gs * gp <= 0.0 {
-                return solve(&mut g, probe, secant, gp, gs);
+                let (u, m) = solve(&mut g, probe, secant, gp, gs);
+                return (u, m, kept);
             }
         }
         let (mut a, mut ga) = (probe, gp);
@@ -323,11 +332,12 @@ impl StopLaw {
             let b = (start + toward * width).clamp(-1.0, 1.0);
             if b == a {
                 // the full command keeps the stop on this side
-                return (b, Mode::Law);
+                return (b, Mode::Law, kept);
             }
             let gb = g(b);
             if gb * ga <= 0.0 {
-                return solve(&mut g, a, b, ga, gb);
+                let (u, m) = solve(&mut g, a, b, ga, gb);
+                return (u, m, kept);
             }
             (a, ga) = (b, gb);
             width *= 4.0;
