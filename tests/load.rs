@@ -1,4 +1,4 @@
-//! A load known only to a range (docs/design.md section 12) in sampled
+//! A load known only to a range (docs/design.md section 11) in sampled
 //! closed loops with the exact plant, against the oracle of the true mass
 //! and level: no mass and level of the box ends past the tolerance, the
 //! switching step's fractional command identifies the pair, and a support

@@ -33,7 +33,7 @@ pub struct Adaptive {
     family: LevelFamily,
     evidence: Evidence,
     summary: Summary,
-    /// What the posterior says of the mass (docs/design.md section 12).
+    /// What the posterior says of the mass (docs/design.md section 11).
     load: LoadSummary,
     /// The direction of motion (±1, target frame) in which braking began,
     /// while the body has not stopped or reversed since; 0 otherwise.

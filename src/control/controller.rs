@@ -231,7 +231,7 @@ impl ClosedLoop {
     }
 
     /// The closed loop for a mass known only to the range `range` of
-    /// `a_max` (docs/design.md section 12), which holds the law's `a_max`
+    /// `a_max` (docs/design.md section 11), which holds the law's `a_max`
     /// (the one its rule picks, [`super::decision::Rule::acceleration`]):
     /// the region and a moving target's parts above and below `w_f` take
     /// the box ([`Law::with_range`]). Give the adaptive estimate the same
@@ -294,7 +294,7 @@ impl ClosedLoop {
     }
 
     /// What the adaptive estimate says of the mass, if adapting
-    /// (docs/design.md section 12).
+    /// (docs/design.md section 11).
     pub fn load(&self) -> Option<&LoadSummary> {
         self.adaptive.as_deref().map(Adaptive::load)
     }

@@ -207,7 +207,7 @@ impl Distance {
     }
 
     /// The same distance function for another `a_max`: `D` scales as
-    /// `1/a_max` (a mass known to a range, docs/design.md section 12).
+    /// `1/a_max` (a mass known to a range, docs/design.md section 11).
     pub fn at_a_max(mut self, a_max: f64) -> Self {
         debug_assert!(a_max > 0.0);
         self.a_max = a_max;

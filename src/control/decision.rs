@@ -12,7 +12,7 @@
 //!   branches of `ℓ_m(ν̂) = max(p(ν+ − ν̂), q(ν̂ − ν−))` [37] meet;
 //! * fixed: given by the user.
 //!
-//! With the mass known only to a range (docs/design.md section 12), each
+//! With the mass known only to a range (docs/design.md section 11), each
 //! rule also picks the `a_max = force_max/mass` its curves and model take
 //! ([`Rule::acceleration`]): the heaviest mass where overshoot is
 //! forbidden, the lightest where sliding is, the same weighted combination
@@ -97,7 +97,7 @@ impl Rule {
 impl Rule {
     /// The `a_max` the rule's curves and model take, for the told mass's
     /// `told` and the range `range` of `a_max` over the mass support
-    /// (docs/design.md section 12):
+    /// (docs/design.md section 11):
     ///
     /// * `minimax_no_overshoot`: `range.lo`, the heaviest mass: with the
     ///   lowest level `ν−`, the lowest braking deceleration of the box, so

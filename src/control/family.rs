@@ -94,7 +94,7 @@ impl LevelFamily {
     }
 
     /// The curves of level `nu` at `a_max` (a mass known to a range,
-    /// docs/design.md section 12): the distance scales as `1/a_max`, so
+    /// docs/design.md section 11): the distance scales as `1/a_max`, so
     /// the tables serve every `a_max`. `None` outside the tabulated
     /// interval.
     pub fn level_at(&self, nu: f64, a_max: f64) -> Option<Level> {

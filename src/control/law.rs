@@ -22,7 +22,7 @@
 //! the target velocity is `>= 0` (see [`super::geometry`]).
 //!
 //! A mass known only to a range ([`Law::with_range`], docs/design.md
-//! section 12): the estimate's curves take the `a_max` of the rule
+//! section 11): the estimate's curves take the `a_max` of the rule
 //! ([`LawParams::a_max`]); the parts of a moving target's curve above and
 //! below `w_f`, which guarantee the passing speed, and the switching region
 //! take the box: `(a−, ν−)` and `(a−, ν+)` for the parts (the heaviest
@@ -215,7 +215,7 @@ impl Law {
     }
 
     /// The law for a mass known only to a range of `a_max`
-    /// (docs/design.md section 12), which must contain the estimate's
+    /// (docs/design.md section 11), which must contain the estimate's
     /// `a_max`: a moving target's parts above and below `w_f` take the
     /// heaviest mass, the region the whole box. A range of one `a_max`
     /// changes nothing.
@@ -339,7 +339,7 @@ impl Law {
     }
 
     /// The `a_max` the controller's own model uses on `part`: that of the
-    /// inner curve there (docs/design.md section 12: a moving target's
+    /// inner curve there (docs/design.md section 11: a moving target's
     /// parts above and below `w_f` take the heaviest mass).
     pub fn model_a_max(&self, part: Part, w: f64) -> f64 {
         let c = self.inner(w);

@@ -1,4 +1,4 @@
-//! A load known only to a range (docs/design.md section 12).
+//! A load known only to a range (docs/design.md section 11).
 //!
 //! On a drive the load's mass (a rotary axis: its inertia) is rarely known
 //! exactly: a payload, a gearbox, a belt. The controller may be told a

@@ -26,7 +26,7 @@ pub struct Model {
     pub a_max: f64,
     /// `a_max` (m/s²) of a moving target's parts `0 <= x2 <= w` and
     /// `x2 > w`: `a_max` itself but for a mass known to a range
-    /// (docs/design.md section 12), where they take the heaviest mass.
+    /// (docs/design.md section 11), where they take the heaviest mass.
     pub a_moving: f64,
     /// The assumed friction shape.
     pub shape: FrictionShape,

@@ -1,5 +1,5 @@
 //! The posterior of the pair `(a_max, ν)` for a mass known only to a range
-//! (docs/design.md section 12): the geometry and the moments behind the
+//! (docs/design.md section 11): the geometry and the moments behind the
 //! adaptive estimate of [`super::posterior`] when `mass_min < mass_max`.
 //!
 //! **Coordinates.** With `a_max` relative to the told one, `ρ = a/a_told`,

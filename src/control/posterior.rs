@@ -75,7 +75,7 @@
 //! (the mean and variance of the average of an Ornstein–Uhlenbeck path
 //! started from the current level), a normal truncated to the support.
 //!
-//! **A mass known to a range** (docs/design.md section 12). The same
+//! **A mass known to a range** (docs/design.md section 11). The same
 //! readings are linear in the pair `(ρ, τ) = (a/a_told, ρ·ν)`:
 //! `y_j = v0 + ρ·A_j − τ·B_j`, so each segment also keeps `ΣA`, `ΣA²`,
 //! `ΣAB` and `Σ r·A`, and the likelihood is a Gaussian of the pair whose
@@ -289,7 +289,7 @@ pub struct Summary {
     pub upper: f64,
 }
 
-/// What the posterior says of the mass (docs/design.md section 12), for
+/// What the posterior says of the mass (docs/design.md section 11), for
 /// the law and the outputs: with a known mass, its `a_max` throughout.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct LoadSummary {
@@ -349,7 +349,7 @@ pub struct Estimator {
     /// known).
     accel: AccelRange,
     /// The support box of the pair, for a constant level with a mass known
-    /// to a range (docs/design.md section 12).
+    /// to a range (docs/design.md section 11).
     pair: Option<PairBox>,
 }
 
@@ -402,7 +402,7 @@ impl Estimator {
     }
 
     /// The estimate for a mass known only to the range `range` of `a_max`,
-    /// which holds the told one (docs/design.md section 12): with a
+    /// which holds the told one (docs/design.md section 11): with a
     /// constant level it learns the pair `(a_max, ν)`; a time-varying
     /// level's filter runs at the heaviest mass. A range of one `a_max`
     /// changes nothing.
@@ -744,7 +744,7 @@ impl Estimator {
     }
 
     /// The summaries for a mass known to a range: the rule's point of the
-    /// pair (docs/design.md section 12).
+    /// pair (docs/design.md section 11).
     pub fn pair_summary(&self, e: &Evidence) -> (Summary, LoadSummary) {
         let b = self.pair.expect("a pair box");
         let c = self.params.credibility;

@@ -1,4 +1,4 @@
-"""A load known only to a range (docs/design.md section 12) through the fmpy
+"""A load known only to a range (docs/design.md section 11) through the fmpy
 master.
 
 The controller is told mass = 1 kg and the support mass_min = 0.9,

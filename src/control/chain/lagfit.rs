@@ -18,7 +18,7 @@
 //! so that the level a resting body proves can be taken again for the
 //! lag found.
 //!
-//! With a mass known only to a range (docs/design.md section 12) `a_max`
+//! With a mass known only to a range (docs/design.md section 11) `a_max`
 //! is not known either, and a wrong `a_max` makes `z` drift with the force
 //! as a wrong lag does. Then each lag's fit is the regression of
 //! `y = sign(v)·Δv/(a·h)` on `x = sign(v)·∫F dt/h` with an intercept

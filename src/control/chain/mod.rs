@@ -303,7 +303,7 @@ impl Chain {
                     && closed.actuator() == Actuator::Proportional)
                     .then(|| {
                         // a mass known to a range: the fit regresses on the
-                        // impulse (docs/design.md section 12)
+                        // impulse (docs/design.md section 11)
                         let range = closed.law().range();
                         Box::new(if range.is_point() {
                             LagFit::new(0.0)
@@ -702,7 +702,7 @@ impl Chain {
             }
             (None, Some(p)) if stop_law.is_some() => (
                 // the prediction at the posterior's mean (with a mass
-                // known to a range, the mean pair: docs/design.md section 12)
+                // known to a range, the mean pair: docs/design.md section 11)
                 Axis {
                     nu: p.mean.max(proved_level),
                     a_max: mean_a.unwrap_or(law.a_max),

@@ -1,6 +1,7 @@
 //! The physical bound of a move behind a drive chain (docs/design.md
-//! section 11): the minimum time `T_bound = d + T_lag(ν)` of a
-//! rest-to-rest move of the delayed, lagged plant
+//! section 10, "The physical bound"): the minimum time
+//! `T_bound = d + T_lag(ν)` of a rest-to-rest move of the delayed, lagged
+//! plant
 //!
 //! ```text
 //! T_a·F' = u(t − d) − F,    x'' = a_max·(F − ν·f(x')),    |u| <= 1,

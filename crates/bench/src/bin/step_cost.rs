@@ -304,7 +304,7 @@ fn main() {
                     FrictionModel::Stribeck.value(),
                 ));
             }
-            // a load known to +-10 % (docs/design.md section 12)
+            // a load known to +-10 % (docs/design.md section 11)
             let load = case.ends_with("_load");
             if stribeck || case.contains("adaptive") || load {
                 enums.push((cv::RULE.vr(), Rule::MinimaxNoOvershoot.value()));

@@ -252,7 +252,7 @@ pub const VARIABLES: &[Variable] = &[
         "m/s",
         "The velocity (m/s) the law acts on: the estimate from the readings, predicted to the instant the output takes effect (the velocity input itself in the ideal loop and with adaptation = posterior on noisy readings alone, whose fitted velocity is internal).",
     ),
-    // A load known only to a range (docs/design.md section 12).
+    // A load known only to a range (docs/design.md section 11).
     Variable::parameter_real(
         "mass_min",
         0.0,
