@@ -1040,12 +1040,15 @@ mod tests {
                 let ve = cl.law.bang(e.0, e.1, w);
                 prop_assert_eq!(ve.part, v0.part);
                 // the switching function is carried along unchanged, up to
-                // the model's integration error (Runge–Kutta for the shapes
-                // other than Coulomb, at steps up to 50 ms), a small part of
-                // the step's travel; without the invariance it would change
-                // by about the travel
+                // the model's integration error, a small part of the step's
+                // travel: none for Coulomb friction (closed form); for the
+                // other shapes Runge–Kutta at steps up to 50 ms, whose error
+                // is of second order where the step crosses the bounded
+                // viscous shape's kink (a percent of the travel at most).
+                // Without the invariance it would change by about the travel.
                 let travel = x2.abs() * h + 3.0 * model.a_largest() * h * h;
-                let tol = 1e-3 * travel + 1e-12 * (1.0 + x1.abs());
+                let share = if cl.law.params().shape.is_coulomb() { 1e-3 } else { 1e-2 };
+                let tol = share * travel + 1e-12 * (1.0 + x1.abs());
                 prop_assert!((ve.switching - v0.switching).abs() <= tol,
                     "{} -> {}", v0.switching, ve.switching);
                 if v0.switching.abs() > tol {
