@@ -1424,10 +1424,16 @@ mod tests {
         let c = ((near - m) / s).powi(2);
         let f = |v: f64| d.pdf(v) * (-0.5 * (((v - m) / s).powi(2) - c)).exp();
         let q = |g: &dyn Fn(f64) -> f64, a: f64, b: f64| {
-            let breaks: Vec<f64> = [near - 3.0 * s, near, near + 3.0 * s, 0.33]
-                .into_iter()
-                .filter(|t| *t > a && *t < b)
-                .collect();
+            // breaks across the likelihood's peak, so that a narrow one
+            // (s down to 1e-4) is resolved on every side
+            let breaks: Vec<f64> = [
+                -12.0, -8.0, -5.0, -3.0, -2.0, -1.0, 0.0, 1.0, 2.0, 3.0, 5.0, 8.0, 12.0,
+            ]
+            .into_iter()
+            .map(|k| near + k * s)
+            .chain([0.33])
+            .filter(|t| *t > a && *t < b)
+            .collect();
             integrate(g, a, b, &breaks, 0.0, 1e-11, 4000).value
         };
         let z = q(&f, sup.nu_min, sup.nu_max);
