@@ -20,8 +20,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::controller::Inputs;
 use super::family::LevelFamily;
+use super::inputs::Inputs;
 use super::model::Model;
 use super::posterior::{Estimator, Evidence, LoadSummary, Summary, time_to_go};
 

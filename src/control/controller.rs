@@ -42,6 +42,7 @@ use serde::{Deserialize, Serialize};
 use super::adaptive::{Adaptive, AdaptiveMemory};
 use super::family::LevelFamily;
 use super::geometry::Part;
+pub use super::inputs::Inputs;
 use super::law::{Law, LawParams, LawValue, Structure};
 use super::load::AccelRange;
 use super::model::Model;
@@ -70,19 +71,6 @@ pub struct ControllerParams {
     pub position_tolerance: f64,
     /// `velocity_tolerance` (m/s), `> 0`.
     pub velocity_tolerance: f64,
-}
-
-/// The measured state and the target at one communication point.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Inputs {
-    /// `position` (m).
-    pub position: f64,
-    /// `velocity` (m/s).
-    pub velocity: f64,
-    /// `target_position` `p_f` (m).
-    pub target_position: f64,
-    /// `target_velocity` `w_f` (m/s).
-    pub target_velocity: f64,
 }
 
 /// What the controller does in a step (for logging and tests).

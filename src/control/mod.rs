@@ -6,6 +6,7 @@ pub mod curves;
 pub mod decision;
 pub mod family;
 pub mod geometry;
+pub mod inputs;
 pub mod lagged;
 pub mod law;
 pub mod load;

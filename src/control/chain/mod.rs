@@ -51,7 +51,8 @@ use self::filter::{Estimate, Noise, Readings};
 use self::lagfit::{LagFit, StepReadings};
 use self::law::{Phase, StopLaw};
 use self::membership::{Anchor, Membership, READING_BOUND, narrow};
-use super::controller::{Actuator, ClosedLoop, Decision, InputError, Inputs, Mode};
+use super::controller::{Actuator, ClosedLoop, Decision, InputError, Mode};
+use super::inputs::Inputs;
 use super::region::Region;
 use crate::error::{ParamError, ParamResult, non_negative};
 
