@@ -8,7 +8,8 @@
 use serde::{Deserialize, Serialize};
 use statrs::function::{beta as sbeta, erf};
 
-use crate::error::{ParamError, ParamResult, positive};
+use crate::bound;
+use crate::error::{Bound, Key, ParamError, ParamResult, Piece, positive};
 use crate::numerics::root::brent;
 
 /// The support of the friction level, `-1 < nu_min <= nu_max < 1` [Theorem 8 (A)].
@@ -20,28 +21,36 @@ pub struct Support {
     pub nu_max: f64,
 }
 
+/// `-1 < nu_min <= nu_max < 1`, and the `nu_max` given when it is what
+/// `nu_min` exceeds.
+fn support_bound(nu_max: Option<f64>) -> Bound {
+    let mut pieces = vec![
+        Piece::from("-1 < "),
+        Key("nu_min").into(),
+        " <= ".into(),
+        Key("nu_max").into(),
+        " < 1".into(),
+    ];
+    if let Some(v) = nu_max {
+        pieces.extend([" (".into(), Key("nu_max").into(), format!(" = {v})").into()]);
+    }
+    pieces.into()
+}
+
 impl Support {
     /// A validated support.
     pub fn new(nu_min: f64, nu_max: f64) -> ParamResult<Self> {
         if !(nu_min.is_finite() && nu_min > -1.0 && nu_min < 1.0) {
-            return Err(ParamError::new(
-                "nu_min",
-                nu_min,
-                "-1 < nu_min <= nu_max < 1",
-            ));
+            return Err(ParamError::new("nu_min", nu_min, support_bound(None)));
         }
         if !(nu_max.is_finite() && nu_max > -1.0 && nu_max < 1.0) {
-            return Err(ParamError::new(
-                "nu_max",
-                nu_max,
-                "-1 < nu_min <= nu_max < 1",
-            ));
+            return Err(ParamError::new("nu_max", nu_max, support_bound(None)));
         }
         if nu_min > nu_max {
             return Err(ParamError::new(
                 "nu_min",
                 nu_min,
-                format!("-1 < nu_min <= nu_max < 1 (nu_max = {nu_max})"),
+                support_bound(Some(nu_max)),
             ));
         }
         Ok(Self { nu_min, nu_max })
@@ -238,10 +247,14 @@ impl Density {
                     Err(ParamError::new(
                         "triangular_mode",
                         mode,
-                        format!(
-                            "nu_min <= triangular_mode <= nu_max ({} .. {})",
-                            support.nu_min, support.nu_max
-                        ),
+                        bound![
+                            Key("nu_min"),
+                            " <= ",
+                            Key("triangular_mode"),
+                            " <= ",
+                            Key("nu_max"),
+                            format!(" ({} .. {})", support.nu_min, support.nu_max)
+                        ],
                     ))
                 }
             }

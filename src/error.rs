@@ -1,34 +1,146 @@
 //! Typed parameter errors.
 //!
-//! Every invalid parameter of the library is reported as a [`ParamError`] that
-//! names the parameter with its public (FMU) name, the value received and the
-//! allowed range. The FMUs log the `Display` form verbatim.
+//! Every invalid parameter of the library is reported as a [`ParamError`]:
+//! the parameter's key (its name in the core, which is also the
+//! translational FMUs' variable name), the value received and the allowed
+//! range as a [`Bound`], whose words keep the other parameters they mention
+//! as keys. The core knows no FMU: a user of it renders the error in its own
+//! names ([`ParamError::render`]); `Display` renders the keys themselves.
 
 use std::fmt;
+
+/// One piece of a [`Bound`]: words, or a parameter named by its key.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Piece {
+    /// Words (and numbers) as they are shown.
+    Text(String),
+    /// A parameter, shown by the name its user gives the key.
+    Key(&'static str),
+}
+
+/// A parameter's key inside [`bound!`](crate::bound): `Key("mass")`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Key(pub &'static str);
+
+impl From<Key> for Piece {
+    fn from(key: Key) -> Self {
+        Self::Key(key.0)
+    }
+}
+
+impl From<&str> for Piece {
+    fn from(text: &str) -> Self {
+        Self::Text(text.to_owned())
+    }
+}
+
+impl From<String> for Piece {
+    fn from(text: String) -> Self {
+        Self::Text(text)
+    }
+}
+
+/// The allowed range or set of a parameter (for example `0 < mass < inf`):
+/// words, and the parameters they refer to as keys, so that each user of
+/// the core names them in its own variables.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Bound(Vec<Piece>);
+
+impl Bound {
+    /// The pieces, in order.
+    pub fn pieces(&self) -> &[Piece] {
+        &self.0
+    }
+
+    /// The keys of the parameters the bound refers to, in order.
+    pub fn keys(&self) -> impl Iterator<Item = &'static str> + '_ {
+        self.0.iter().filter_map(|p| match p {
+            Piece::Key(k) => Some(*k),
+            Piece::Text(_) => None,
+        })
+    }
+
+    /// The bound in words, each key shown as `name` names it.
+    pub fn render(&self, name: impl Fn(&'static str) -> &'static str) -> String {
+        let mut out = String::new();
+        for piece in &self.0 {
+            match piece {
+                Piece::Text(t) => out.push_str(t),
+                Piece::Key(k) => out.push_str(name(k)),
+            }
+        }
+        out
+    }
+}
+
+impl From<Vec<Piece>> for Bound {
+    fn from(pieces: Vec<Piece>) -> Self {
+        Self(pieces)
+    }
+}
+
+impl From<&str> for Bound {
+    fn from(text: &str) -> Self {
+        Self(vec![text.into()])
+    }
+}
+
+impl From<String> for Bound {
+    fn from(text: String) -> Self {
+        Self(vec![text.into()])
+    }
+}
+
+impl fmt::Display for Bound {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.render(core))
+    }
+}
+
+/// A [`Bound`] from its pieces: words (`&str`, `String`) and keys
+/// ([`Key`]), as in `bound!["0 < ", Key("mass"), " < inf"]`.
+#[macro_export]
+macro_rules! bound {
+    ($($piece:expr),* $(,)?) => {
+        $crate::error::Bound::from(vec![$($crate::error::Piece::from($piece)),*])
+    };
+}
+
+/// The core's own names: each key as it is.
+fn core(key: &'static str) -> &'static str {
+    key
+}
 
 /// An invalid parameter: which one, what it was, what is allowed.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamError {
-    /// The parameter's public name (the FMU variable name where there is one).
-    pub name: String,
+    /// The parameter's key (its name in the core).
+    pub name: &'static str,
     /// The offending value, formatted.
     pub value: String,
-    /// The allowed range or set, in words (for example `"0 < mass < inf"`).
-    pub allowed: String,
+    /// The allowed range or set.
+    pub allowed: Bound,
 }
 
 impl ParamError {
     /// A new error for parameter `name` with value `value` outside `allowed`.
-    pub fn new(
-        name: impl Into<String>,
-        value: impl fmt::Display,
-        allowed: impl Into<String>,
-    ) -> Self {
+    pub fn new(name: &'static str, value: impl fmt::Display, allowed: impl Into<Bound>) -> Self {
         Self {
-            name: name.into(),
+            name,
             value: value.to_string(),
             allowed: allowed.into(),
         }
+    }
+
+    /// The message, each key (the parameter's and those of the bound)
+    /// shown as `name` names it.
+    pub fn render(&self, name: impl Fn(&'static str) -> &'static str) -> String {
+        format!(
+            "invalid value {} for `{}`: allowed {}",
+            self.value,
+            name(self.name),
+            self.allowed.render(name)
+        )
     }
 }
 
@@ -46,18 +158,14 @@ pub fn show(x: f64) -> String {
 
 impl ParamError {
     /// A new error for the real parameter `name` (value shown with [`show`]).
-    pub fn real(name: impl Into<String>, value: f64, allowed: impl Into<String>) -> Self {
+    pub fn real(name: &'static str, value: f64, allowed: impl Into<Bound>) -> Self {
         Self::new(name, show(value), allowed)
     }
 }
 
 impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "invalid value {} for `{}`: allowed {}",
-            self.value, self.name, self.allowed
-        )
+        f.write_str(&self.render(core))
     }
 }
 
@@ -67,7 +175,7 @@ impl std::error::Error for ParamError {}
 pub type ParamResult<T> = Result<T, ParamError>;
 
 /// Checks that `value` is finite.
-pub fn finite(name: &str, value: f64) -> ParamResult<f64> {
+pub fn finite(name: &'static str, value: f64) -> ParamResult<f64> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -76,32 +184,40 @@ pub fn finite(name: &str, value: f64) -> ParamResult<f64> {
 }
 
 /// Checks `0 < value < inf`.
-pub fn positive(name: &str, value: f64) -> ParamResult<f64> {
+pub fn positive(name: &'static str, value: f64) -> ParamResult<f64> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(ParamError::real(name, value, format!("0 < {name} < inf")))
+        Err(ParamError::real(
+            name,
+            value,
+            bound!["0 < ", Key(name), " < inf"],
+        ))
     }
 }
 
 /// Checks `0 <= value < inf`.
-pub fn non_negative(name: &str, value: f64) -> ParamResult<f64> {
+pub fn non_negative(name: &'static str, value: f64) -> ParamResult<f64> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
-        Err(ParamError::real(name, value, format!("0 <= {name} < inf")))
+        Err(ParamError::real(
+            name,
+            value,
+            bound!["0 <= ", Key(name), " < inf"],
+        ))
     }
 }
 
 /// Checks `lo <= value <= hi` (and finiteness).
-pub fn in_closed(name: &str, value: f64, lo: f64, hi: f64) -> ParamResult<f64> {
+pub fn in_closed(name: &'static str, value: f64, lo: f64, hi: f64) -> ParamResult<f64> {
     if value.is_finite() && (lo..=hi).contains(&value) {
         Ok(value)
     } else {
         Err(ParamError::new(
             name,
             value,
-            format!("{lo} <= {name} <= {hi}"),
+            bound![format!("{lo} <= "), Key(name), format!(" <= {hi}")],
         ))
     }
 }
@@ -122,10 +238,14 @@ pub fn a_max(mass: f64, force_max: f64) -> ParamResult<f64> {
         Err(ParamError::real(
             "force_max",
             force_max,
-            format!(
-                "force_max/mass = a_max with {:e} <= a_max < inf (mass = {mass:e} gives a_max = {a:e})",
-                f64::MIN_POSITIVE
-            ),
+            bound![
+                Key("force_max"),
+                "/",
+                Key("mass"),
+                format!(" = a_max with {:e} <= a_max < inf (", f64::MIN_POSITIVE),
+                Key("mass"),
+                format!(" = {mass:e} gives a_max = {a:e})"),
+            ],
         ))
     }
 }
@@ -138,7 +258,13 @@ pub fn acceleration_limit(a: f64) -> ParamResult<f64> {
         Err(ParamError::real(
             "a_max",
             a,
-            format!("{:e} <= a_max = force_max/mass < inf", f64::MIN_POSITIVE),
+            bound![
+                format!("{:e} <= a_max = ", f64::MIN_POSITIVE),
+                Key("force_max"),
+                "/",
+                Key("mass"),
+                " < inf",
+            ],
         ))
     }
 }
@@ -163,6 +289,23 @@ mod tests {
     }
 
     #[test]
+    fn a_bound_keeps_the_parameters_it_names_as_keys() {
+        let e = a_max(1e300, 1e-10).unwrap_err();
+        assert_eq!(
+            e.allowed.keys().collect::<Vec<_>>(),
+            ["force_max", "mass", "mass"]
+        );
+        let upper = |k: &'static str| if k == "mass" { "inertia" } else { k };
+        let text = e.render(upper);
+        assert!(text.contains("force_max/inertia = a_max"), "{text}");
+        assert!(!text.contains("mass"), "{text}");
+        assert_eq!(
+            positive("mass", 0.0).unwrap_err().render(upper),
+            "invalid value 0 for `inertia`: allowed 0 < inertia < inf"
+        );
+    }
+
+    #[test]
     fn huge_and_tiny_values_are_shown_in_scientific_notation() {
         assert_eq!(show(1e300), "1e300");
         assert_eq!(show(-2.5e-12), "-2.5e-12");
@@ -184,8 +327,9 @@ mod tests {
         for (mass, force_max) in [(1e-300, 1e300), (1e300, 1e-300), (1e300, 1e-10)] {
             let e = a_max(mass, force_max).unwrap_err();
             assert_eq!(e.name, "force_max");
-            assert!(e.allowed.contains("force_max/mass"), "{e}");
-            assert!(e.allowed.contains(&format!("mass = {mass:e}")), "{e}");
+            let allowed = e.allowed.to_string();
+            assert!(allowed.contains("force_max/mass"), "{e}");
+            assert!(allowed.contains(&format!("mass = {mass:e}")), "{e}");
         }
         assert_eq!(acceleration_limit(2.0), Ok(2.0));
         for a in [0.0, -1.0, 1e-310, f64::INFINITY, f64::NAN] {

@@ -9,7 +9,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{ParamError, ParamResult, non_negative, positive};
+use crate::bound;
+use crate::error::{Key, ParamError, ParamResult, non_negative, positive};
 
 /// The deterministic factor `f` of the resistance to motion.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -46,7 +47,7 @@ impl FrictionShape {
             return Err(ParamError::new(
                 "coulomb_ratio",
                 coulomb_ratio,
-                "0 < coulomb_ratio <= 1 for the Stribeck shape",
+                bound!["0 < ", Key("coulomb_ratio"), " <= 1 for the Stribeck shape"],
             ));
         }
         positive("stribeck_velocity", stribeck_velocity)?;
@@ -64,7 +65,11 @@ impl FrictionShape {
             return Err(ParamError::new(
                 "coulomb_ratio",
                 coulomb_ratio,
-                "0 <= coulomb_ratio <= 1 for the Coulomb + viscous shape",
+                bound![
+                    "0 <= ",
+                    Key("coulomb_ratio"),
+                    " <= 1 for the Coulomb + viscous shape"
+                ],
             ));
         }
         non_negative("viscous_k", viscous_k)?;

@@ -10,7 +10,7 @@ fn base() -> PlantParams {
     PlantParams::new(d)
 }
 
-fn error_name(p: &PlantParams) -> String {
+fn error_name(p: &PlantParams) -> &'static str {
     Plant::new(p).unwrap_err().name
 }
 

@@ -48,7 +48,8 @@ use super::load::AccelRange;
 use super::model::Model;
 use super::posterior::{Estimator, LoadSummary, Summary};
 use super::region::Region;
-use crate::error::{ParamError, ParamResult, positive};
+use crate::bound;
+use crate::error::{Key, ParamError, ParamResult, positive};
 use crate::numerics::root::brent_with;
 
 /// What the actuator can produce.
@@ -394,7 +395,13 @@ impl ClosedLoop {
             return Err(InputError(ParamError::new(
                 "target_velocity",
                 inp.target_velocity,
-                format!("|target_velocity| < velocity_limit = {}", lim.b),
+                bound![
+                    "|",
+                    Key("target_velocity"),
+                    "| < ",
+                    Key("velocity_limit"),
+                    format!(" = {}", lim.b)
+                ],
             )));
         }
         Ok(Frame {

@@ -21,8 +21,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::bound;
 use crate::density::Density;
-use crate::error::{ParamError, ParamResult};
+use crate::error::{Key, ParamError, ParamResult};
 
 /// How the estimate `ν̂` is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -54,12 +55,18 @@ fn check_losses(rule: &str, p: f64, q: f64) -> ParamResult<()> {
     for (name, v) in [("loss_p", p), ("loss_q", q)] {
         if !(v.is_finite() && v > 0.0) {
             let allowed = if v == f64::INFINITY {
-                format!(
-                    "0 < {name} < inf for rule `{rule}` (an infinite loss is rule \
-                     `minimax_no_overshoot` (q = inf) or `minimax_no_sliding` (p = inf))"
-                )
+                bound![
+                    "0 < ",
+                    Key(name),
+                    " < inf for ",
+                    Key("rule"),
+                    format!(
+                        " `{rule}` (an infinite loss is rule `minimax_no_overshoot` (q = inf) \
+                         or `minimax_no_sliding` (p = inf))"
+                    )
+                ]
             } else {
-                format!("0 < {name} < inf")
+                bound!["0 < ", Key(name), " < inf"]
             };
             return Err(ParamError::new(name, v, allowed));
         }
@@ -87,7 +94,11 @@ impl Rule {
                 if nu.is_finite() && nu > -1.0 && nu < 1.0 {
                     Ok(nu)
                 } else {
-                    Err(ParamError::new("nu_hat_fixed", nu, "-1 < nu_hat_fixed < 1"))
+                    Err(ParamError::new(
+                        "nu_hat_fixed",
+                        nu,
+                        bound!["-1 < ", Key("nu_hat_fixed"), " < 1"],
+                    ))
                 }
             }
         }
@@ -229,7 +240,7 @@ mod tests {
         .estimate(&d)
         .unwrap_err();
         assert_eq!(e.name, "loss_q");
-        assert!(e.allowed.contains("minimax_no_overshoot"));
+        assert!(e.allowed.to_string().contains("minimax_no_overshoot"));
         assert_eq!(
             Rule::Minimax { p: 1.0, q: -1.0 }
                 .estimate(&d)

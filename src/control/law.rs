@@ -34,8 +34,9 @@ use super::family::LevelFamily;
 use super::geometry::{CurveLevels, Level, Part};
 use super::load::AccelRange;
 use super::region::{Region, classify};
+use crate::bound;
 use crate::density::Support;
-use crate::error::{ParamError, ParamResult};
+use crate::error::{Key, ParamError, ParamResult};
 use crate::friction::FrictionShape;
 
 /// The closed-loop structures.
@@ -76,7 +77,7 @@ impl VelocityLimit {
                 return Err(ParamError::new(
                     "velocity_limit_tilde",
                     b_tilde,
-                    "0 when velocity_limit = 0 (no limit)",
+                    bound!["0 when ", Key("velocity_limit"), " = 0 (no limit)"],
                 ));
             }
             return Ok(None);
@@ -86,7 +87,13 @@ impl VelocityLimit {
             return Err(ParamError::new(
                 "velocity_limit_tilde",
                 b_tilde,
-                format!("0 <= velocity_limit_tilde <= velocity_limit = {b}"),
+                bound![
+                    "0 <= ",
+                    Key("velocity_limit_tilde"),
+                    " <= ",
+                    Key("velocity_limit"),
+                    format!(" = {b}")
+                ],
             ));
         }
         Ok(Some(Self { b, b_tilde }))
@@ -174,7 +181,11 @@ impl Law {
         params.shape.validate()?;
         let s = params.support;
         if !(params.nu_hat.is_finite() && params.nu_hat > -1.0 && params.nu_hat < 1.0) {
-            return Err(ParamError::new("nu_hat", params.nu_hat, "-1 < nu_hat < 1"));
+            return Err(ParamError::new(
+                "nu_hat",
+                params.nu_hat,
+                bound!["-1 < ", Key("nu_hat"), " < 1"],
+            ));
         }
         let off = if params.structure.is_banded() {
             let off = params.nu_tilde_offset;
@@ -185,10 +196,15 @@ impl Law {
                 return Err(ParamError::new(
                     "nu_tilde_offset",
                     off,
-                    format!(
-                        "0 < nu_tilde_offset < {max_off} (so that -1 < nu_tilde = nu_hat - offset, and \
-                         nu_max + offset < 1 for moving targets)"
-                    ),
+                    bound![
+                        "0 < ",
+                        Key("nu_tilde_offset"),
+                        format!(" < {max_off} (so that -1 < nu_tilde = "),
+                        Key("nu_hat"),
+                        " - offset, and ",
+                        Key("nu_max"),
+                        " + offset < 1 for moving targets)"
+                    ],
                 ));
             }
             off
@@ -227,10 +243,16 @@ impl Law {
             return Err(ParamError::real(
                 "a_max",
                 a,
-                format!(
-                    "force_max/mass_max = {} <= a_max <= force_max/mass_min = {}",
-                    range.lo, range.hi
-                ),
+                bound![
+                    Key("force_max"),
+                    "/",
+                    Key("mass_max"),
+                    format!(" = {} <= a_max <= ", range.lo),
+                    Key("force_max"),
+                    "/",
+                    Key("mass_min"),
+                    format!(" = {}", range.hi)
+                ],
             ));
         }
         if range.is_point() {

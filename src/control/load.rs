@@ -14,7 +14,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{ParamError, ParamResult, positive};
+use crate::bound;
+use crate::error::{Key, ParamError, ParamResult, positive};
 
 /// The told mass and its support (kg; the rotational twins: the inertia,
 /// kg·m²), `0 < min <= mass <= max`.
@@ -50,14 +51,33 @@ impl MassSupport {
             return Err(ParamError::real(
                 "mass_min",
                 mass_min,
-                format!("0 < mass_min <= mass = {mass} (0 = mass: the mass is known)"),
+                bound![
+                    "0 < ",
+                    Key("mass_min"),
+                    " <= ",
+                    Key("mass"),
+                    format!(" = {mass} (0 = "),
+                    Key("mass"),
+                    ": the ",
+                    Key("mass"),
+                    " is known)"
+                ],
             ));
         }
         if !(max.is_finite() && max >= mass) {
             return Err(ParamError::real(
                 "mass_max",
                 mass_max,
-                format!("mass = {mass} <= mass_max < inf (0 = mass: the mass is known)"),
+                bound![
+                    Key("mass"),
+                    format!(" = {mass} <= "),
+                    Key("mass_max"),
+                    " < inf (0 = ",
+                    Key("mass"),
+                    ": the ",
+                    Key("mass"),
+                    " is known)"
+                ],
             ));
         }
         Ok(Self { mass, min, max })
@@ -76,18 +96,20 @@ impl MassSupport {
         if self.is_point() {
             return Ok((told, AccelRange::known(told)));
         }
-        let end = |name: &str, mass: f64| {
+        let end = |name: &'static str, mass: f64| {
             let a = force_max / mass;
             crate::error::acceleration_limit(a).map_err(|_| {
                 ParamError::real(
                     name,
                     mass,
-                    format!(
-                        "force_max/{name} = a_max with {:e} <= a_max < inf (force_max = {} gives \
-                         a_max = {a:e})",
-                        f64::MIN_POSITIVE,
-                        crate::error::show(force_max)
-                    ),
+                    bound![
+                        Key("force_max"),
+                        "/",
+                        Key(name),
+                        format!(" = a_max with {:e} <= a_max < inf (", f64::MIN_POSITIVE),
+                        Key("force_max"),
+                        format!(" = {} gives a_max = {a:e})", crate::error::show(force_max))
+                    ],
                 )
             })
         };
@@ -162,7 +184,7 @@ mod tests {
         ] {
             let e = MassSupport::from_parameters(2.0, min, max).unwrap_err();
             assert_eq!(e.name, name, "{min} {max}: {e}");
-            assert!(e.allowed.contains("mass = 2"), "{e}");
+            assert!(e.allowed.to_string().contains("mass = 2"), "{e}");
         }
         assert_eq!(
             MassSupport::from_parameters(0.0, 0.0, 0.0)
@@ -187,7 +209,7 @@ mod tests {
             .accel(1e10)
             .unwrap_err();
         assert_eq!(e.name, "mass_min", "{e}");
-        assert!(e.allowed.contains("force_max/mass_min"), "{e}");
+        assert!(e.allowed.to_string().contains("force_max/mass_min"), "{e}");
         let e = MassSupport::from_parameters(1.0, 0.0, 1e300)
             .unwrap()
             .accel(1e-10)

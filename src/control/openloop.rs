@@ -26,7 +26,8 @@ use std::ops::Range;
 
 use super::oracle::{Mechanics, Optimal, OracleError, ShootingOptions, coulomb_constant, shoot};
 use super::region::Region;
-use crate::error::{ParamError, ParamResult};
+use crate::bound;
+use crate::error::{Key, ParamError, ParamResult};
 use crate::plant::process::{FrictionProcess, ProcessKind};
 
 /// Which open-loop structure.
@@ -161,7 +162,11 @@ impl OpenLoop {
         progress: &dyn Fn(usize, usize),
     ) -> ParamResult<Self> {
         if p.samples < 1 {
-            return Err(ParamError::new("mc_samples", p.samples, "mc_samples >= 1"));
+            return Err(ParamError::new(
+                "mc_samples",
+                p.samples,
+                bound![Key("mc_samples"), " >= 1"],
+            ));
         }
         for (name, v) in [
             ("start_position", p.start.0),
@@ -175,8 +180,17 @@ impl OpenLoop {
             return Err(ParamError::new(
                 "start_position",
                 format!("({}, {})", p.start.0, p.start.1),
-                "a start state (start_position, start_velocity) different from the target \
-                 (target_position, target_velocity)",
+                bound![
+                    "a start state (",
+                    Key("start_position"),
+                    ", ",
+                    Key("start_velocity"),
+                    ") different from the target (",
+                    Key("target_position"),
+                    ", ",
+                    Key("target_velocity"),
+                    ")"
+                ],
             ));
         }
         let threads = threads.max(1);

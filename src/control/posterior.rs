@@ -96,10 +96,11 @@ use serde::{Deserialize, Serialize};
 use super::decision::Rule;
 use super::load::AccelRange;
 use super::pair::{Credible, PairBox, Quadratic};
+use crate::bound;
 use crate::density::{
     Density, Support, std_normal_cdf, std_normal_pdf, std_normal_quantile, std_normal_sf,
 };
-use crate::error::{ParamError, ParamResult};
+use crate::error::{Key, ParamError, ParamResult};
 use crate::friction::FrictionShape;
 
 /// How the level changes while the body moves: what the evidence forgets.
@@ -365,7 +366,11 @@ impl Estimator {
                 return Err(ParamError::new(
                     "adaptation",
                     "posterior",
-                    "none with rule = fixed (a fixed estimate is not learned)",
+                    bound![
+                        "none with ",
+                        Key("rule"),
+                        " = fixed (a fixed estimate is not learned)"
+                    ],
                 ));
             }
             Rule::Bayes { p, q } | Rule::Minimax { p, q } => {
@@ -412,10 +417,16 @@ impl Estimator {
             return Err(ParamError::real(
                 "a_max",
                 told,
-                format!(
-                    "force_max/mass_max = {} <= a_max <= force_max/mass_min = {}",
-                    range.lo, range.hi
-                ),
+                bound![
+                    Key("force_max"),
+                    "/",
+                    Key("mass_max"),
+                    format!(" = {} <= a_max <= ", range.lo),
+                    Key("force_max"),
+                    "/",
+                    Key("mass_min"),
+                    format!(" = {}", range.hi)
+                ],
             ));
         }
         if range.is_point() {
@@ -916,14 +927,14 @@ pub fn check(credibility: f64, noise: f64) -> ParamResult<()> {
         return Err(ParamError::new(
             "credibility",
             credibility,
-            "0.5 < credibility < 1",
+            bound!["0.5 < ", Key("credibility"), " < 1"],
         ));
     }
     if !(noise.is_finite() && noise > 0.0) {
         return Err(ParamError::new(
             "adaptation_noise",
             noise,
-            "0 < adaptation_noise < inf",
+            bound!["0 < ", Key("adaptation_noise"), " < inf"],
         ));
     }
     Ok(())

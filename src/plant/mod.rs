@@ -102,8 +102,9 @@ use self::delay::DelayLine;
 use self::integrate::{Kinematics, Motion};
 pub use self::process::{FrictionProcess, ProcessKind};
 use self::sensor::Sensors;
+use crate::bound;
 use crate::density::Density;
-use crate::error::{ParamError, ParamResult, finite, in_closed, non_negative, positive};
+use crate::error::{Key, ParamError, ParamResult, finite, in_closed, non_negative, positive};
 use crate::friction::FrictionShape;
 use crate::numerics::ode::{OdeError, Options};
 
@@ -209,12 +210,7 @@ pub enum StepError {
 impl std::fmt::Display for StepError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Self::NonFiniteForce { force } => {
-                write!(
-                    f,
-                    "invalid value {force} for `force`: allowed a finite number"
-                )
-            }
+            Self::NonFiniteForce { force } => non_finite_force(*force).fmt(f),
             Self::InvalidStepSize { h } => write!(
                 f,
                 "invalid communication step size {h}: allowed 0 < step size < inf"
@@ -226,6 +222,22 @@ impl std::fmt::Display for StepError {
                     "more than 100000 stick/slip switches in one step at t = {time}"
                 )
             }
+        }
+    }
+}
+
+/// The input `force` that is NaN or infinite.
+fn non_finite_force(force: f64) -> ParamError {
+    ParamError::new("force", force, "a finite number")
+}
+
+impl StepError {
+    /// The invalid input as a parameter error, by its key (`force`), where
+    /// the error is one.
+    pub fn as_param(&self) -> Option<ParamError> {
+        match *self {
+            Self::NonFiniteForce { force } => Some(non_finite_force(force)),
+            _ => None,
         }
     }
 }
@@ -676,7 +688,11 @@ impl Config {
 }
 
 fn tolerance(value: f64) -> ParamResult<f64> {
-    let allowed = format!("{TOLERANCE_MIN:e} <= tolerance <= {TOLERANCE_MAX}");
+    let allowed = bound![
+        format!("{TOLERANCE_MIN:e} <= "),
+        Key("tolerance"),
+        format!(" <= {TOLERANCE_MAX}")
+    ];
     positive("tolerance", value)?;
     if (TOLERANCE_MIN..=TOLERANCE_MAX).contains(&value) {
         Ok(value)

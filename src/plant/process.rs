@@ -59,8 +59,9 @@ use rand_core::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 
 use super::rank_map::{RankMap, Shared};
+use crate::bound;
 use crate::density::{Density, std_normal_quantile};
-use crate::error::{ParamResult, finite, positive};
+use crate::error::{Key, ParamResult, finite, positive};
 
 /// The shortest correlation time of the `ou` process (s): 10 µs, far
 /// below any mechanical friction variation, and at most about 3000 grid
@@ -158,7 +159,7 @@ impl FrictionProcess {
                     return Err(crate::error::ParamError::real(
                         "tau",
                         tau,
-                        format!("{TAU_MIN:e} <= tau < inf (s)"),
+                        bound![format!("{TAU_MIN:e} <= "), Key("tau"), " < inf (s)"],
                     ));
                 }
                 Law::Ou(Ou::new(RankMap::tabulated(density), tau, t_start, seed))
@@ -172,7 +173,7 @@ impl FrictionProcess {
                     return Err(crate::error::ParamError::real(
                         "ell",
                         ell,
-                        format!("{ELL_MIN:e} <= ell < inf (m)"),
+                        bound![format!("{ELL_MIN:e} <= "), Key("ell"), " < inf (m)"],
                     ));
                 }
                 Law::Position(Field::new(RankMap::tabulated(density), ell, seed))

@@ -10,6 +10,7 @@
 //! same tables and glue, by a mapping of names, units and descriptions.
 
 pub mod controller;
+pub mod failure;
 pub mod params;
 pub mod plant;
 pub mod rotational;

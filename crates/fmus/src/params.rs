@@ -1,13 +1,15 @@
 //! Reading the parameters both FMUs share into the core's types: the
 //! friction shape, the density of the level, the process and the seed. The
 //! core's constructors validate them; every error is the core's
-//! [`ParamError`], naming the FMU variable.
+//! [`ParamError`], naming the parameter by its key (the translational
+//! FMU variable's name; [`crate::failure`] renders it in each FMU's names).
 
 use crate::types::{Density, FrictionModel, Process};
 use fmi_runtime::{EnumVar, IntegerVar, RealVar, StringVar, Values};
 use fmi_schema::{Enumeration, Variable};
+use rtoc::bound;
 use rtoc::density::{DensityKind, Support};
-use rtoc::error::{ParamError, ParamResult};
+use rtoc::error::{Key, ParamError, ParamResult};
 use rtoc::friction::FrictionShape;
 use rtoc::plant::process::ProcessKind;
 
@@ -142,7 +144,8 @@ impl Shared {
     /// `seed`, `0 <= seed`.
     pub fn seed(&self, v: &Values) -> ParamResult<u64> {
         let s = v.integer(self.seed);
-        u64::try_from(s).map_err(|_| ParamError::new("seed", s, "0 <= seed <= 2147483647"))
+        u64::try_from(s)
+            .map_err(|_| ParamError::new("seed", s, bound!["0 <= ", Key("seed"), " <= 2147483647"]))
     }
 }
 

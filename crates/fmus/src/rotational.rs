@@ -9,21 +9,22 @@
 //! it to a table. The value references stay the positions in the table, so
 //! the glue's handles ([`crate::controller::variables::var`], ...) reach the
 //! same slots in a twin, and [`Rotational`] runs the translational model
-//! unchanged behind the rotational table. The model's messages name the
-//! core's (translational) parameters; [`Rotational`] passes them through
-//! [`translate`], so a message of a twin names the twin's variables.
+//! unchanged behind the rotational table. The glue fails by the core's
+//! keys (the translational names, [`crate::failure`]); [`Rotational`]
+//! renders each key by its rotational [`name`], so a message of a twin
+//! names the twin's variables.
 //!
 //! An entry whose translational name is in neither table is harmless (it
 //! renames nothing); a variable of a table with a length, force or mass
 //! unit and no entry fails the tests (`every_dimensional_variable_is_mapped`).
 
-use std::borrow::Cow;
 use std::sync::LazyLock;
 
 use fmi_runtime::{Experiment, Logger, Model, ModelError, Values};
 use fmi_schema::{Dependencies, ModelInfo, Unit, Variable};
 
 use crate::controller::{self, Controller};
+use crate::failure::{Failure, Keyed};
 use crate::plant::{self, Plant};
 
 /// One translational variable's rotational name, unit and description.
@@ -438,52 +439,14 @@ pub fn rotate(
     )
 }
 
-/// A message of the model with every translational variable name that the
-/// mapping renames replaced by its rotational name (whole identifiers only:
-/// `force_max` becomes `torque_max`, `velocity_limit` stays).
-pub fn translate(message: &str) -> Cow<'_, str> {
-    let is_word = |c: char| c.is_ascii_alphanumeric() || c == '_';
-    let mut out = String::new();
-    let mut copied = 0;
-    let mut rest = message.char_indices().peekable();
-    while let Some((start, c)) = rest.next() {
-        if !is_word(c) {
-            continue;
-        }
-        let mut end = start + c.len_utf8();
-        while let Some(&(i, c)) = rest.peek() {
-            if !is_word(c) {
-                break;
-            }
-            end = i + c.len_utf8();
-            rest.next();
-        }
-        let word = &message[start..end];
-        let renamed = name(word);
-        if renamed != word {
-            out.push_str(&message[copied..start]);
-            out.push_str(renamed);
-            copied = end;
-        }
-    }
-    if copied == 0 {
-        return Cow::Borrowed(message);
-    }
-    out.push_str(&message[copied..]);
-    Cow::Owned(out)
-}
-
-fn translated(error: ModelError) -> ModelError {
-    let mut messages = error.messages().iter().map(|m| translate(m).into_owned());
-    let mut out = ModelError::new(messages.next().unwrap_or_default());
-    for m in messages {
-        out.push(m);
-    }
-    out
+/// A failure of the glue in the twins' names: each key (a translational
+/// variable's name) by its rotational name.
+fn rotational(failure: Failure) -> ModelError {
+    failure.render(name)
 }
 
 /// A translational model that has a rotational twin.
-pub trait Twin: Model {
+pub trait Twin: Keyed {
     /// The twin's table.
     fn rotational_info() -> &'static ModelInfo;
 }
@@ -524,7 +487,7 @@ pub fn all() -> [&'static ModelInfo; 2] {
 }
 
 /// The rotational twin of the model `M`: `M` itself behind `M`'s
-/// rotational table, its messages translated.
+/// rotational table, its failures rendered in the twin's names.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Rotational<M>(M);
 
@@ -540,9 +503,9 @@ impl<M: Twin> Model for Rotational<M> {
         experiment: &Experiment,
         log: &Logger,
     ) -> Result<Self, ModelError> {
-        M::initialize(values, experiment, log)
+        M::initialize_keyed(values, experiment, log)
             .map(Self)
-            .map_err(translated)
+            .map_err(rotational)
     }
 
     fn memory(&self) -> Self::Memory {
@@ -555,9 +518,9 @@ impl<M: Twin> Model for Rotational<M> {
         memory: Self::Memory,
         log: &Logger,
     ) -> Result<Self, ModelError> {
-        M::restore(values, experiment, memory, log)
+        M::restore_keyed(values, experiment, memory, log)
             .map(Self)
-            .map_err(translated)
+            .map_err(rotational)
     }
 
     fn reuse(&self, values: &Values, memory: Self::Memory) -> Result<Self, Self::Memory> {
@@ -572,8 +535,8 @@ impl<M: Twin> Model for Rotational<M> {
         log: &Logger,
     ) -> Result<(), ModelError> {
         self.0
-            .calculate_outputs(values, time, log)
-            .map_err(translated)
+            .calculate_outputs_keyed(values, time, log)
+            .map_err(rotational)
     }
 
     #[inline]
@@ -584,7 +547,9 @@ impl<M: Twin> Model for Rotational<M> {
         step: f64,
         log: &Logger,
     ) -> Result<(), ModelError> {
-        self.0.do_step(values, time, step, log).map_err(translated)
+        self.0
+            .do_step_keyed(values, time, step, log)
+            .map_err(rotational)
     }
 }
 
@@ -762,16 +727,28 @@ mod tests {
 
     #[test]
     fn messages_name_the_rotational_variables() {
+        let message = |e: rtoc::ParamError| Failure::from(e).render(name).to_string();
         assert_eq!(
-            translate("invalid value 0 for `mass`: allowed 0 < mass < inf"),
+            message(rtoc::error::positive("mass", 0.0).unwrap_err()),
             "invalid value 0 for `inertia`: allowed 0 < inertia < inf"
         );
-        assert_eq!(
-            translate("|target_velocity| < velocity_limit = 1; force_max/mass"),
-            "|target_angular_velocity| < velocity_limit = 1; torque_max/inertia"
+        let e = rtoc::error::a_max(1e300, 1e-10).unwrap_err();
+        assert!(
+            message(e).contains("torque_max/inertia = a_max"),
+            "the bound's keys are renamed, a_max is no variable"
         );
-        assert!(matches!(translate("nu_min <= nu_max"), Cow::Borrowed(_)));
-        assert_eq!(translate(&translate("force")), "torque");
+        let e = rtoc::control::load::MassSupport::from_parameters(2.0, 3.0, 0.0).unwrap_err();
+        assert_eq!(
+            message(e),
+            "invalid value 3 for `inertia_min`: allowed 0 < inertia_min <= inertia = 2 \
+             (0 = inertia: the inertia is known)"
+        );
+        // words that name no variable stay, however they are spelt
+        let e = rtoc::error::ParamError::new("nu_min", 0.5, "the force is a word here");
+        assert_eq!(
+            message(e),
+            "invalid value 0.5 for `nu_min`: allowed the force is a word here"
+        );
     }
 
     #[test]

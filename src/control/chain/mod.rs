@@ -54,7 +54,8 @@ use self::membership::{Anchor, Membership, READING_BOUND, narrow};
 use super::controller::{Actuator, ClosedLoop, Decision, InputError, Mode};
 use super::inputs::Inputs;
 use super::region::Region;
-use crate::error::{ParamError, ParamResult, non_negative};
+use crate::bound;
+use crate::error::{Key, ParamError, ParamResult, non_negative};
 
 /// The longest dead time and lag the chain model accepts (s).
 pub const CHAIN_TIME_MAX: f64 = 1.0;
@@ -143,10 +144,14 @@ impl ChainParams {
                 return Err(ParamError::real(
                     name,
                     value,
-                    format!(
-                        "0 <= {name} <= {CHAIN_TIME_MAX} s (the controller predicts the chain \
-                         with its own model, open loop over this time)"
-                    ),
+                    bound![
+                        "0 <= ",
+                        Key(name),
+                        format!(
+                            " <= {CHAIN_TIME_MAX} s (the controller predicts the chain with its \
+                             own model, open loop over this time)"
+                        )
+                    ],
                 ));
             }
         }
@@ -156,9 +161,17 @@ impl ChainParams {
             return Err(ParamError::new(
                 "position_noise",
                 0.0,
-                "position_noise > 0 with velocity_input = false: the velocity is estimated from \
-                 the position input, and the filter needs its noise (for an encoder of \
-                 resolution r, r/sqrt(12))",
+                bound![
+                    Key("position_noise"),
+                    " > 0 with ",
+                    Key("velocity_input"),
+                    " = false: the ",
+                    Key("velocity"),
+                    " is estimated from the ",
+                    Key("position"),
+                    " input, and the filter needs its noise (for an encoder of resolution r, \
+                     r/sqrt(12))"
+                ],
             ));
         }
         Ok(())

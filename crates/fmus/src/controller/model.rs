@@ -18,10 +18,12 @@ use std::sync::Arc;
 use serde::{Deserialize, Serialize};
 
 use super::variables::var;
+use crate::failure::{Failure, Keyed};
 use crate::params;
 use crate::types;
-use fmi_runtime::{Experiment, Logger, Model, ModelError, Values};
+use fmi_runtime::{Experiment, Logger, Model, Values};
 use fmi_schema::ModelInfo;
+use rtoc::bound;
 use rtoc::control::chain::{Chain, ChainMemory, ChainParams, Step};
 use rtoc::control::controller::{
     Actuator, ClosedLoop, ControllerParams, Decision, InputError, Inputs, Memory as LoopMemory,
@@ -32,7 +34,7 @@ use rtoc::control::load::{AccelRange, MassSupport};
 use rtoc::control::openloop::{OpenLoop, OpenLoopKind, OpenLoopParams};
 use rtoc::control::oracle::Mechanics;
 use rtoc::control::posterior::{self, AdaptationParams, Estimator, Memory as LevelMemory};
-use rtoc::error::{ParamError, non_negative, positive};
+use rtoc::error::{Key, ParamError, non_negative, positive};
 use rtoc::plant::process::{FrictionProcess, ProcessKind};
 
 /// An open-loop profile (shared: it never changes once planned), the time
@@ -115,7 +117,7 @@ impl Memo {
 /// the hot path only passes the decision on).
 #[cold]
 #[inline(never)]
-fn input_failed(e: InputError) -> ModelError {
+fn input_failed(e: InputError) -> Failure {
     e.into()
 }
 
@@ -219,7 +221,7 @@ impl Controller {
     /// The decision at `time` for the current inputs: what the outputs
     /// show and what `fmi2DoStep` commits.
     #[inline(always)]
-    fn decide(&mut self, inputs: &Inputs, time: f64) -> Result<Decision, ModelError> {
+    fn decide(&mut self, inputs: &Inputs, time: f64) -> Result<Decision, Failure> {
         let inputs = *inputs;
         let period = self.period();
         if let Some(m) = &self.memo
@@ -304,8 +306,12 @@ impl Controller {
             return Err(ParamError::new(
                 name,
                 value,
-                "0 (true for velocity_input) with an open-loop structure: only the closed-loop \
-                 structures compensate the drive chain",
+                bound![
+                    "0 (true for ",
+                    Key("velocity_input"),
+                    ") with an open-loop structure: only the closed-loop structures compensate \
+                     the drive chain"
+                ],
             ));
         }
         if closed.posterior().is_some() {
@@ -315,9 +321,17 @@ impl Controller {
                 return Err(ParamError::new(
                     "velocity_input",
                     "false",
-                    "true with adaptation = posterior, unless actuator_time_constant > 0 and \
-                     friction_model = coulomb (the level is then learnt from the position \
-                     readings)",
+                    bound![
+                        "true with ",
+                        Key("adaptation"),
+                        " = posterior, unless ",
+                        Key("actuator_time_constant"),
+                        " > 0 and ",
+                        Key("friction_model"),
+                        " = coulomb (the level is then learnt from the ",
+                        Key("position"),
+                        " readings)"
+                    ],
                 ));
             }
             // noisy readings alone it fits itself, without the chain
@@ -336,7 +350,7 @@ impl Controller {
         closed: &ClosedLoop,
         mechanics: Mechanics,
         actuator: Actuator,
-    ) -> Result<Plan, ModelError> {
+    ) -> Result<Plan, Failure> {
         if kind == OpenLoopKind::ExpectedControl && actuator == Actuator::OnOff {
             return Err(ParamError::new(
                 "actuator",
@@ -347,8 +361,9 @@ impl Controller {
         }
         let samples = v.integer(var::MC_SAMPLES);
         // a negative count is no `usize`; the open loop's parameters reject 0
-        let samples = usize::try_from(samples)
-            .map_err(|_| ParamError::new("mc_samples", samples, "mc_samples >= 1"))?;
+        let samples = usize::try_from(samples).map_err(|_| {
+            ParamError::new("mc_samples", samples, bound![Key("mc_samples"), " >= 1"])
+        })?;
         let s = var::SHARED;
         let density = s.density(v)?;
         let seed = s.seed(v)?;
@@ -427,22 +442,6 @@ impl Model for Controller {
         }
     }
 
-    fn restore(
-        v: &Values,
-        experiment: &Experiment,
-        memory: ControllerMemory,
-        log: &Logger,
-    ) -> Result<Self, ModelError> {
-        let mut planned = v.clone();
-        if let Some((position, velocity)) = memory.planned_target {
-            planned.set_real(var::TARGET_POSITION, position);
-            planned.set_real(var::TARGET_VELOCITY, velocity);
-        }
-        let mut controller = Self::initialize(&planned, experiment, log)?;
-        controller.put_back(memory);
-        Ok(controller)
-    }
-
     /// The same parameters: the curves, the chain's tables and an open
     /// loop's profile are this model's (shared); an open loop planned for
     /// another target is planned again (`restore`).
@@ -464,7 +463,31 @@ impl Model for Controller {
         Ok(controller)
     }
 
-    fn initialize(v: &Values, experiment: &Experiment, log: &Logger) -> Result<Self, ModelError> {
+    crate::translational_calls!();
+}
+
+impl Keyed for Controller {
+    fn restore_keyed(
+        v: &Values,
+        experiment: &Experiment,
+        memory: ControllerMemory,
+        log: &Logger,
+    ) -> Result<Self, Failure> {
+        let mut planned = v.clone();
+        if let Some((position, velocity)) = memory.planned_target {
+            planned.set_real(var::TARGET_POSITION, position);
+            planned.set_real(var::TARGET_VELOCITY, velocity);
+        }
+        let mut controller = Self::initialize_keyed(&planned, experiment, log)?;
+        controller.put_back(memory);
+        Ok(controller)
+    }
+
+    fn initialize_keyed(
+        v: &Values,
+        experiment: &Experiment,
+        log: &Logger,
+    ) -> Result<Self, Failure> {
         let s = var::SHARED;
         let force_max = v.real(s.force_max);
         let mass = MassSupport::from_parameters(
@@ -486,11 +509,15 @@ impl Model for Controller {
             return Err(ParamError::real(
                 name,
                 value,
-                format!(
-                    "0 or mass = {} with an open-loop structure (a known mass: its plan draws \
-                     realisations of the level for the told mass)",
-                    mass.mass
-                ),
+                bound![
+                    "0 or ",
+                    Key("mass"),
+                    format!(" = {} with an open-loop structure (a known ", mass.mass),
+                    Key("mass"),
+                    ": its plan draws realisations of the level for the told ",
+                    Key("mass"),
+                    ")"
+                ],
             )
             .into());
         }
@@ -567,12 +594,12 @@ impl Model for Controller {
         })
     }
 
-    fn calculate_outputs(
+    fn calculate_outputs_keyed(
         &mut self,
         v: &mut Values,
         time: f64,
         _log: &Logger,
-    ) -> Result<(), ModelError> {
+    ) -> Result<(), Failure> {
         let inputs = self.inputs(v);
         let d = self.decide(&inputs, time)?;
         let (x, x2) = match &self.chain_step {
@@ -623,13 +650,13 @@ impl Model for Controller {
         Ok(())
     }
 
-    fn do_step(
+    fn do_step_keyed(
         &mut self,
         v: &mut Values,
         time: f64,
         step: f64,
         log: &Logger,
-    ) -> Result<(), ModelError> {
+    ) -> Result<(), Failure> {
         let inputs = self.inputs(v);
         let d = self.decide(&inputs, time)?;
         if let Some(chain) = &self.chain {

@@ -12,7 +12,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::variables::var;
-use fmi_runtime::{Experiment, Logger, Model, ModelError, Values};
+use crate::failure::{Failure, Keyed};
+use fmi_runtime::{Experiment, Logger, Model, Values};
 use fmi_schema::ModelInfo;
 use rtoc::plant::{Memory as CoreMemory, Plant as Core, PlantParams};
 
@@ -48,18 +49,6 @@ impl Model for Plant {
         }
     }
 
-    fn restore(
-        v: &Values,
-        experiment: &Experiment,
-        memory: PlantMemory,
-        log: &Logger,
-    ) -> Result<Self, ModelError> {
-        let mut plant = Self::initialize(v, experiment, log)?;
-        plant.core.restore(memory.core);
-        plant.stops = memory.stops;
-        Ok(plant)
-    }
-
     /// The same parameters: the friction process (its realisation's
     /// tables) is this plant's; its caches hold the same values.
     fn reuse(&self, _v: &Values, memory: PlantMemory) -> Result<Self, PlantMemory> {
@@ -69,7 +58,27 @@ impl Model for Plant {
         Ok(plant)
     }
 
-    fn initialize(v: &Values, experiment: &Experiment, log: &Logger) -> Result<Self, ModelError> {
+    crate::translational_calls!();
+}
+
+impl Keyed for Plant {
+    fn restore_keyed(
+        v: &Values,
+        experiment: &Experiment,
+        memory: PlantMemory,
+        log: &Logger,
+    ) -> Result<Self, Failure> {
+        let mut plant = Self::initialize_keyed(v, experiment, log)?;
+        plant.core.restore(memory.core);
+        plant.stops = memory.stops;
+        Ok(plant)
+    }
+
+    fn initialize_keyed(
+        v: &Values,
+        experiment: &Experiment,
+        log: &Logger,
+    ) -> Result<Self, Failure> {
         // The variables to the core's parameters, which `Core::new` validates.
         let s = var::SHARED;
         let mut p = PlantParams::new(s.density(v)?);
@@ -99,7 +108,7 @@ impl Model for Plant {
         p.start_time = experiment.start_time;
         let core = Core::new(&p)?;
         // The events name no unit or body: the rotational twin logs them
-        // as they are (its error messages are translated, crate::rotational).
+        // as they are (its errors are rendered in its names, crate::rotational).
         log.event(&format!(
             "plant ready: a_max = {}, nu(t0) = {}, integrator tolerance {}",
             core.a_max(),
@@ -109,12 +118,12 @@ impl Model for Plant {
         Ok(Self { core, stops: 0 })
     }
 
-    fn calculate_outputs(
+    fn calculate_outputs_keyed(
         &mut self,
         v: &mut Values,
         _time: f64,
         _log: &Logger,
-    ) -> Result<(), ModelError> {
+    ) -> Result<(), Failure> {
         let out = self.core.outputs(v.real(var::FORCE));
         v.set_real(var::POSITION, out.position);
         v.set_real(var::VELOCITY, out.velocity);
@@ -129,13 +138,13 @@ impl Model for Plant {
         Ok(())
     }
 
-    fn do_step(
+    fn do_step_keyed(
         &mut self,
         v: &mut Values,
         time: f64,
         step: f64,
         log: &Logger,
-    ) -> Result<(), ModelError> {
+    ) -> Result<(), Failure> {
         let force = v.real(var::FORCE);
         self.core.step_to(force, time + step)?;
         let stops = self.core.stop_count();
