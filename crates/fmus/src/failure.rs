@@ -64,7 +64,7 @@ impl From<StepError> for Failure {
 
 /// The calls of an FMU's model that can fail, failing with keyed
 /// [`Failure`]s: the glue of both FMUs. Each FMI model built on it (the
-/// FMU's own, [`translational_calls!`], and its rotational twin's,
+/// FMU's own, [`translational_calls!`](crate::translational_calls), and its rotational twin's,
 /// [`crate::rotational::Rotational`]) renders them in its own names.
 pub trait Keyed: fmi_runtime::Model {
     /// [`Model::initialize`](fmi_runtime::Model::initialize), failing by keys.

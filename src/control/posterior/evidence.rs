@@ -100,7 +100,7 @@ pub struct Evidence {
     pub(super) pair: [f64; 3],
     /// The friction shape at the end of the last step that counted,
     /// `(velocity, f(velocity))`: the Simpson mean of the next step starts
-    /// at that reading ([`Estimator::step_shape`]). Derived from the
+    /// at that reading ([`Estimator::step_shape`](super::Estimator::step_shape)). Derived from the
     /// readings and used only for the same bits, so not serialized: a
     /// restored estimate evaluates it again, to the same bits.
     #[serde(skip)]
