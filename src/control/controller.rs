@@ -42,12 +42,14 @@ use serde::{Deserialize, Serialize};
 use super::adaptive::{Adaptive, AdaptiveMemory};
 use super::family::LevelFamily;
 use super::geometry::Part;
+pub use super::inputs::Inputs;
 use super::law::{Law, LawParams, LawValue, Structure};
 use super::load::AccelRange;
 use super::model::Model;
 use super::posterior::{Estimator, LoadSummary, Summary};
 use super::region::Region;
-use crate::error::{ParamError, ParamResult, positive};
+use crate::bound;
+use crate::error::{Key, ParamError, ParamResult, positive};
 use crate::numerics::root::brent_with;
 
 /// What the actuator can produce.
@@ -70,19 +72,6 @@ pub struct ControllerParams {
     pub position_tolerance: f64,
     /// `velocity_tolerance` (m/s), `> 0`.
     pub velocity_tolerance: f64,
-}
-
-/// The measured state and the target at one communication point.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Inputs {
-    /// `position` (m).
-    pub position: f64,
-    /// `velocity` (m/s).
-    pub velocity: f64,
-    /// `target_position` `p_f` (m).
-    pub target_position: f64,
-    /// `target_velocity` `w_f` (m/s).
-    pub target_velocity: f64,
 }
 
 /// What the controller does in a step (for logging and tests).
@@ -406,7 +395,13 @@ impl ClosedLoop {
             return Err(InputError(ParamError::new(
                 "target_velocity",
                 inp.target_velocity,
-                format!("|target_velocity| < velocity_limit = {}", lim.b),
+                bound![
+                    "|",
+                    Key("target_velocity"),
+                    "| < ",
+                    Key("velocity_limit"),
+                    format!(" = {}", lim.b)
+                ],
             )));
         }
         Ok(Frame {
