@@ -17,9 +17,8 @@
 use std::collections::BTreeSet;
 use std::path::Path;
 
-use crate::fmu::rel;
 use crate::platform::{Fmi, Os, Platform};
-use crate::util::{Result, output};
+use crate::util::{Result, output, rel};
 
 /// The C functions an FMU of `fmi` exports: the names of the FMI runtime's
 /// declarative table of C functions, the one its fronts are generated

@@ -42,7 +42,8 @@ pub fn build_native() -> Result<()> {
 }
 
 /// `cargo xtask campaign CONFIG [--out DIR] [--scheduler tcp://host:8786] [--workers N] [--fresh] [--check]`
-/// or `cargo xtask campaign --bench [--quick]` (as `cargo xtask bench campaign`).
+/// (`cargo xtask campaign --bench [--quick]`, the same as `cargo xtask
+/// bench campaign`, is dispatched to the bench by `main`).
 pub fn run_cli(args: &[String]) -> Result<()> {
     if args.is_empty() {
         return Err(
@@ -52,10 +53,7 @@ pub fn run_cli(args: &[String]) -> Result<()> {
     crate::fmu::build()?;
     build_native()?;
     let python = crate::tests::venv()?;
-    let (module, rest) = match args[0].as_str() {
-        "--bench" => return crate::bench::run_campaign(&args[1..]),
-        _ => ("rtoc_campaign", args),
-    };
+    let (module, rest) = ("rtoc_campaign", args); // the package's command line
     // the working directory stays the caller's: relative paths in the arguments hold
     run(Command::new(python)
         .args(["-m", module])

@@ -28,9 +28,8 @@ use std::time::Instant;
 
 use fmi_schema::{ModelInfo, VarType};
 
-use crate::fmu::rel;
 use crate::platform::{self, Fmi, LINUX_X86_64, Os, Platform};
-use crate::util::{Result, root, run, write_if_changed};
+use crate::util::{Result, rel, root, run, write_if_changed};
 
 /// How far a value may differ from the Linux x86-64 one (relative to the
 /// larger magnitude) where the maths libraries differ.

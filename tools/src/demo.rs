@@ -64,7 +64,7 @@ pub fn run() -> Result<()> {
         "FMUs for other tools: {}",
         archives
             .iter()
-            .map(|a| crate::fmu::rel(a))
+            .map(|a| crate::util::rel(a))
             .collect::<Vec<_>>()
             .join(", ")
     );

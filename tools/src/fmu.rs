@@ -6,7 +6,7 @@ use fmi_schema::{ModelInfo, docs, xml};
 
 use crate::binary;
 use crate::platform::{self, Os, Platform};
-use crate::util::{Result, cargo, root, run, target_dir, write_if_changed, write_zip};
+use crate::util::{Result, cargo, rel, root, run, target_dir, write_if_changed, write_zip};
 
 /// An FMI version the FMUs are built for: where its files go and what its
 /// shared libraries must export.
@@ -264,12 +264,4 @@ fn package_fmu(
         docs::html(info, standard.schema).into_bytes(),
     ));
     write_zip(archive, &entries)
-}
-
-/// `path` relative to the workspace root, for messages.
-pub fn rel(path: &Path) -> String {
-    path.strip_prefix(root())
-        .unwrap_or(path)
-        .display()
-        .to_string()
 }

@@ -75,6 +75,9 @@ fn main() -> ExitCode {
         Some("bench") => bench::run_all(),
         Some("valgrind") => valgrind::run_all(),
         Some("cross") => fmu::build().and_then(|_| cross::run_all()),
+        Some("campaign") if args.get(1).is_some_and(|a| a == "--bench") => {
+            bench::run_campaign(&args[2..])
+        }
         Some("campaign") => campaign::run_cli(&args[1..]),
         Some("build-native") => campaign::build_native(),
         Some("help" | "--help" | "-h") => {

@@ -139,3 +139,11 @@ pub fn ensure_packages(packages: &[&str], why: &str) -> Result<()> {
         None => Ok(()),
     }
 }
+
+/// `path` relative to the workspace root, for messages.
+pub fn rel(path: &Path) -> String {
+    path.strip_prefix(root())
+        .unwrap_or(path)
+        .display()
+        .to_string()
+}
