@@ -448,13 +448,10 @@ pub const SERVO_MECHANICS: (f64, f64) = (3.8e-4, 1.2);
 /// The servo axis' tolerances (rad, rad/s).
 pub const SERVO_TOLERANCE: (f64, f64) = (1e-3, 1e-2);
 
-/// The servo axis (docs/benchmarks.md, "The servo axis"): a rotary axis
-/// of inertia 3.8e-4 kg·m² and torque 1.2 N·m (`a_max` 3158 rad/s²),
-/// moves of 3.9, 15.7 and 62.8 rad both ways at the levels 0.2, 0.3 and
-/// 0.4, 1 ms, behind chains of (lag, dead time) (2, 2), (5, 4), (20, 10)
-/// and (50, 10) ms, with exact readings, an encoder alone, or an encoder
-/// and a speed sensor; and the (50, 10) chain told a lag of 35 ms.
-pub fn servo_axis() -> Vec<Scenario> {
+/// The conditions of a servo grid: for each chain `(lag, dead time,
+/// groups)` exact readings, an encoder alone, and an encoder with a speed
+/// sensor (0.01 rad/s).
+fn servo_conditions(chains: &[(f64, f64, [&'static str; 3])]) -> Vec<ServoCondition> {
     let exact = ServoCondition {
         group: "",
         lag: 0.0,
@@ -465,12 +462,7 @@ pub fn servo_axis() -> Vec<Scenario> {
         velocity_noise: 0.0,
     };
     let mut conditions = Vec::new();
-    for (lag, dead_time, names) in [
-        (2e-3, 2e-3, SERVO_GROUPS[0]),
-        (5e-3, 4e-3, SERVO_GROUPS[1]),
-        (20e-3, 10e-3, SERVO_GROUPS[2]),
-        (50e-3, 10e-3, SERVO_GROUPS[3]),
-    ] {
+    for &(lag, dead_time, names) in chains {
         let chain = ServoCondition {
             lag,
             dead_time,
@@ -493,104 +485,29 @@ pub fn servo_axis() -> Vec<Scenario> {
             ..chain
         });
     }
-    conditions.push(ServoCondition {
-        group: SERVO_MISTOLD,
-        lag: 50e-3,
-        dead_time: 10e-3,
-        told_lag: Some(35e-3),
-        ..exact
-    });
-    let moves: Vec<Move> = [3.9, 15.7, 62.8]
-        .into_iter()
-        .flat_map(|d| [((0.0, 0.0), (d, 0.0)), ((0.0, 0.0), (-d, 0.0))])
-        .collect();
-    let levels: Vec<LevelSpec> = [0.2, 0.3, 0.4].map(LevelSpec::Constant).to_vec();
-    let mut v = Vec::new();
-    for c in conditions {
-        let encoder = if c.encoder { SERVO_ENCODER } else { 0.0 };
-        let told = ChainParams {
-            dead_time: c.dead_time,
-            actuator_time_constant: c.told_lag.unwrap_or(c.lag),
-            position_noise: encoder / 12f64.sqrt(),
-            velocity_noise: if c.velocity_input {
-                c.velocity_noise
-            } else {
-                0.0
-            },
-            velocity_input: c.velocity_input,
-        };
-        for sc in product(c.group, &moves, &levels, 1e-3, c.lag) {
-            v.push(Scenario {
-                dead_time: c.dead_time,
-                encoder_resolution: encoder,
-                velocity_noise: c.velocity_noise,
-                told,
-                mass: SERVO_MECHANICS.0,
-                told_mass: MassSupport::known(SERVO_MECHANICS.0),
-                force_max: SERVO_MECHANICS.1,
-                tolerance: SERVO_TOLERANCE,
-                unit: "rad",
-                ..sc
-            });
-        }
-    }
-    v
+    conditions
 }
 
-/// Servo axes off the benchmark's grid, to check that the servo axis'
-/// results are physics, not tuning: two other axes (inertia 1e-3 kg·m²
-/// with 0.5 N·m, `a_max` 500 rad/s²; 5e-5 kg·m² with 1.6 N·m, 32000
-/// rad/s²), moves of 1.3, 7.1 and 40 rad both ways at the levels 0.22,
-/// 0.31 and 0.38, behind chains of (10, 3) and (35, 6) ms, with exact
-/// readings, a coarser encoder (2^15 counts a turn) alone, or that
-/// encoder and a speed sensor.
-pub fn servo_other_grid() -> Vec<Scenario> {
-    let exact = ServoCondition {
-        group: "",
-        lag: 0.0,
-        dead_time: 0.0,
-        told_lag: None,
-        encoder: false,
-        velocity_input: true,
-        velocity_noise: 0.0,
-    };
-    let mut conditions = Vec::new();
-    for (lag, dead_time, names) in [
-        (10e-3, 3e-3, SERVO_OTHER_GROUPS[0]),
-        (35e-3, 6e-3, SERVO_OTHER_GROUPS[1]),
-    ] {
-        let chain = ServoCondition {
-            lag,
-            dead_time,
-            ..exact
-        };
-        conditions.push(ServoCondition {
-            group: names[0],
-            ..chain
-        });
-        conditions.push(ServoCondition {
-            group: names[1],
-            encoder: true,
-            velocity_input: false,
-            ..chain
-        });
-        conditions.push(ServoCondition {
-            group: names[2],
-            encoder: true,
-            velocity_noise: 0.01,
-            ..chain
-        });
-    }
-    let encoder_resolution = 2.0 * std::f64::consts::PI / 32_768.0;
-    let moves: Vec<Move> = [1.3, 7.1, 40.0]
-        .into_iter()
-        .flat_map(|d| [((0.0, 0.0), (d, 0.0)), ((0.0, 0.0), (-d, 0.0))])
+/// The scenarios of a servo grid: every condition on every axis
+/// `(inertia, torque)`, moves of `distances` both ways from rest at the
+/// constant `levels`, 1 ms, the encoder of resolution `encoder` (rad)
+/// where a condition has one; the controller told the axis' inertia.
+fn servo_scenarios(
+    conditions: &[ServoCondition],
+    axes: &[(f64, f64)],
+    distances: &[f64],
+    levels: &[f64],
+    encoder: f64,
+) -> Vec<Scenario> {
+    let moves: Vec<Move> = distances
+        .iter()
+        .flat_map(|&d| [((0.0, 0.0), (d, 0.0)), ((0.0, 0.0), (-d, 0.0))])
         .collect();
-    let levels: Vec<LevelSpec> = [0.22, 0.31, 0.38].map(LevelSpec::Constant).to_vec();
+    let levels: Vec<LevelSpec> = levels.iter().map(|&nu| LevelSpec::Constant(nu)).collect();
     let mut v = Vec::new();
-    for (mass, force_max) in [(1e-3, 0.5), (5e-5, 1.6)] {
-        for c in &conditions {
-            let encoder = if c.encoder { encoder_resolution } else { 0.0 };
+    for &(mass, force_max) in axes {
+        for c in conditions {
+            let encoder = if c.encoder { encoder } else { 0.0 };
             let told = ChainParams {
                 dead_time: c.dead_time,
                 actuator_time_constant: c.told_lag.unwrap_or(c.lag),
@@ -609,6 +526,7 @@ pub fn servo_other_grid() -> Vec<Scenario> {
                     velocity_noise: c.velocity_noise,
                     told,
                     mass,
+                    told_mass: MassSupport::known(mass),
                     force_max,
                     tolerance: SERVO_TOLERANCE,
                     unit: "rad",
@@ -618,6 +536,58 @@ pub fn servo_other_grid() -> Vec<Scenario> {
         }
     }
     v
+}
+
+/// The servo axis (docs/benchmarks.md, "The servo axis"): a rotary axis
+/// of inertia 3.8e-4 kg·m² and torque 1.2 N·m (`a_max` 3158 rad/s²),
+/// moves of 3.9, 15.7 and 62.8 rad both ways at the levels 0.2, 0.3 and
+/// 0.4, 1 ms, behind chains of (lag, dead time) (2, 2), (5, 4), (20, 10)
+/// and (50, 10) ms, with exact readings, an encoder alone, or an encoder
+/// and a speed sensor; and the (50, 10) chain told a lag of 35 ms.
+pub fn servo_axis() -> Vec<Scenario> {
+    let mut conditions = servo_conditions(&[
+        (2e-3, 2e-3, SERVO_GROUPS[0]),
+        (5e-3, 4e-3, SERVO_GROUPS[1]),
+        (20e-3, 10e-3, SERVO_GROUPS[2]),
+        (50e-3, 10e-3, SERVO_GROUPS[3]),
+    ]);
+    conditions.push(ServoCondition {
+        group: SERVO_MISTOLD,
+        lag: 50e-3,
+        dead_time: 10e-3,
+        told_lag: Some(35e-3),
+        encoder: false,
+        velocity_input: true,
+        velocity_noise: 0.0,
+    });
+    servo_scenarios(
+        &conditions,
+        &[SERVO_MECHANICS],
+        &[3.9, 15.7, 62.8],
+        &[0.2, 0.3, 0.4],
+        SERVO_ENCODER,
+    )
+}
+
+/// Servo axes off the benchmark's grid, to check that the servo axis'
+/// results are physics, not tuning: two other axes (inertia 1e-3 kg·m²
+/// with 0.5 N·m, `a_max` 500 rad/s²; 5e-5 kg·m² with 1.6 N·m, 32000
+/// rad/s²), moves of 1.3, 7.1 and 40 rad both ways at the levels 0.22,
+/// 0.31 and 0.38, behind chains of (10, 3) and (35, 6) ms, with exact
+/// readings, a coarser encoder (2^15 counts a turn) alone, or that
+/// encoder and a speed sensor.
+pub fn servo_other_grid() -> Vec<Scenario> {
+    let conditions = servo_conditions(&[
+        (10e-3, 3e-3, SERVO_OTHER_GROUPS[0]),
+        (35e-3, 6e-3, SERVO_OTHER_GROUPS[1]),
+    ]);
+    servo_scenarios(
+        &conditions,
+        &[(1e-3, 0.5), (5e-5, 1.6)],
+        &[1.3, 7.1, 40.0],
+        &[0.22, 0.31, 0.38],
+        2.0 * std::f64::consts::PI / 32_768.0,
+    )
 }
 
 /// The groups of [`servo_other_grid`].
