@@ -236,11 +236,11 @@ impl LagFit {
 mod tests {
     use super::*;
 
-    /// A body sliding under `u = 1` with the true lag `t_true` (a_max 1,
-    /// level 0.3): the fit finds it from the told `t_told`.
-    fn fit(t_told: f64, t_true: f64) -> Option<(f64, f64)> {
-        let (a, nu, h) = (1.0, 0.3, 1e-3);
-        let mut fit = LagFit::new(0.5);
+    /// A body of `a_max` `a` sliding under `u = 1` with the true lag
+    /// `t_true` (level 0.3) for 20 steps, read by `fit` told the lag
+    /// `t_told` and the `a_max` `a_told`: the lag it finds.
+    fn slide(mut fit: LagFit, t_told: f64, t_true: f64, a: f64, a_told: f64) -> Option<(f64, f64)> {
+        let (nu, h) = (0.3, 1e-3);
         let (mut v, mut f) = (0.1, 0.5);
         for _ in 0..20 {
             // the true step, in closed form
@@ -254,7 +254,7 @@ mod tests {
                 at_rest: false,
                 h,
             };
-            fit = fit.update(a, r, |j, f0| {
+            fit = fit.update(a_told, r, |j, f0| {
                 let t = t_told * ratio(j);
                 let i = h + (f0 - 1.0) * t * -(-h / t).exp_m1();
                 (i, 1.0 + (f0 - 1.0) * (-h / t).exp(), 0.0)
@@ -264,32 +264,23 @@ mod tests {
         fit.found()
     }
 
+    /// A body sliding under `u = 1` with the true lag `t_true` (a_max 1,
+    /// level 0.3): the fit finds it from the told `t_told`.
+    fn fit(t_told: f64, t_true: f64) -> Option<(f64, f64)> {
+        slide(LagFit::new(0.5), t_told, t_true, 1.0, 1.0)
+    }
+
     /// As [`fit`], the plant's `a_max` `a` unknown to the fit (a mass
-    /// known to a range), the fit regressing on the impulse.
+    /// known to a range), the fit regressing on the impulse (the `a_max`
+    /// passed is not used).
     fn fit_range(t_told: f64, t_true: f64, a: f64) -> Option<(f64, f64)> {
-        let (nu, h) = (0.3, 1e-3);
-        let mut fit = LagFit::for_mass_range(0.5, 0.9);
-        let (mut v, mut f) = (0.1, 0.5);
-        for _ in 0..20 {
-            let e = -(-h / t_true).exp_m1();
-            let i = h - (f - 1.0) * t_true * (-h / t_true).exp_m1();
-            let v1 = v + a * (i - nu * h);
-            let f1 = 1.0 - (1.0 - f) * (1.0 - e);
-            let r = StepReadings {
-                v0: v,
-                v1,
-                at_rest: false,
-                h,
-            };
-            // the a_max passed is not used
-            fit = fit.update(f64::NAN, r, |j, f0| {
-                let t = t_told * ratio(j);
-                let i = h + (f0 - 1.0) * t * -(-h / t).exp_m1();
-                (i, 1.0 + (f0 - 1.0) * (-h / t).exp(), 0.0)
-            });
-            (v, f) = (v1, f1);
-        }
-        fit.found()
+        slide(
+            LagFit::for_mass_range(0.5, 0.9),
+            t_told,
+            t_true,
+            a,
+            f64::NAN,
+        )
     }
 
     #[test]
@@ -307,30 +298,7 @@ mod tests {
         }
         // the fit of a known a_max, told the wrong one, finds a wrong lag
         // or none: the regression is needed
-        let wrong = |t_told: f64, t_true: f64| {
-            let (a_true, a_told, nu, h) = (1.1, 1.0, 0.3, 1e-3);
-            let mut fit = LagFit::new(0.5);
-            let (mut v, mut f) = (0.1, 0.5);
-            for _ in 0..20 {
-                let e = -(-h / t_true).exp_m1();
-                let i = h - (f - 1.0) * t_true * (-h / t_true).exp_m1();
-                let v1 = v + a_true * (i - nu * h);
-                let f1 = 1.0 - (1.0 - f) * (1.0 - e);
-                let r = StepReadings {
-                    v0: v,
-                    v1,
-                    at_rest: false,
-                    h,
-                };
-                fit = fit.update(a_told, r, |j, f0| {
-                    let t = t_told * ratio(j);
-                    let i = h + (f0 - 1.0) * t * -(-h / t).exp_m1();
-                    (i, 1.0 + (f0 - 1.0) * (-h / t).exp(), 0.0)
-                });
-                (v, f) = (v1, f1);
-            }
-            fit.found()
-        };
+        let wrong = |t_told: f64, t_true: f64| slide(LagFit::new(0.5), t_told, t_true, 1.1, 1.0);
         assert!(
             wrong(0.035, 0.05).is_none_or(|(r, _)| (0.035 * r - 0.05).abs() > 0.05 * 0.05),
             "{:?}",
