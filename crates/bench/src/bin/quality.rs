@@ -396,22 +396,9 @@ fn load_groups() -> Vec<&'static str> {
     [LOAD_GROUP].into_iter().chain(SERVO_LOAD_GROUPS).collect()
 }
 
-/// Every servo-axis job.
-fn servo_jobs() -> Vec<(Contender, Scenario)> {
-    servo_axis()
-        .into_iter()
-        .flat_map(|sc| {
-            servo_contenders(&sc)
-                .into_iter()
-                .map(move |c| (c, sc.clone()))
-        })
-        .collect()
-}
-
-/// Every job of the servo axes off the grid.
-fn servo_other_jobs() -> Vec<(Contender, Scenario)> {
-    servo_other_grid()
-        .into_iter()
+/// The servo contenders on every scenario of a servo grid.
+fn servo_jobs(grid: Vec<Scenario>) -> Vec<(Contender, Scenario)> {
+    grid.into_iter()
         .flat_map(|sc| {
             servo_contenders(&sc)
                 .into_iter()
@@ -464,11 +451,11 @@ fn main() {
         // the servo-axis groups alone; `QUALITY_SERVO=other`: the axes off
         // the benchmark's grid
         let other = which == "other";
-        let jobs = if other {
-            servo_other_jobs()
+        let jobs = servo_jobs(if other {
+            servo_other_grid()
         } else {
-            servo_jobs()
-        };
+            servo_axis()
+        });
         let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
         let groups: Vec<&str> = if other {
             SERVO_OTHER_GROUPS.iter().flatten().copied().collect()
@@ -537,7 +524,7 @@ fn main() {
             }
         }
     }
-    jobs.extend(servo_jobs());
+    jobs.extend(servo_jobs(servo_axis()));
     jobs.extend(load_jobs());
     println!("{} manoeuvres", jobs.len());
     let outcomes: Vec<Outcome> = jobs.par_iter().map(|(c, s)| run(c, s, t_star(s))).collect();
