@@ -238,23 +238,7 @@ impl Law {
     pub fn with_range(mut self, range: AccelRange) -> ParamResult<Self> {
         crate::error::acceleration_limit(range.lo)?;
         crate::error::acceleration_limit(range.hi)?;
-        let a = self.params.a_max;
-        if !(range.lo <= range.hi && range.contains(a)) {
-            return Err(ParamError::real(
-                "a_max",
-                a,
-                bound![
-                    Key("force_max"),
-                    "/",
-                    Key("mass_max"),
-                    format!(" = {} <= a_max <= ", range.lo),
-                    Key("force_max"),
-                    "/",
-                    Key("mass_min"),
-                    format!(" = {}", range.hi)
-                ],
-            ));
-        }
+        range.check_holds(self.params.a_max)?;
         if range.is_point() {
             return Ok(self);
         }

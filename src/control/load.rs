@@ -159,6 +159,28 @@ impl AccelRange {
     pub fn contains(&self, a: f64) -> bool {
         a >= self.lo && a <= self.hi
     }
+
+    /// `Ok` when the range is ordered and holds the told `a_max` `a`; else
+    /// the error naming `a_max` and the range in the masses' keys.
+    pub fn check_holds(&self, a: f64) -> ParamResult<()> {
+        if self.lo <= self.hi && self.contains(a) {
+            return Ok(());
+        }
+        Err(ParamError::real(
+            "a_max",
+            a,
+            bound![
+                Key("force_max"),
+                "/",
+                Key("mass_max"),
+                format!(" = {} <= a_max <= ", self.lo),
+                Key("force_max"),
+                "/",
+                Key("mass_min"),
+                format!(" = {}", self.hi)
+            ],
+        ))
+    }
 }
 
 #[cfg(test)]

@@ -203,22 +203,7 @@ impl Estimator {
     /// changes nothing.
     pub fn with_mass_range(mut self, range: AccelRange) -> ParamResult<Self> {
         let told = self.params.a_max;
-        if !(range.lo <= range.hi && range.contains(told)) {
-            return Err(ParamError::real(
-                "a_max",
-                told,
-                bound![
-                    Key("force_max"),
-                    "/",
-                    Key("mass_max"),
-                    format!(" = {} <= a_max <= ", range.lo),
-                    Key("force_max"),
-                    "/",
-                    Key("mass_min"),
-                    format!(" = {}", range.hi)
-                ],
-            ));
-        }
+        range.check_holds(told)?;
         if range.is_point() {
             return Ok(self);
         }
