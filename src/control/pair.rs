@@ -248,8 +248,9 @@ impl Quadratic {
             .sum()
     }
 
-    /// The smallest `Q` on the segment `a → b` and where.
-    fn min_on(&self, a: Point, b: Point) -> (f64, Point) {
+    /// `Q` along the segment `a → b`, `a + t·d`: the direction `d` and the
+    /// coefficients of `Q(t) − Q(0) = 2·num·t + den·t²`.
+    fn along(&self, a: Point, b: Point) -> (Point, f64, f64) {
         let d = (b.0 - a.0, b.1 - a.1);
         let (mut num, mut den) = (0.0, 0.0);
         for &(l, e, mu) in &self.terms[..self.rank] {
@@ -258,6 +259,12 @@ impl Quadratic {
             num += l * s0 * ds;
             den += l * ds * ds;
         }
+        (d, num, den)
+    }
+
+    /// The smallest `Q` on the segment `a → b` and where.
+    fn min_on(&self, a: Point, b: Point) -> (f64, Point) {
+        let (d, num, den) = self.along(a, b);
         let t = if den > 0.0 {
             (-num / den).clamp(0.0, 1.0)
         } else {
@@ -269,14 +276,7 @@ impl Quadratic {
 
     /// Where `Q` equals `r` on the segment `a → b` (up to two points).
     fn crossings(&self, a: Point, b: Point, r: f64) -> [Option<Point>; 2] {
-        let d = (b.0 - a.0, b.1 - a.1);
-        let (mut num, mut den) = (0.0, 0.0);
-        for &(l, e, mu) in &self.terms[..self.rank] {
-            let s0 = e.0 * a.0 + e.1 * a.1 - mu;
-            let ds = e.0 * d.0 + e.1 * d.1;
-            num += l * s0 * ds;
-            den += l * ds * ds;
-        }
+        let (d, num, den) = self.along(a, b);
         if den.is_nan() || den <= 0.0 {
             return [None, None];
         }
